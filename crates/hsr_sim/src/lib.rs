@@ -4,7 +4,7 @@
 //! - [`world`]: the rapier world (multibody robot, servos as joint motors, sole sensors, ground); the only
 //!   module that uses rapier.
 //! - [`sim`]: the simulation at control rate (servo targets in, sensor readings out).
-//! - [`params`]: the walking parameters and presets.
+//! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
 //! - [`batch`]: many episodes in parallel.
@@ -20,6 +20,7 @@ pub mod error;
 pub mod model;
 pub mod optimize;
 pub mod params;
+pub mod profile;
 pub mod random;
 pub mod rollout;
 pub mod sim;

@@ -18,6 +18,37 @@ use rapier3d_f64::prelude::*;
 use crate::error::{Result, ensure_non_negative, ensure_positive};
 use crate::model::{ContactClass, RobotModel, Shape, TorqueModel};
 
+/// How the servos' position loops are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ServoSolver {
+    /// Every servo is a rapier joint motor (`ForceBased`): one constraint row per joint and step, its
+    /// impulse bounded by the torque limit. Exact for the servo model at any load.
+    #[default]
+    Motor,
+    /// A servo whose torque limit cannot bind during the step (|kp (q* - q) - kd qdot| at the start of the
+    /// step, below [`IMPLICIT_TORQUE_MARGIN`] times the limit) is an implicit joint spring in the
+    /// multibody's mass matrix (stiffness kp, rest q*, kd added to the joint damping: backward Euler, no
+    /// constraint row); the others stay motors with the torque limit. [`World::saturated_steps`]
+    /// counts the joint-steps that needed the limit.
+    Implicit,
+}
+
+/// Share of the torque limit below which [`ServoSolver::Implicit`] solves a servo as a spring: the torque
+/// can grow during a step (the spring pulls harder as the joint lags), so the limit is left some room.
+pub const IMPLICIT_TORQUE_MARGIN: f64 = 0.9;
+
+/// Which colliders take part in contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Collisions {
+    /// Every collider of the model (torso, arms and every leg link against the ground, the legs
+    /// against each other).
+    #[default]
+    All,
+    /// Only the feet: the sole sensors and the foot boxes against the ground, the two feet against each
+    /// other. The rest of the body can only reach the ground in a fall, which ends an episode first.
+    Feet,
+}
+
 /// Physics settings of a [`World`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorldParams {
@@ -25,12 +56,19 @@ pub struct WorldParams {
     pub dt: f64,
     /// rapier solver iterations (substeps) per step.
     pub solver_iterations: usize,
+    /// rapier's internal stabilization (position-correction) iterations per solver iteration (its
+    /// default is 1; 0 skips the pass).
+    pub stabilization_iterations: usize,
     /// Ground friction coefficient (the sensors' and feet's coefficient is set equal; the pair uses it).
     pub ground_friction: f64,
     /// Gravity, m/s^2 (pointing -z).
     pub gravity: f64,
     /// Hold the torso fixed where it is placed (a test mode: the legs swing in the air).
     pub fixed_base: bool,
+    /// How the servos are solved.
+    pub servo_solver: ServoSolver,
+    /// Which colliders take part in contacts.
+    pub collisions: Collisions,
 }
 
 impl Default for WorldParams {
@@ -38,9 +76,12 @@ impl Default for WorldParams {
         WorldParams {
             dt: 0.001,
             solver_iterations: 1,
+            stabilization_iterations: 1,
             ground_friction: 1.0,
             gravity: 9.81,
             fixed_base: false,
+            servo_solver: ServoSolver::Motor,
+            collisions: Collisions::All,
         }
     }
 }
@@ -59,11 +100,21 @@ impl WorldParams {
                 "must be in 1..=64",
             ));
         }
+        if self.stabilization_iterations > 16 {
+            return Err(crate::Error::invalid(
+                "stabilization_iterations",
+                self.stabilization_iterations,
+                "must be in 0..=16",
+            ));
+        }
         ensure_non_negative("ground_friction", self.ground_friction)?;
         ensure_non_negative("gravity", self.gravity)?;
         Ok(())
     }
 }
+
+/// Index of a revolute joint's angle in rapier's spatial DOF layout (3 linear, then 3 angular).
+const ANG_X_DOF: usize = 3;
 
 const G_GROUND: Group = Group::GROUP_1;
 const G_SENSOR: Group = Group::GROUP_2;
@@ -118,6 +169,11 @@ struct Servo {
     effort: f64,
     velocity: f64,
     model: TorqueModel,
+    /// Joint limits, rad.
+    lower: f64,
+    upper: f64,
+    /// The joint's viscous damping (the multibody's per-DOF damping), N m s/rad.
+    damping: f64,
 }
 
 /// A rapier world holding one robot and the ground.
@@ -132,8 +188,12 @@ pub struct World {
     servos: [Servo; 12],
     sensors: [[ColliderHandle; 4]; 2],
     ground: ColliderHandle,
+    /// Multibody DOF (assembly id) of each actuated joint.
+    dof_of_joint: [usize; 12],
+    servo_solver: ServoSolver,
     targets: [f64; 12],
     steps: u64,
+    limited_steps: u64,
 }
 
 impl World {
@@ -147,6 +207,7 @@ impl World {
         let ip = &mut pw.integration_parameters;
         ip.dt = params.dt;
         ip.num_solver_iterations = params.solver_iterations;
+        ip.num_internal_stabilization_iterations = params.stabilization_iterations;
         // A sensor ball is 4 mm: contact reuse across steps within 5 cm of drift would keep stale points.
         ip.contact_recycling = false;
         // Speculative contacts within this distance: 2 mm plus 0.5 m/s of approach in one step. rapier's
@@ -172,6 +233,10 @@ impl World {
         let mut bodies = Vec::with_capacity(model.bodies.len());
         let mut sensors = [[ground; 4]; 2];
         for (i, b) in model.bodies.iter().enumerate() {
+            let collides = match params.collisions {
+                Collisions::All => true,
+                Collisions::Feet => model.feet.contains(&i),
+            };
             let builder = if i == 0 && params.fixed_base {
                 RigidBodyBuilder::fixed()
             } else {
@@ -184,7 +249,7 @@ impl World {
                 .can_sleep(false)
                 .build();
             let h = pw.bodies.insert(rb);
-            for c in &b.colliders {
+            for c in b.colliders.iter().filter(|_| collides) {
                 let shape = match c.shape {
                     Shape::Cuboid { half_extents: e } => ColliderBuilder::cuboid(e.x, e.y, e.z),
                     Shape::Ball { radius } => ColliderBuilder::ball(radius),
@@ -221,6 +286,9 @@ impl World {
             effort: 0.0,
             velocity: 1.0,
             model: TorqueModel::Constant,
+            lower: 0.0,
+            upper: 0.0,
+            damping: 0.0,
         }; 12];
         for (k, j) in model.joints.iter().enumerate() {
             let basis = GenericJoint::complete_ang_frame(to_vec(&j.axis.into_inner()));
@@ -247,6 +315,9 @@ impl World {
                 effort: j.effort,
                 velocity: j.velocity,
                 model: s.torque_model,
+                lower: j.lower,
+                upper: j.upper,
+                damping: s.damping,
             };
         }
         let root_link = *pw
@@ -268,9 +339,11 @@ impl World {
         // Place the root, then the joints at q0.
         mb.forward_kinematics(&pw.bodies, true);
         let mut disp = vec![0.0; mb.ndofs()];
+        let mut dof_of_joint = [0; 12];
         for (k, j) in model.joints.iter().enumerate() {
             let link = mb.link(link_of_joint[k]).expect("link exists");
             let a = link.assembly_id();
+            dof_of_joint[k] = a;
             disp[a] = q0[k];
             let s = &j.servo;
             mb.damping_mut()[a] = s.damping;
@@ -295,8 +368,11 @@ impl World {
             servos,
             sensors,
             ground,
+            dof_of_joint,
+            servo_solver: params.servo_solver,
             targets: *q0,
             steps: 0,
+            limited_steps: 0,
         })
     }
 
@@ -330,9 +406,19 @@ impl World {
     }
 
     /// Advances the physics by one time step.
+    ///
+    /// Before rapier steps, each joint's constraint rows are chosen from its state at the start of the
+    /// step:
+    /// - the limit row only while the joint is beyond a limit: inside its limits rapier's limit row has
+    ///   zero impulse bounds (`unit_joint_limit_constraint`) and changes nothing, so leaving it out gives
+    ///   the same dynamics, bit for bit, without 12 idle rows, each a solve with the mass matrix;
+    /// - with [`ServoSolver::Implicit`], the motor row only where the torque limit may bind (see there).
     pub fn step(&mut self) {
+        let q = self.joint_angles();
         let qd = self.joint_velocities();
-        let (links, servos) = (self.link_of_joint, self.servos);
+        let (links, dofs, servos, targets) = (self.link_of_joint, self.dof_of_joint, self.servos, self.targets);
+        let solver = self.servo_solver;
+        let mut limited = 0;
         let mb = self
             .pw
             .multibody_joints
@@ -340,15 +426,40 @@ impl World {
             .expect("robot multibody");
         for k in 0..12 {
             let s = &servos[k];
-            if s.model != TorqueModel::Constant {
-                let link = mb.link_mut(links[k]).expect("link exists");
-                link.joint
-                    .data
-                    .set_motor_max_force(JointAxis::AngX, s.model.max_torque(s.effort, s.velocity, qd[k]));
+            let limit = s.model.max_torque(s.effort, s.velocity, qd[k]);
+            let torque = s.kp * (targets[k] - q[k]) - s.kd * qd[k];
+            let binds = torque.abs() > IMPLICIT_TORQUE_MARGIN * limit;
+            limited += u64::from(binds);
+            let link = mb.link_mut(links[k]).expect("link exists");
+            let beyond = q[k] < s.lower || q[k] > s.upper;
+            link.joint.data.limit_axes.set(JointAxesMask::ANG_X, beyond);
+            let spring = solver == ServoSolver::Implicit && !binds;
+            if spring {
+                link.joint.data.motor_axes.remove(JointAxesMask::ANG_X);
+                link.joint.set_spring(ANG_X_DOF, s.kp, targets[k]);
+            } else {
+                if solver == ServoSolver::Implicit {
+                    link.joint.data.motor_axes.insert(JointAxesMask::ANG_X);
+                    link.joint.set_spring(ANG_X_DOF, 0.0, 0.0);
+                }
+                if s.model != TorqueModel::Constant || solver == ServoSolver::Implicit {
+                    link.joint.data.set_motor_max_force(JointAxis::AngX, limit);
+                }
+            }
+            if solver == ServoSolver::Implicit {
+                mb.damping_mut()[dofs[k]] = s.damping + if spring { s.kd } else { 0.0 };
             }
         }
+        self.limited_steps += limited;
         self.pw.step();
         self.steps += 1;
+    }
+
+    /// Joint-steps so far in which a servo's position-loop torque at the start of the step exceeded
+    /// [`IMPLICIT_TORQUE_MARGIN`] times its torque limit (the limit may bind; with
+    /// [`ServoSolver::Implicit`] those joints were solved as motors with the limit).
+    pub fn torque_limited_steps(&self) -> u64 {
+        self.limited_steps
     }
 
     /// Simulated time since construction, s.
