@@ -30,6 +30,18 @@
 //!   `kx / min_speed_m_s + ky * err + 2 BP` (err = the error sum if finite and >= 0, else 0). It never
 //!   scores better than the same episode would as a fall, so the optimizer cannot profit from a blow-up.
 //!
+//! # Early ends
+//! An optimizer may end hopeless episodes early (`hsr_sim::episode::EarlyStop`); each early end is
+//! scored as the full-length episode it stands for, so that candidates rank as they would on full
+//! episodes (measured: README "Early termination"):
+//!
+//! - **Falling** (the torso past the point of no return): scored as a fall with the steps walked so far.
+//! - **Stalled** (no step for a while, `stalled_horizon_s` set): scored as if it had stood to the time
+//!   limit without further progress: T1 = the horizon (the T1 of a time-limit episode), d = the
+//!   distance so far, and the lateral sum extrapolated at its rate so far, `sum * horizon / T1`. A
+//!   robot that stopped stepping would, run to the end, have gathered lateral error at that rate and
+//!   no more distance; this is the score of the time-limit episode it would most likely have become.
+//!
 //! The result is always finite for weights that pass [`FitnessWeights::validate`].
 
 use crate::error::{Error, Result};
@@ -92,6 +104,9 @@ pub struct EpisodeOutcome {
     pub fell: bool,
     /// The simulation produced non-finite values (or the episode could not be simulated).
     pub numerical_failure: bool,
+    /// Set when the episode was ended early because it stopped stepping: the T1 of a full (time-limit)
+    /// episode, s, at which it is scored (see the module docs, "Early ends").
+    pub stalled_horizon_s: Option<f64>,
 }
 
 /// The three terms of eq. (15) and their sum.
@@ -124,8 +139,13 @@ pub fn walking_fitness_terms(outcome: &EpisodeOutcome, w: &FitnessWeights) -> Fi
         };
         (speed_cap, w.ky * err, 2.0 * w.fall_penalty)
     } else {
-        let speed = if o.t1_s > 0.0 {
-            w.kx * o.t1_s / o.distance_m.max(w.min_speed_m_s * o.t1_s)
+        // A stalled episode is scored at its horizon (module docs, "Early ends").
+        let (t1, perr) = match o.stalled_horizon_s {
+            Some(h) if h.is_finite() && h > o.t1_s && o.t1_s > 0.0 => (h, o.perr_abs_sum_m * (h / o.t1_s)),
+            _ => (o.t1_s, o.perr_abs_sum_m),
+        };
+        let speed = if t1 > 0.0 {
+            w.kx * t1 / o.distance_m.max(w.min_speed_m_s * t1)
         } else {
             speed_cap
         };
@@ -135,7 +155,7 @@ pub fn walking_fitness_terms(outcome: &EpisodeOutcome, w: &FitnessWeights) -> Fi
         } else {
             0.0
         };
-        (speed, w.ky * o.perr_abs_sum_m, fall)
+        (speed, w.ky * perr, fall)
     };
     let finite = |v: f64| v.min(f64::MAX);
     let (speed, lateral, fall) = (finite(speed), finite(lateral), finite(fall));

@@ -12,6 +12,7 @@ fn walk(t1_s: f64, distance_m: f64, perr_abs_sum_m: f64, steps: u32) -> EpisodeO
         steps,
         fell: false,
         numerical_failure: false,
+        stalled_horizon_s: None,
     }
 }
 
@@ -151,4 +152,32 @@ fn weights_are_validated() {
         let e = w.validate().unwrap_err().to_string();
         assert!(e.contains(&format!("`{name}`")), "{e}");
     }
+}
+
+#[test]
+fn a_stalled_episode_scores_as_standing_to_its_horizon() {
+    let w = FitnessWeights::default();
+    // Stopped stepping at T1 = 4 s after 0.02 m and 0.5 m of summed error; the time limit is at T1 = 19.5 s.
+    let stalled = EpisodeOutcome {
+        stalled_horizon_s: Some(19.5),
+        ..walk(4.0, 0.02, 0.5, 3)
+    };
+    // d is floored at 1 cm/s x 19.5 s = 0.195 m; the error is extrapolated at its rate: 0.5 x 19.5 / 4.
+    let expected = 500.0 * 19.5 / 0.195 + 100.0 * 0.5 * 19.5 / 4.0;
+    assert_relative_eq!(walking_fitness(&stalled, &w), expected, max_relative = 1e-12);
+    // The same as the full time-limit episode that gathers error at the same rate and no more distance.
+    assert_relative_eq!(
+        walking_fitness(&stalled, &w),
+        walking_fitness(&walk(19.5, 0.02, 0.5 * 19.5 / 4.0, 3), &w),
+        max_relative = 1e-12
+    );
+    // A horizon that is not later than T1 changes nothing.
+    let at_end = EpisodeOutcome {
+        stalled_horizon_s: Some(4.0),
+        ..walk(4.0, 0.02, 0.5, 3)
+    };
+    assert_eq!(
+        walking_fitness(&at_end, &w),
+        walking_fitness(&walk(4.0, 0.02, 0.5, 3), &w)
+    );
 }

@@ -13,6 +13,10 @@
 //!   Perr = the hip centre's (pelvis origin's) signed lateral offset from it (+ left), each tick.
 //! - **T1**: from the end of the standing phase to the end of the episode; **d**: the hip centre's
 //!   displacement along the initial heading from the start to the end.
+//! - **Early ends** (only with [`EarlyStop`], which the optimizer uses): *stalled*, no step for
+//!   `no_step_time` s (counted from the end of the start-up ramp and from every step); *falling*, the
+//!   torso tilted beyond `falling_tilt` rad and tilting further. `cpg_core::fitness` scores each as the
+//!   full-length episode it stands for.
 
 use std::sync::Arc;
 
@@ -58,6 +62,38 @@ pub struct Push {
     pub force: [f64; 3],
 }
 
+/// Early termination of episodes that cannot end well (see the module docs). The optimizer's
+/// objective uses [`EarlyStop::default`]; a plain episode runs to its end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarlyStop {
+    /// End as *stalled* after this long without a step, s (counted from the end of the start-up ramp
+    /// and from every step). Default 3 s: more than three steps of the slowest gait of the default
+    /// search space (A_tau 3, a step every 0.8 s).
+    pub no_step_time: f64,
+    /// End as *falling* when the torso tilts more than this and its tilt grew over the last tick, rad.
+    /// Default 0.5 rad: well past the tilt of any gait that recovers (under 0.2 rad in the presets),
+    /// and before the fall threshold of 0.8 rad.
+    pub falling_tilt: f64,
+}
+
+impl Default for EarlyStop {
+    fn default() -> Self {
+        EarlyStop {
+            no_step_time: 3.0,
+            falling_tilt: 0.5,
+        }
+    }
+}
+
+impl EarlyStop {
+    /// Checks both thresholds are positive and finite.
+    pub fn validate(&self) -> Result<()> {
+        ensure_positive("no_step_time", self.no_step_time)?;
+        ensure_positive("falling_tilt", self.falling_tilt)?;
+        Ok(())
+    }
+}
+
 /// How an episode runs and ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeOptions {
@@ -84,6 +120,8 @@ pub struct EpisodeOptions {
     pub pushes: Vec<Push>,
     /// Record every link's pose at every tick (large); the other arrays are always recorded.
     pub record_links: bool,
+    /// End hopeless episodes early (`None`: run every episode to its end).
+    pub early_stop: Option<EarlyStop>,
 }
 
 impl Default for EpisodeOptions {
@@ -100,6 +138,7 @@ impl Default for EpisodeOptions {
             init_perturbation: 0.01,
             pushes: Vec::new(),
             record_links: true,
+            early_stop: None,
         }
     }
 }
@@ -132,6 +171,16 @@ impl EpisodeOptions {
             ensure_non_negative(&format!("pushes[{i}].time"), p.time)?;
             ensure_non_negative(&format!("pushes[{i}].duration"), p.duration)?;
             cpg_core::error::ensure_all_finite(&format!("pushes[{i}].force"), &p.force)?;
+        }
+        if let Some(e) = &self.early_stop {
+            e.validate()?;
+            if e.falling_tilt >= self.fall_tilt {
+                return Err(Error::invalid(
+                    "falling_tilt",
+                    e.falling_tilt,
+                    format!("must be below fall_tilt ({} rad)", self.fall_tilt),
+                ));
+            }
         }
         Ok(())
     }
@@ -198,9 +247,11 @@ pub fn run_episode(
     let left = Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0);
     let z0 = p0.z;
 
+    let n_max = (options.max_time / dt).ceil() as usize;
     let mut r = Rollout {
         link_names: model.links.iter().map(|l| l.name.clone()).collect(),
         model_path: model.source.clone(),
+        t1_limit: (n_max as f64 * dt - options.startup.stand_time).max(0.0),
         ..Default::default()
     };
     let mut feet = [FootState {
@@ -213,8 +264,11 @@ pub fn run_episode(
     let mut perr_max: f64 = 0.0;
     let mut end = EndReason::TimeLimit;
     let mut last_pose = start;
-    let n_max = (options.max_time / dt).ceil() as usize;
     let mut pushing = false;
+    // Early ends: the time of the last step (or the end of the ramp), and the last tick's tilt.
+    let walking_from = options.startup.stand_time + options.startup.ramp_time;
+    let mut last_step_time = walking_from;
+    let mut last_tilt = 0.0_f64;
 
     for _ in 0..n_max {
         let tick = match ctl.tick(dt, &forces) {
@@ -285,6 +339,7 @@ pub fn run_episode(
                 s.loaded = true;
                 if obs.time - s.unloaded_since >= options.touchdown.min_swing {
                     steps += 1;
+                    last_step_time = obs.time;
                     let poses = sim.world().body_poses();
                     let c = (0..4).map(|k| model.sensor_point(&poses, f, k)).sum::<Vector3<f64>>() / 4.0;
                     r.steps.push(StepEvent {
@@ -297,7 +352,8 @@ pub fn run_episode(
         }
         // End conditions.
         let up = pose.rotation * Vector3::z();
-        if p.z < options.fall_height * z0 || up.z.clamp(-1.0, 1.0).acos() > options.fall_tilt {
+        let tilt = up.z.clamp(-1.0, 1.0).acos();
+        if p.z < options.fall_height * z0 || tilt > options.fall_tilt {
             end = EndReason::Fall;
             break;
         }
@@ -305,6 +361,17 @@ pub fn run_episode(
             end = EndReason::Steps;
             break;
         }
+        if let Some(e) = &options.early_stop {
+            if tilt > e.falling_tilt && tilt > last_tilt {
+                end = EndReason::Falling;
+                break;
+            }
+            if obs.time - last_step_time.max(walking_from) > e.no_step_time + 1e-9 {
+                end = EndReason::Stalled;
+                break;
+            }
+        }
+        last_tilt = tilt;
     }
 
     let t_end = r.time.last().copied().unwrap_or(0.0);
@@ -338,6 +405,7 @@ pub fn run_episode(
         duration: t_end,
         ik_reach_clamps: ctl.reach_clamps,
         ik_limit_clamps: ctl.limit_clamps,
+        torque_limited_steps: sim.world().torque_limited_steps(),
     };
     r.end_reason = Some(end);
     Ok(r)

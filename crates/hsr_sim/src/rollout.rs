@@ -14,17 +14,30 @@ pub enum EndReason {
     TimeLimit,
     /// The state stopped being finite or a speed became absurd.
     NumericalFailure,
+    /// Ended early (only with [`crate::episode::EarlyStop`]): no step for the configured time; scored as
+    /// if it had stood to the time limit (`cpg_core::fitness`, "Early ends").
+    Stalled,
+    /// Ended early (only with [`crate::episode::EarlyStop`]): the torso tilted past the point of no
+    /// return and was still tipping; scored as a fall.
+    Falling,
 }
 
 impl EndReason {
-    /// `"steps"`, `"fall"`, `"time_limit"` or `"numerical_failure"`.
+    /// `"steps"`, `"fall"`, `"time_limit"`, `"numerical_failure"`, `"stalled"` or `"falling"`.
     pub fn as_str(self) -> &'static str {
         match self {
             EndReason::Steps => "steps",
             EndReason::Fall => "fall",
             EndReason::TimeLimit => "time_limit",
             EndReason::NumericalFailure => "numerical_failure",
+            EndReason::Stalled => "stalled",
+            EndReason::Falling => "falling",
         }
+    }
+
+    /// True for the early ends of [`crate::episode::EarlyStop`].
+    pub fn is_early(self) -> bool {
+        matches!(self, EndReason::Stalled | EndReason::Falling)
     }
 }
 
@@ -68,6 +81,11 @@ pub struct Metrics {
     pub ik_reach_clamps: u64,
     /// Joint targets clamped into the joint limits.
     pub ik_limit_clamps: u64,
+    /// Joint-steps (12 joints x physics steps) in which a servo's torque limit may have bound: its
+    /// position-loop torque at the start of the step above 0.9 of the limit
+    /// ([`crate::world::World::torque_limited_steps`]). Where it is 0 the servos never saturated and
+    /// the implicit servo solver of the `fast` profile solved every step as a spring.
+    pub torque_limited_steps: u64,
 }
 
 /// One episode.
@@ -103,6 +121,9 @@ pub struct Rollout {
     pub metrics: Metrics,
     /// The model's source (file path or `builtin:hsr9`).
     pub model_path: String,
+    /// T1 of an episode that runs to its time limit, s: the horizon a [`EndReason::Stalled`] episode is
+    /// scored at.
+    pub t1_limit: f64,
 }
 
 impl Rollout {
@@ -113,8 +134,9 @@ impl Rollout {
             distance_m: self.metrics.distance,
             perr_abs_sum_m: self.metrics.perr_sum,
             steps: self.metrics.steps,
-            fell: self.end_reason == Some(EndReason::Fall),
+            fell: matches!(self.end_reason, Some(EndReason::Fall | EndReason::Falling)),
             numerical_failure: self.end_reason == Some(EndReason::NumericalFailure),
+            stalled_horizon_s: (self.end_reason == Some(EndReason::Stalled)).then_some(self.t1_limit),
         }
     }
 

@@ -86,6 +86,7 @@ fn a_blown_up_simulation_scores_the_numerical_failure_penalty() {
             steps: ep.metrics.steps,
             fell: false,
             numerical_failure: true,
+            stalled_horizon_s: None,
         },
         w,
     );
