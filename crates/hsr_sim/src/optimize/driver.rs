@@ -8,10 +8,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use cpg_core::qea::{GenerationRecord, Qea, QeaOptions, StopReason, Termination, thread_pool};
 use serde::{Deserialize, Serialize};
 
+use crate::episode::EpisodeOptions;
 use crate::error::{Error, Result};
 use crate::params::WalkParams;
 
-use super::objective::{CandidateScore, WalkingObjective};
+use super::objective::{CandidateScore, EpisodeStats, WalkingObjective};
 
 /// How the optimization runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +26,31 @@ pub struct OptimizeOptions {
     pub threads: Option<usize>,
     /// Write the whole state here after every generation (atomically: a temporary file renamed).
     pub checkpoint: Option<PathBuf>,
+    /// Multi-fidelity: re-score the best candidates of the search on other (more exact) episode options
+    /// after the run, and pick the result among them by that score (`None`: the search's best).
+    pub rescore: Option<Rescore>,
+}
+
+/// The final re-scoring of a search run on a cheaper physics profile (multi-fidelity).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rescore {
+    /// How many of the search's best distinct candidates (from the QEA's per-individual bests B(t)) are
+    /// re-scored. >= 1.
+    pub top_k: usize,
+    /// The episode options they are re-scored on (typically the `accurate` profile without early
+    /// stops); the same seeds and weights as the search.
+    pub episode: EpisodeOptions,
+}
+
+/// One re-scored candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RescoredCandidate {
+    /// The candidate vector (cm for the lengths).
+    pub x: Vec<f64>,
+    /// Its fitness in the search.
+    pub search_fitness: f64,
+    /// Its episodes and fitness on the re-scoring options.
+    pub score: CandidateScore,
 }
 
 impl Default for OptimizeOptions {
@@ -41,6 +67,7 @@ impl Default for OptimizeOptions {
             },
             threads: None,
             checkpoint: None,
+            rescore: None,
         }
     }
 }
@@ -67,6 +94,21 @@ pub struct OptimizeResult {
     pub evaluations: u64,
     /// Resolution floor of the encoding per parameter (vector units), (hi - lo) / (2^bits - 1).
     pub resolution: Vec<f64>,
+    /// What the search simulated in this call (a resumed run counts from the resume): episodes,
+    /// simulated seconds, and what early ends saved. The final re-simulation of `best` and the
+    /// re-scoring are not included.
+    pub search_stats: EpisodeStats,
+    /// With [`OptimizeOptions::rescore`]: the re-scored candidates, best search fitness first. The
+    /// result (`params`, `x`, `fitness`, `best`) is then the one with the best re-scored fitness; its
+    /// re-scored episodes are [`Self::rescored_best`].
+    pub rescored: Vec<RescoredCandidate>,
+}
+
+impl OptimizeResult {
+    /// The re-scored episodes of the result's candidate (with [`OptimizeOptions::rescore`]).
+    pub fn rescored_best(&self) -> Option<&RescoredCandidate> {
+        self.rescored.iter().find(|c| c.x == self.x)
+    }
 }
 
 const FORMAT: &str = "cpgwalk.optimize/1";
@@ -199,6 +241,7 @@ where
     G: FnMut(&Qea),
 {
     let space = objective.space();
+    let stats_before = objective.stats();
     let mut qea = match resume {
         Some(c) => {
             c.check_matches(objective, &options.qea)?;
@@ -207,6 +250,12 @@ where
         None => Qea::new(space.bounds(), options.qea.clone())?,
     };
     options.termination.validate(options.qea.population)?;
+    if let Some(r) = &options.rescore {
+        if r.top_k == 0 {
+            return Err(Error::invalid("rescore_top", 0, "must be >= 1"));
+        }
+        r.episode.validate()?;
+    }
     let pool = thread_pool(options.threads)?;
     // Written once up front as well, so an unwritable path fails now rather than after a generation.
     if let Some(path) = &options.checkpoint {
@@ -239,19 +288,67 @@ where
     let best = qea
         .best()
         .ok_or_else(|| Error::invalid("generations", 0, "no generation was evaluated"))?;
+    let search_stats = objective.stats().since(&stats_before);
+    let (mut x, mut fitness) = (best.x, best.fitness);
+    let mut rescored = Vec::new();
+    if let Some(r) = &options.rescore {
+        let exact = objective.with_episode_options(r.episode.clone())?;
+        let leaders = top_distinct(&qea, r.top_k);
+        let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
+        let scores = exact.score_all(&xs, &pool);
+        rescored = leaders
+            .into_iter()
+            .zip(scores)
+            .map(|((x, search_fitness), score)| RescoredCandidate {
+                x,
+                search_fitness,
+                score,
+            })
+            .collect();
+        // The lowest re-scored fitness; the better search fitness among equals (the list is sorted).
+        let pick = rescored
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.score.fitness.total_cmp(&b.1.score.fitness).then(a.0.cmp(&b.0)))
+            .map(|(_, c)| c)
+            .expect("top_k >= 1 and one generation evaluated");
+        (x, fitness) = (pick.x.clone(), pick.search_fitness);
+    }
     let scored = objective
-        .score_all(std::slice::from_ref(&best.x), &pool)
+        .score_all(std::slice::from_ref(&x), &pool)
         .pop()
         .expect("one candidate in, one score out");
     Ok(OptimizeResult {
-        params: objective.params(&best.x),
-        x: best.x,
-        fitness: best.fitness,
+        params: objective.params(&x),
+        x,
+        fitness,
         best: scored,
         reason,
         history: qea.history().to_vec(),
         generations: qea.generation(),
         evaluations: qea.evaluations(),
         resolution: qea.resolution(),
+        search_stats,
+        rescored,
     })
+}
+
+/// Up to `k` distinct candidates of the QEA's per-individual bests B(t), best fitness first (the lower
+/// individual index among equals): the population's memory of the best it has seen, which a resumed run
+/// restores from its checkpoint, so the re-scoring is the same after a resume.
+fn top_distinct(qea: &Qea, k: usize) -> Vec<(Vec<f64>, f64)> {
+    let mut order: Vec<usize> = (0..qea.best_solutions().len()).collect();
+    let b = qea.best_solutions();
+    order.sort_by(|&i, &j| b[i].fitness.total_cmp(&b[j].fitness).then(i.cmp(&j)));
+    let mut out: Vec<(Vec<f64>, f64)> = Vec::new();
+    for i in order {
+        if out.len() == k {
+            break;
+        }
+        let x = qea.encoding().decode(&b[i].bits);
+        if !out.iter().any(|(y, _)| *y == x) {
+            out.push((x, b[i].fitness));
+        }
+    }
+    out
 }

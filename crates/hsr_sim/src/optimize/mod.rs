@@ -7,7 +7,8 @@
 //!   episode, or the mean over K episodes on seeds `run_seed + 0 .. K-1`, the same for every candidate.
 //!   An episode that cannot be simulated scores as a numerical failure (the worst class of eq. 15).
 //! - [`driver`]: [`optimize`] runs the QEA with the population's episodes in parallel (one world per
-//!   episode), a checkpoint every generation, a stop flag, and exact resume.
+//!   episode), a checkpoint every generation, a stop flag, and exact resume; optionally on a cheap
+//!   physics profile with early ends, its best candidates re-scored on an exact one ([`Rescore`]).
 //!
 //! # Determinism
 //! Every episode is a pure function of its parameters and seed (rapier's enhanced determinism), every
@@ -36,6 +37,6 @@ pub mod driver;
 pub mod objective;
 pub mod space;
 
-pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, optimize};
-pub use objective::{CandidateScore, EpisodeScore, WalkingObjective, episode_seed};
+pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, Rescore, RescoredCandidate, optimize};
+pub use objective::{CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective, episode_seed};
 pub use space::{ALL_PARAMS, DEFAULT_PARAMS, ParamName, SearchSpace, resolve_bounds};

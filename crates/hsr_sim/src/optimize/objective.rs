@@ -2,6 +2,7 @@
 //! eq. (15) over them (lower is better).
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use cpg_core::fitness::{EpisodeOutcome, FitnessWeights, walking_fitness};
 use rayon::prelude::*;
@@ -45,6 +46,64 @@ pub struct CandidateScore {
     pub episodes: Vec<EpisodeScore>,
 }
 
+/// What an objective has simulated so far (counted with atomics, so only integers: the same totals
+/// whatever the thread count).
+#[derive(Debug, Default)]
+struct Counters {
+    episodes: AtomicU64,
+    ticks: AtomicU64,
+    /// Ticks the episodes would have run without early ends (a stalled episode counted to its time
+    /// limit, as the fitness scores it).
+    full_ticks: AtomicU64,
+    /// Per [`EndReason`], in [`END_REASONS`] order.
+    ends: [AtomicU64; 6],
+}
+
+/// Every end reason, in the order of [`EpisodeStats::ends`].
+pub const END_REASONS: [EndReason; 6] = [
+    EndReason::Steps,
+    EndReason::Fall,
+    EndReason::TimeLimit,
+    EndReason::NumericalFailure,
+    EndReason::Stalled,
+    EndReason::Falling,
+];
+
+/// A snapshot of what an objective has simulated ([`WalkingObjective::stats`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EpisodeStats {
+    /// Episodes simulated.
+    pub episodes: u64,
+    /// Simulated time, s.
+    pub simulated_s: f64,
+    /// Simulated time the same episodes would have taken without early ends, s (a stalled episode
+    /// counted to its time limit, as the fitness scores it).
+    pub full_length_s: f64,
+    /// Episodes per end reason, in [`END_REASONS`] order.
+    pub ends: [u64; 6],
+}
+
+impl EpisodeStats {
+    /// What was simulated after the snapshot `before` of the same objective.
+    pub fn since(&self, before: &EpisodeStats) -> EpisodeStats {
+        EpisodeStats {
+            episodes: self.episodes - before.episodes,
+            simulated_s: self.simulated_s - before.simulated_s,
+            full_length_s: self.full_length_s - before.full_length_s,
+            ends: std::array::from_fn(|i| self.ends[i] - before.ends[i]),
+        }
+    }
+
+    /// The share of the full-length simulated time that early ends saved, in [0, 1].
+    pub fn saved_share(&self) -> f64 {
+        if self.full_length_s > 0.0 {
+            1.0 - self.simulated_s / self.full_length_s
+        } else {
+            0.0
+        }
+    }
+}
+
 /// Eq. (15) of simulated walking episodes, for candidates of a [`SearchSpace`].
 ///
 /// Every candidate is simulated on the same K seeds ([`episode_seed`]), so candidates are compared on
@@ -59,6 +118,7 @@ pub struct WalkingObjective {
     weights: FitnessWeights,
     episode: EpisodeOptions,
     seeds: Vec<u64>,
+    counters: Arc<Counters>,
 }
 
 impl WalkingObjective {
@@ -97,7 +157,57 @@ impl WalkingObjective {
             weights,
             episode,
             seeds,
+            counters: Arc::default(),
         })
+    }
+
+    /// The same objective (space, weights, seeds) on other episode options: the re-scoring of a
+    /// multi-fidelity run. Errors: invalid options, or a different number of steps (the fall penalty's
+    /// scale).
+    pub fn with_episode_options(&self, mut episode: EpisodeOptions) -> Result<Self> {
+        episode.validate()?;
+        if episode.max_steps != self.episode.max_steps {
+            return Err(Error::invalid(
+                "steps",
+                episode.max_steps,
+                format!("must equal the search's steps ({})", self.episode.max_steps),
+            ));
+        }
+        episode.record_links = false;
+        Ok(WalkingObjective {
+            episode,
+            counters: Arc::default(),
+            ..self.clone()
+        })
+    }
+
+    /// What this objective has simulated so far (clones share the count).
+    pub fn stats(&self) -> EpisodeStats {
+        let c = &self.counters;
+        let dt = self.episode.sim.control_period;
+        EpisodeStats {
+            episodes: c.episodes.load(Ordering::Relaxed),
+            simulated_s: c.ticks.load(Ordering::Relaxed) as f64 * dt,
+            full_length_s: c.full_ticks.load(Ordering::Relaxed) as f64 * dt,
+            ends: std::array::from_fn(|i| c.ends[i].load(Ordering::Relaxed)),
+        }
+    }
+
+    fn count(&self, end: EndReason, ticks: usize, stalled_full_ticks: usize) {
+        let c = &self.counters;
+        c.episodes.fetch_add(1, Ordering::Relaxed);
+        c.ticks.fetch_add(ticks as u64, Ordering::Relaxed);
+        let full = if end == EndReason::Stalled {
+            stalled_full_ticks
+        } else {
+            ticks
+        };
+        c.full_ticks.fetch_add(full as u64, Ordering::Relaxed);
+        let i = END_REASONS
+            .iter()
+            .position(|&e| e == end)
+            .expect("every end reason is listed");
+        c.ends[i].fetch_add(1, Ordering::Relaxed);
     }
 
     /// The search space.
@@ -134,14 +244,20 @@ impl WalkingObjective {
     pub fn score_episode(&self, x: &[f64], seed: u64) -> EpisodeScore {
         let params = self.space.params(x);
         match run_episode(&self.model, &params, &self.episode, seed) {
-            Ok(r) => EpisodeScore {
-                seed,
-                fitness: walking_fitness(&r.outcome(), &self.weights),
-                end_reason: r.end_reason.unwrap_or(EndReason::TimeLimit),
-                metrics: r.metrics,
-                error: None,
-            },
+            Ok(r) => {
+                let end_reason = r.end_reason.unwrap_or(EndReason::TimeLimit);
+                let limit_ticks = (self.episode.max_time / self.episode.sim.control_period).ceil() as usize;
+                self.count(end_reason, r.len(), limit_ticks);
+                EpisodeScore {
+                    seed,
+                    fitness: walking_fitness(&r.outcome(), &self.weights),
+                    end_reason,
+                    metrics: r.metrics,
+                    error: None,
+                }
+            }
             Err(e) => {
+                self.count(EndReason::NumericalFailure, 0, 0);
                 let failed = EpisodeOutcome {
                     numerical_failure: true,
                     ..Default::default()
