@@ -28,12 +28,17 @@ def test_optimize_writes_the_three_files_and_walk_replays_them(tmp_path: Path) -
     best = json.loads((out / "best.json").read_text())
     rows = list(csv.DictReader((out / "history.csv").read_text().splitlines()))
     assert [int(r["generation"]) for r in rows] == [0, 1]
-    assert float(rows[-1]["best"]) == best["fitness"]
+    # The search's best is the first re-scored candidate; the result is the best of them on the accurate profile.
+    candidates = best["rescore"]["candidates"]
+    assert float(rows[-1]["best"]) == candidates[0]["search_fitness"]
+    assert best["fitness"] in [c["search_fitness"] for c in candidates]
+    assert best["rescore"]["fitness"] == min(c["fitness"] for c in candidates)
     assert [int(r["evaluations"]) for r in rows] == [4, 8]
     # Progress: one line per generation when stderr is not a terminal.
     progress = [line for line in run.stderr.splitlines() if line.startswith("gen ")]
     assert len(progress) == 2 and "best" in progress[0] and "eval/s" in progress[0]
     assert "best fitness" in run.stdout and "replay: cpgwalk walk --params" in run.stdout
+    assert "re-scored on accurate" in run.stdout and "early ends saved" in run.stdout
 
     replay = [sys.executable, "-m", "cpgwalk", "walk", "--params", str(out / "best.json"), "--steps", "2"]
     replay += ["--save", str(tmp_path / "replay.rrd")]
@@ -50,9 +55,10 @@ def test_walk_replays_the_optimized_episode_exactly(tmp_path: Path, capsys: pyte
     args = ["walk", "--params", str(out / "best.json"), "--steps", "3", "--max-time", "3", "--seed", "2", "--json"]
     assert main([*args, "--save", str(tmp_path / "w.rrd")]) == 0
     walked = json.loads(capsys.readouterr().out)
-    expected = {k: v for k, v in best["metrics"].items() if k != "end_reason"}
-    assert walked["metrics"] == expected
-    assert walked["end_reason"] == best["metrics"]["end_reason"]
+    # `walk` runs the accurate profile: it replays the re-scored episode (the search ran on the fast one).
+    rescored = best["rescore"]["metrics"]
+    assert walked["metrics"] == {k: v for k, v in rescored.items() if k != "end_reason"}
+    assert walked["end_reason"] == rescored["end_reason"]
 
 
 def test_resume_continues_to_the_same_result(tmp_path: Path) -> None:

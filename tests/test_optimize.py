@@ -8,7 +8,6 @@ import json
 import math
 import os
 import signal
-import threading
 from pathlib import Path
 from typing import Any
 
@@ -64,17 +63,46 @@ def test_result_replays_and_the_objective_is_the_same_code_path(tmp_path: Path) 
     common = {k: SHORT[k] for k in ("steps", "max_time", "seed")}
     f = walking_objective(r.x[None, :], threads=2, **common)
     assert f.shape == (1,) and f[0] == r.fitness
-    # The best's first episode, replayed by cpgwalk.walk on its seed, has the reported metrics.
-    rollout = cpgwalk.walk(r.params, steps=3, max_time=3.0, seed=r.settings["episode_seeds"][0])
-    assert rollout.metrics == {k: v for k, v in r.metrics.items() if k != "end_reason"}
-    assert rollout.end_reason == r.metrics["end_reason"]
+    # The best's first episode, replayed by cpgwalk.walk on its seed: on the search's physics with early ends
+    # it has the search metrics; on the default (accurate) physics, the re-scored metrics.
+    seed = r.settings["episode_seeds"][0]
+    searched = cpgwalk.walk(r.params, steps=3, max_time=3.0, seed=seed, physics="fast", early_stop=True)
+    assert searched.metrics == {k: v for k, v in r.metrics.items() if k != "end_reason"}
+    assert searched.end_reason == r.metrics["end_reason"]
+    assert r.settings["physics"] == "fast" and r.settings["rescore_physics"] == "accurate"
+    assert r.rescore_metrics is not None and r.rescore_fitness is not None
+    replayed = cpgwalk.walk(r.params, steps=3, max_time=3.0, seed=seed)
+    assert replayed.metrics == {k: v for k, v in r.rescore_metrics.items() if k != "end_reason"}
+    f_exact = walking_objective(r.x[None, :], physics="accurate", early_stop=False, **common)
+    assert f_exact[0] == r.rescore_fitness
     # best.json: the promised keys, and WalkParams that load back.
     saved = json.loads(r.save(tmp_path / "best.json").read_text())
-    for key in ("params", "fitness", "metrics", "names", "seed", "kx", "ky"):
+    for key in ("params", "fitness", "metrics", "names", "seed", "kx", "ky", "rescore", "search_stats"):
         assert key in saved, key
     assert cpgwalk.WalkParams(**saved["params"]) == r.params
     assert saved["fitness"] == r.fitness and saved["kx"] == 500.0 and saved["ky"] == 100.0
+    assert saved["rescore"]["fitness"] == r.rescore_fitness and saved["rescore"]["physics"] == "accurate"
     assert saved["names"] == list(DEFAULT_NAMES)
+
+
+def test_the_result_is_the_best_re_scored_of_the_top_candidates() -> None:
+    r = optimize(**SHORT | {"rescore_top": 3})
+    assert 1 <= len(r.rescored) <= 3
+    search = [c["search_fitness"] for c in r.rescored]
+    assert search == sorted(search) and search[0] == r.history["best"][-1]
+    assert len({tuple(c["x"]) for c in r.rescored}) == len(r.rescored)
+    assert r.rescore_fitness == min(c["fitness"] for c in r.rescored)
+    # Each re-scored fitness is the exact objective of its candidate.
+    xs = np.array([c["x"] for c in r.rescored])
+    common = {k: SHORT[k] for k in ("steps", "max_time", "seed")}
+    exact = walking_objective(xs, physics="accurate", early_stop=False, **common)
+    assert exact.tolist() == [c["fitness"] for c in r.rescored]
+    # Without re-scoring the result is the search's best.
+    plain = optimize(**SHORT | {"rescore_top": 0})
+    assert plain.rescored == [] and plain.rescore_fitness is None and plain.fitness == plain.history["best"][-1]
+    st = plain.search_stats
+    assert st["episodes"] == plain.evaluations and sum(st["ends"].values()) == st["episodes"]
+    assert 0 <= st["simulated_s"] <= st["full_length_s"] and 0.0 <= st["saved_share"] <= 1.0
 
 
 class Halt(Exception):
@@ -109,15 +137,17 @@ def test_stop_after_k_generations_and_resume_gives_the_uninterrupted_result(tmp_
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery")
 def test_ctrl_c_stops_cleanly_with_the_best_so_far() -> None:
-    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        r = optimize(**SHORT | {"generations": 30})
-    finally:
-        timer.cancel()
+    # The interrupt comes from the run's own progress (after generation 1), not a wall-clock timer, so a
+    # loaded machine cannot let the whole run finish first.
+    def interrupt_after_generation_1(p: cpgwalk.GenerationProgress) -> None:
+        if p.generation == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    r = optimize(**SHORT | {"generations": 30}, progress=interrupt_after_generation_1)
     assert r.stopped == "stopped"
-    assert 1 <= r.generations < 30
-    assert r.fitness == r.history["best"][-1]
+    assert r.generations == 2
+    assert r.fitness in [c["search_fitness"] for c in r.rescored]
+    assert r.rescored[0]["search_fitness"] == r.history["best"][-1]
     assert math.isfinite(r.fitness)
 
 
@@ -133,12 +163,24 @@ def test_a_short_walking_optimization_improves_over_its_first_generation() -> No
 def test_an_objective_failure_gets_the_documented_penalty() -> None:
     # Feedback gains that overflow the oscillator: every episode ends in a numerical failure.
     bounds = {k: (1e307, 1e308) for k in ("k1", "k2", "k3")}
-    r = optimize(names=("k1", "k2", "k3"), bounds=bounds, population=3, generations=2, steps=3, max_time=3.0)
+    # (On the accurate profile; on the fast one some of these thrash and fall before the state overflows.)
+    r = optimize(
+        names=("k1", "k2", "k3"),
+        bounds=bounds,
+        population=3,
+        generations=2,
+        steps=3,
+        max_time=3.0,
+        physics="accurate",
+        rescore_top=0,
+    )
     assert r.metrics["end_reason"] == "numerical_failure"
     # kx / 0.01 m/s + ky sum|Perr| + 2 BP (cpg_core::fitness)
     expected = 500.0 / 0.01 + 100.0 * r.metrics["perr_sum"] + 2 * 1e5
     assert r.fitness == pytest.approx(expected, rel=1e-12)
-    f = walking_objective(np.full((2, 3), 5e307), names=("k1", "k2", "k3"), bounds=bounds, steps=3, max_time=3.0)
+    f = walking_objective(
+        np.full((2, 3), 5e307), names=("k1", "k2", "k3"), bounds=bounds, steps=3, max_time=3.0, physics="accurate"
+    )
     assert np.all(f >= 500.0 / 0.01 + 2e5)
 
 

@@ -30,7 +30,17 @@ from . import analysis
 from .qea import QEA, QeaBest, QeaHistory, QeaResult, qea_minimize
 
 # --- sim ---
-from .sim import EpisodeOptions, Model, ModelError, Observation, Simulation, WalkParams, walk, walk_many
+from .sim import (
+    PHYSICS_PROFILES,
+    EpisodeOptions,
+    Model,
+    ModelError,
+    Observation,
+    Simulation,
+    WalkParams,
+    walk,
+    walk_many,
+)
 
 # --- optimize ---
 # isort: split
@@ -74,6 +84,7 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "QeaResult",
     "qea_minimize",
     # --- sim ---
+    "PHYSICS_PROFILES",
     "EpisodeOptions",
     "Model",
     "ModelError",

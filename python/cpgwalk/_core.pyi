@@ -638,6 +638,10 @@ def optimize_defaults() -> dict[str, Any]:
     """``names`` (every optimizable name), ``default`` (the paper's eight) and ``bounds`` (name -> default
     ``(lo, hi)``, cm for ax, ay, az, zc)."""
 
+def physics_profiles() -> dict[str, dict[str, Any]]:
+    """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,
+    ``servo_solver`` ("motor" or "implicit"), ``collisions`` ("all" or "feet")."""
+
 def optimize_walk(
     params: dict[str, Any],
     options: dict[str, Any],
@@ -658,6 +662,8 @@ def optimize_walk(
     resume: str | None,
     progress: Callable[[dict[str, Any]], object] | None,
     model: Model | None,
+    rescore_top: int = 0,
+    rescore_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released).
 
@@ -675,11 +681,15 @@ def optimize_walk(
         progress: Called after every generation with a dict (generation, best, mean, worst, evaluations,
             wall_time s); an exception it raises stops the run and propagates. Ctrl-C stops cleanly.
         model: The robot, ``None`` for the built-in one.
+        rescore_top: Multi-fidelity: re-score this many of the search's best distinct candidates on
+            ``rescore_options`` after the run and return the best of them by that score (0: no re-scoring).
+        rescore_options: Episode options of the re-scoring (the same keys as ``options``).
 
     Returns:
-        A dict: x (the best vector, cm for lengths), fitness, episodes (the best's: seed, fitness, end_reason, metrics,
-        error), rescored_fitness, history (arrays), names, bounds, resolution, stopped, generations,
-        evaluations, episode_seeds.
+        A dict: x (the best vector, cm for lengths), fitness, episodes (the best's search episodes: seed,
+        fitness, end_reason, metrics, error), history (arrays), names, bounds, resolution, stopped, generations,
+        evaluations, episode_seeds, rescored (one dict per re-scored candidate: x, search_fitness, fitness,
+        episodes), search_stats (episodes, simulated_s, full_length_s, saved_share, ends: reason -> count).
 
     Raises:
         ValueError: An invalid argument, named. TypeError: an unknown option key. FileNotFoundError: resume.

@@ -1,81 +1,122 @@
-"""Speed of the simulation: real-time factor and episodes per second, on one thread and on all cores.
+"""Speed of the simulation per physics profile: real-time factor on one core and episodes/s on all cores.
 
-Runs ``episodes`` 15-step episodes of the ``walk`` preset (whole episodes in Rust, one world per episode)
-with ``threads=1`` and with every core, and one simulated second of standing through the control-rate
-:class:`~cpgwalk.sim.Simulation` (one Python call per control tick). Usage: ``python -m cpgwalk.bench_sim``.
+For each profile (``--physics``, default ``accurate`` and ``fast``), ``--repeats`` rounds, interleaved across
+the profiles (accurate, fast, accurate, fast, ...) so that a change of machine load hits them alike: one
+15-step ``walk`` episode (seed 0, whole episode in Rust) on one thread per round, timed; then one batch of
+``--episodes`` episodes on every core. Reports the median real-time factor (simulated s / wall s) with its
+min-max over the rounds, the median of the per-round ratios to the first profile, and the machine's load
+average before and after (a shared machine: compare ratios measured side by side, not absolute numbers).
+Usage: ``cpgwalk bench sim`` or ``python -m cpgwalk.bench_sim``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import statistics
 import time
 from collections.abc import Sequence
 from typing import Any
 
-from .sim import EpisodeOptions, Simulation, WalkParams, walk_many
+from .sim import PHYSICS_PROFILES, EpisodeOptions, walk, walk_many
 
-#: One-line description for ``cpgwalk bench`` (target from issue 3: >= 60x real time per core).
-HELP = "simulation real-time factor and episodes/s, 1 thread and all cores (target >= 60x per core)"
+#: One-line description for ``cpgwalk bench`` (target of issue 8: the optimization profile >= 60x per core).
+HELP = "simulation real-time factor per physics profile, 1 thread and all cores, medians with spread"
 
 
-def _episodes(n: int, threads: int, options: EpisodeOptions) -> dict[str, float]:
-    params = [WalkParams.preset("walk")] * n
+def _one_episode(physics: str, seed: int = 0) -> tuple[float, dict[str, Any]]:
+    """Real-time factor of one ``walk`` episode on this thread, and its metrics."""
     t0 = time.perf_counter()
-    rollouts = walk_many(params, list(range(n)), threads=threads, options=options)
+    r = walk("walk", seed=seed, physics=physics, record_links=False)
+    wall = time.perf_counter() - t0
+    return r.metrics["duration"] / wall, {**r.metrics, "end_reason": r.end_reason}
+
+
+def _batch(physics: str, n: int) -> dict[str, float]:
+    t0 = time.perf_counter()
+    rollouts = walk_many(["walk"] * n, list(range(n)), threads=0, options=EpisodeOptions(physics=physics))
     wall = time.perf_counter() - t0
     simulated = sum(r.metrics["duration"] for r in rollouts)
-    return {
-        "threads": float(threads),
-        "episodes": float(n),
-        "wall_s": wall,
-        "episodes_per_s": n / wall,
-        "real_time_factor": simulated / wall,
-        "steps_ok": float(sum(r.metrics["steps"] == 15 for r in rollouts)),
-    }
+    return {"episodes_per_s": n / wall, "real_time_factor": simulated / wall, "wall_s": wall}
 
 
-def _standing(seconds: float, options: EpisodeOptions) -> dict[str, float]:
-    sim = Simulation(dt=options.dt, control_period=options.control_period, solver_iterations=options.solver_iterations)
-    q = sim.stand_posture()
-    t0 = time.perf_counter()
-    while sim.time < seconds - 1e-9:
-        sim.step(q)
-    wall = time.perf_counter() - t0
-    return {"wall_s": wall, "real_time_factor": seconds / wall}
+def _stats(values: list[float]) -> dict[str, float]:
+    return {"median": statistics.median(values), "min": min(values), "max": max(values)}
 
 
-def measure(episodes: int = 8, options: EpisodeOptions | None = None) -> dict[str, Any]:
+def measure(physics: Sequence[str] = ("accurate", "fast"), repeats: int = 5, episodes: int = 8) -> dict[str, Any]:
     """Measures and returns the numbers :func:`run` prints."""
-    opts = options or EpisodeOptions()
-    cores = os.cpu_count() or 1
+    for p in physics:
+        if p not in PHYSICS_PROFILES:
+            raise ValueError(f"invalid parameter `physics` = {p!r}: must be one of {', '.join(PHYSICS_PROFILES)}")
+    if repeats < 1:
+        raise ValueError(f"invalid parameter `repeats` = {repeats}: must be >= 1")
+    load_before = os.getloadavg()
+    rtf: dict[str, list[float]] = {p: [] for p in physics}
+    outcome: dict[str, dict[str, Any]] = {}
+    for _ in range(repeats):
+        for p in physics:
+            f, m = _one_episode(p)
+            rtf[p].append(f)
+            outcome[p] = m
+    batches = {p: _batch(p, max(episodes, os.cpu_count() or 1)) for p in physics}
+    first = physics[0]
     return {
-        "standing_1s_python_loop": _standing(1.0, opts),
-        "single_thread": _episodes(episodes, 1, opts),
-        "all_cores": _episodes(max(episodes, cores), cores, opts),
-        "cores": cores,
+        "cores": os.cpu_count() or 1,
+        "repeats": repeats,
+        "load_before": load_before,
+        "load_after": os.getloadavg(),
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "profiles": {
+            p: {
+                "settings": PHYSICS_PROFILES[p],
+                "single_thread_rtf": _stats(rtf[p]),
+                "ratio_to_first": _stats([a / b for a, b in zip(rtf[p], rtf[first], strict=True)]),
+                "all_cores": batches[p],
+                "episode": outcome[p],
+            }
+            for p in physics
+        },
     }
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     """The options of ``cpgwalk bench sim``."""
-    ap.add_argument("--episodes", type=int, default=8, help="episodes per measurement (default 8)")
-    ap.add_argument("--dt", type=float, default=None, help="physics time step, s (default 0.001)")
-    ap.add_argument("--control-period", type=float, default=None, help="control period, s (default 0.008)")
-    ap.add_argument("--solver-iterations", type=int, default=None, help="rapier solver iterations (default 1)")
+    ap.add_argument(
+        "--physics",
+        default="accurate,fast",
+        metavar="A,B,...",
+        help=f"profiles to compare, the first is the ratios' base ({', '.join(PHYSICS_PROFILES)}; "
+        "default: accurate,fast)",
+    )
+    ap.add_argument("--repeats", type=int, default=5, help="interleaved single-thread rounds (default 5)")
+    ap.add_argument("--episodes", type=int, default=8, help="episodes of the all-cores batch (default 8)")
 
 
 def run(args: argparse.Namespace) -> int:
     """Prints the benchmark."""
-    opts = EpisodeOptions(dt=args.dt, control_period=args.control_period, solver_iterations=args.solver_iterations)
-    res = measure(args.episodes, opts)
-    st = res["standing_1s_python_loop"]
-    print(f"standing, 1 simulated s, Python loop over control ticks: {st['real_time_factor']:.1f}x real time")
-    for key, label in (("single_thread", "1 thread"), ("all_cores", f"{res['cores']} threads")):
-        r = res[key]
+    physics = [p.strip() for p in args.physics.split(",") if p.strip()]
+    res = measure(physics, args.repeats, args.episodes)
+    if getattr(args, "json", False):
+        print(json.dumps(res, indent=2))
+        return 0
+    lb, la = res["load_before"], res["load_after"]
+    print(
+        f"walk preset, 15 steps, seed 0; {res['repeats']} interleaved rounds per profile; {res['date']}; "
+        f"load average {lb[0]:.2f} before, {la[0]:.2f} after ({res['cores']} cores)"
+    )
+    print(
+        f"| profile | 1 thread: real-time factor, median (min-max) | ratio to {physics[0]} | "
+        f"{res['cores']} threads: episodes/s | episode |"
+    )
+    print("|---|---|---|---|---|")
+    for p, r in res["profiles"].items():
+        s, q, b, e = r["single_thread_rtf"], r["ratio_to_first"], r["all_cores"], r["episode"]
         print(
-            f"walk preset, {int(r['episodes'])} episodes, {label}: {r['real_time_factor']:.1f}x real time, "
-            f"{r['episodes_per_s']:.2f} episodes/s ({int(r['steps_ok'])} walked 15 steps)"
+            f"| {p} | {s['median']:.1f}x ({s['min']:.1f}-{s['max']:.1f}) | {q['median']:.2f} "
+            f"({q['min']:.2f}-{q['max']:.2f}) | {b['episodes_per_s']:.2f} | {e['end_reason']}, {e['steps']} steps, "
+            f"{100 * e['mean_speed']:.2f} cm/s |"
         )
     return 0
 
@@ -84,6 +125,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """``python -m cpgwalk.bench_sim``: the same as ``cpgwalk bench sim``."""
     ap = argparse.ArgumentParser(prog="cpgwalk bench sim", description=HELP)
     add_arguments(ap)
+    ap.add_argument("--json", action="store_true", help="print the result as JSON")
     return run(ap.parse_args(argv))
 
 

@@ -7,6 +7,11 @@ A candidate's fitness is eq. (15), ``f = kx T1/d + ky sum|Perr| + BP`` (``cpg_co
 blows up numerically or cannot be simulated scores ``kx / 0.01 + ky sum|Perr| + 2 BP``), averaged over
 ``episodes_per_candidate`` episodes on seeds ``seed, seed + 1, ...`` (the same for every candidate).
 
+Multi-fidelity (the default): the search simulates on the ``fast`` physics profile with early ends of hopeless
+episodes (``stalled``, ``falling``: scored as the full episodes they stand for), and the ``rescore_top`` best
+distinct candidates are then re-scored on the ``accurate`` profile with full episodes; the result is the best of
+them by that score, and both fitnesses are reported (README "Optimizing the walk").
+
 Units: AX, AY, AZ, Zc in centimetres (names, bounds, vectors), the rest as in :class:`~cpgwalk.sim.WalkParams`.
 
 Example:
@@ -91,6 +96,13 @@ class OptimizeResult:
         resolution: Resolution floor of the encoding per name, (hi - lo) / (2**bits - 1).
         seed: The run seed.
         settings: Everything else that defines the run (kx, ky, fall_penalty, steps, episode options, ...).
+        rescored: With re-scoring: one dict per re-scored candidate, best search fitness first: ``x``,
+            ``search_fitness``, ``fitness`` (on the re-scoring profile), ``metrics``, ``episodes``. The result is
+            the candidate with the best re-scored fitness; ``fitness``/``metrics``/``episodes`` above are its
+            search-profile values, :attr:`rescore_fitness`/:attr:`rescore_metrics` its re-scored ones.
+        search_stats: What the search simulated in this call: ``episodes``, ``simulated_s``, ``full_length_s``
+            (the same episodes without early ends, a stalled one counted to its time limit), ``saved_share``
+            (1 - simulated / full length) and ``ends`` (end reason -> episodes).
     """
 
     params: WalkParams
@@ -105,6 +117,23 @@ class OptimizeResult:
     resolution: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     seed: int = 0
     settings: dict[str, Any] = field(default_factory=dict)
+    rescored: list[dict[str, Any]] = field(default_factory=list)
+    search_stats: dict[str, Any] = field(default_factory=dict)
+
+    def _rescored_self(self) -> dict[str, Any] | None:
+        return next((c for c in self.rescored if np.array_equal(c["x"], self.x)), None)
+
+    @property
+    def rescore_fitness(self) -> float | None:
+        """The result's fitness on the re-scoring profile (``None`` without re-scoring)."""
+        c = self._rescored_self()
+        return None if c is None else float(c["fitness"])
+
+    @property
+    def rescore_metrics(self) -> dict[str, Any] | None:
+        """The result's episode metrics on the re-scoring profile (``None`` without re-scoring)."""
+        c = self._rescored_self()
+        return None if c is None else dict(c["metrics"])
 
     @property
     def generations(self) -> int:
@@ -135,7 +164,19 @@ class OptimizeResult:
             "evaluations": self.evaluations,
             "episodes": self.episodes,
             "settings": {k: v for k, v in self.settings.items() if k not in ("kx", "ky")},
+            "search_stats": self.search_stats,
         }
+        if self.rescored:
+            d["rescore"] = {
+                "physics": self.settings.get("rescore_physics"),
+                "fitness": self.rescore_fitness,
+                "metrics": self.rescore_metrics,
+                "episodes": (self._rescored_self() or {}).get("episodes", []),
+                "candidates": [
+                    {"x": [float(v) for v in c["x"]], "search_fitness": c["search_fitness"], "fitness": c["fitness"]}
+                    for c in self.rescored
+                ],
+            }
         return _jsonable(d)
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -149,11 +190,36 @@ class OptimizeResult:
         return p
 
 
-def _episode_options(options: EpisodeOptions | None, steps: int, max_time: float | None) -> dict[str, Any]:
-    d = (options or EpisodeOptions()).to_dict()
+#: The optimizer's search profile and re-scoring profile unless told otherwise.
+SEARCH_PHYSICS = "fast"
+RESCORE_PHYSICS = "accurate"
+
+
+def _episode_options(
+    options: EpisodeOptions | None,
+    steps: int,
+    max_time: float | None,
+    physics: str | None = None,
+    early_stop: bool | None = None,
+) -> dict[str, Any]:
+    """The search's episode options: ``options`` with ``steps``/``max_time``; the physics profile is
+    ``physics``, else ``options.physics``, else :data:`SEARCH_PHYSICS`; early ends likewise (default on)."""
+    o = options or EpisodeOptions()
+    d = o.to_dict()
     d["steps"] = steps
     if max_time is not None:
         d["max_time"] = max_time
+    d["physics"] = physics or o.physics or SEARCH_PHYSICS
+    d["early_stop"] = early_stop if early_stop is not None else (o.early_stop if o.early_stop is not None else True)
+    return d
+
+
+def _rescore_options(search: dict[str, Any], physics: str) -> dict[str, Any]:
+    """The re-scoring's episode options: the search's, on the ``physics`` profile's own step and iterations,
+    with full-length episodes."""
+    d = {k: v for k, v in search.items() if k not in ("dt", "solver_iterations", "no_step_time", "falling_tilt")}
+    d["physics"] = physics
+    d["early_stop"] = False
     return d
 
 
@@ -207,6 +273,10 @@ def optimize(
     episodes_per_candidate: int = 1,
     steps: int = 15,
     max_time: float | None = None,
+    physics: str | None = None,
+    early_stop: bool | None = None,
+    rescore_top: int = 3,
+    rescore_physics: str = RESCORE_PHYSICS,
     checkpoint: str | os.PathLike[str] | None = None,
     resume: str | os.PathLike[str] | None = None,
     bits: int = 16,
@@ -232,6 +302,14 @@ def optimize(
         episodes_per_candidate: Episodes K per candidate, averaged (so a lucky episode does not lock in).
         steps: An episode ends after this many steps (the paper's 15); also the fall penalty's scale.
         max_time: Time limit of an episode, s; ``None`` is the core's 20 s.
+        physics: The search's physics profile (:data:`~cpgwalk.sim.PHYSICS_PROFILES`); ``None`` takes
+            ``options.physics``, else ``"fast"``.
+        early_stop: End hopeless episodes early in the search (``stalled``, ``falling``; scored as the full
+            episodes they stand for); ``None`` takes ``options.early_stop``, else on.
+        rescore_top: Re-score this many of the search's best distinct candidates on ``rescore_physics`` with
+            full episodes (same seeds) and return the best of them by that score; 0 turns re-scoring off.
+        rescore_physics: The re-scoring's physics profile (default ``"accurate"``, what ``cpgwalk walk``
+            replays).
         checkpoint: Write the whole state here after every generation.
         resume: Continue from a checkpoint written by a run with the same arguments (the set-up is checked);
             the result equals that of the uninterrupted run. ``generations`` may be raised to extend a run.
@@ -240,7 +318,8 @@ def optimize(
             ``h_epsilon``, ``gray`` (see :class:`~cpgwalk.qea.QEA`), ``target``, ``max_evaluations``.
         progress: Called from Python after every generation with a :class:`GenerationProgress`; an exception
             it raises stops the run (the checkpoint is written) and propagates.
-        options: Episode options (physics ``dt``, noise, ...); ``steps``/``max_time`` take precedence.
+        options: Episode options (noise, pushes, ``dt``, ...); ``steps``/``max_time``/``physics``/``early_stop``
+            take precedence.
         model: A :class:`~cpgwalk.sim.Model`, a URDF path, or ``None`` for the built-in robot.
 
     Returns:
@@ -262,9 +341,11 @@ def optimize(
         def callback(record: dict[str, Any]) -> None:
             user(GenerationProgress(**record))
 
+    search = _episode_options(options, steps, max_time, physics, early_stop)
+    rescore = _rescore_options(search, rescore_physics) if rescore_top else None
     raw = _core.optimize_walk(
         base.to_dict(),
-        _episode_options(options, steps, max_time),
+        search,
         names=_names_arg(names),
         bounds=_bounds_arg(bounds),
         kx=kx,
@@ -281,6 +362,8 @@ def optimize(
         resume=None if resume is None else os.fspath(resume),
         progress=callback,
         model=_model(model),
+        rescore_top=rescore_top,
+        rescore_options=rescore,
     )
     names_out = tuple(raw["names"])
     settings = {
@@ -295,7 +378,11 @@ def optimize(
         "generations_requested": generations,
         "bits": bits,
         "qea_options": dict(qea_options or {}),
-        "episode_options": _episode_options(options, steps, max_time),
+        "episode_options": search,
+        "physics": search["physics"],
+        "early_stop": search["early_stop"],
+        "rescore_top": rescore_top,
+        "rescore_physics": rescore_physics if rescore_top else None,
         "base": base.to_dict(),
         "model": _model_source(model),
     }
@@ -314,6 +401,17 @@ def optimize(
         resolution=raw["resolution"],
         seed=seed,
         settings=settings,
+        rescored=[
+            {
+                "x": c["x"],
+                "search_fitness": float(c["search_fitness"]),
+                "fitness": float(c["fitness"]),
+                "metrics": _mean_metrics(c["episodes"]),
+                "episodes": [dict(e) for e in c["episodes"]],
+            }
+            for c in raw["rescored"]
+        ],
+        search_stats={**raw["search_stats"], "ends": dict(raw["search_stats"]["ends"])},
     )
 
 
@@ -338,6 +436,8 @@ def walking_objective(
     episodes_per_candidate: int = 1,
     steps: int = 15,
     max_time: float | None = None,
+    physics: str | None = None,
+    early_stop: bool | None = None,
     seed: int = 0,
     threads: int | None = None,
     options: EpisodeOptions | None = None,
@@ -347,7 +447,8 @@ def walking_objective(
 
     The same code path as the optimization (for other optimizers, e.g. CMA-ES, and for checks): row ``i`` is
     a candidate vector over ``names`` (cm for ax, ay, az, zc), scored on the episodes seeded
-    ``seed .. seed + K - 1``. Arguments as :func:`optimize`.
+    ``seed .. seed + K - 1``, with the search's physics and early ends (``physics="accurate",
+    early_stop=False`` scores full episodes on the accurate profile). Arguments as :func:`optimize`.
 
     Args:
         x: Candidates, shape (n, D), each row inside ``bounds``.
@@ -363,7 +464,7 @@ def walking_objective(
     return _core.walking_objective(
         x,
         base.to_dict(),
-        _episode_options(options, steps, max_time),
+        _episode_options(options, steps, max_time, physics, early_stop),
         names=_names_arg(names),
         bounds=_bounds_arg(bounds),
         kx=kx,

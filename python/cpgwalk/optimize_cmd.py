@@ -72,11 +72,36 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     s.add_argument("--steps", type=int, default=15, help="steps of a complete episode (default: 15)")
     s.add_argument("--max-time", type=float, default=None, metavar="S", help="episode time limit, s (default: 20)")
     s.add_argument(
+        "--physics",
+        default="fast",
+        metavar="PROFILE",
+        help="the search's physics profile: reference, accurate or fast (default: fast)",
+    )
+    s.add_argument(
         "--dt",
         type=float,
         default=None,
         metavar="S",
-        help="physics time step, s (default: 0.001; 0.002 is ~1.8x faster)",
+        help="physics time step, s, overriding the profile's (default: the profile's)",
+    )
+    s.add_argument(
+        "--early-stop",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="end hopeless search episodes early: no step for 3 s, or tipping over (default: on)",
+    )
+    s.add_argument(
+        "--rescore-top",
+        type=int,
+        default=3,
+        metavar="K",
+        help="re-score the K best candidates on --rescore-physics with full episodes; 0: off (default: 3)",
+    )
+    s.add_argument(
+        "--rescore-physics",
+        default="accurate",
+        metavar="PROFILE",
+        help="the re-scoring's physics profile (default: accurate, what `cpgwalk walk` replays)",
     )
     o = p.add_argument_group("output")
     o.add_argument("--out", type=Path, default=Path("optimize_out"), metavar="DIR", help="output folder")
@@ -116,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
             viz.log_optimization({k: np.asarray([v]) for k, v in record._asdict().items()}, rec)
 
     options = cpgwalk.EpisodeOptions(dt=args.dt)
+    if args.rescore_top < 0:
+        raise CliError(f"--rescore-top {args.rescore_top}: must be >= 0")
     t0 = time.perf_counter()
     result = cpgwalk.optimize(
         kx=args.kx,
@@ -131,6 +158,10 @@ def run(args: argparse.Namespace) -> int:
         episodes_per_candidate=args.episodes_per_candidate,
         steps=args.steps,
         max_time=args.max_time,
+        physics=args.physics,
+        early_stop=args.early_stop,
+        rescore_top=args.rescore_top,
+        rescore_physics=args.rescore_physics,
         checkpoint=out / "checkpoint.json" if args.checkpoint_every_generation else None,
         resume=args.resume,
         bits=args.bits,
@@ -143,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
     written = [result.save(out / "best.json"), write_history_csv(result.history, out / "history.csv")]
     written.append(plot_fitness(result.history, out / "fitness.png", title=_title(result)))
     if rec is not None:
-        _log_best_gait(result, rec, options)
+        _log_best_gait(result, rec)
         from . import viz
 
         viz.close_sink(rec, args)
@@ -200,16 +231,25 @@ def _open_recording(args: argparse.Namespace) -> Any:
     return rec
 
 
-def _log_best_gait(result: Any, rec: Any, options: Any) -> None:
-    """The best candidate's first episode, simulated again and logged beside the fitness curves."""
+def _log_best_gait(result: Any, rec: Any) -> None:
+    """The best candidate's first episode, simulated again (on the re-scoring profile if there was one, else
+    on the search's) and logged beside the fitness curves."""
     import cpgwalk
 
     from . import viz
 
-    kwargs: dict[str, Any] = {"steps": result.settings["steps"], "seed": result.settings["episode_seeds"][0]}
-    if result.settings["max_time"] is not None:
-        kwargs["max_time"] = result.settings["max_time"]
-    rollout = cpgwalk.walk(result.params, options=options, **kwargs)
+    s = result.settings
+    episode = dict(s["episode_options"])
+    if s.get("rescore_physics"):
+        episode = {k: v for k, v in episode.items() if k not in ("dt", "solver_iterations")}
+        episode["physics"] = s["rescore_physics"]
+    episode["early_stop"] = False
+    for k in ("steps", "max_time"):
+        episode.pop(k, None)
+    kwargs: dict[str, Any] = {"steps": s["steps"], "seed": s["episode_seeds"][0]}
+    if s["max_time"] is not None:
+        kwargs["max_time"] = s["max_time"]
+    rollout = cpgwalk.walk(result.params, **kwargs, **episode)
     viz.log_rollout(rollout, rec)
 
 
@@ -321,11 +361,39 @@ def summary(result: Any, wall_s: float, written: list[Path]) -> str:
     lines = [
         f"stopped: {result.stopped} after {result.generations} generations, {result.evaluations} candidates "
         f"in {wall_s:.1f} s",
-        f"best fitness: {result.fitness:.6g} ({m['end_reason']}, {m['steps']} steps, {m['mean_speed']:.4f} m/s, "
-        f"sum |Perr| {m['perr_sum']:.3f} m)",
+        f"best fitness: {result.fitness:.6g} on the {result.settings.get('physics')} profile "
+        f"({m['end_reason']}, {m['steps']} steps, {m['mean_speed']:.4f} m/s, sum |Perr| {m['perr_sum']:.3f} m)",
+        *_rescore_lines(result),
+        *_stats_lines(result),
         "best parameters: " + ", ".join(f"{n} {v:.4g}" for n, v in zip(result.names, result.x, strict=True)),
         "wrote: " + ", ".join(str(p) for p in written),
         f"replay: cpgwalk walk --params {written[0]} --seed {result.settings['episode_seeds'][0]}"
         + (f" --steps {result.settings['steps']}" if result.settings["steps"] != 15 else ""),
     ]
     return "\n".join(lines)
+
+
+def _rescore_lines(result: Any) -> list[str]:
+    """The re-scoring's summary: the result's fitness on the re-scoring profile and the candidates compared."""
+    if not result.rescored:
+        return []
+    m = result.rescore_metrics
+    phys = result.settings.get("rescore_physics")
+    ranked = ", ".join(f"{c['search_fitness']:.6g} -> {c['fitness']:.6g}" for c in result.rescored)
+    return [
+        f"re-scored on {phys}: {result.rescore_fitness:.6g} ({m['end_reason']}, {m['steps']} steps, "
+        f"{m['mean_speed']:.4f} m/s, sum |Perr| {m['perr_sum']:.3f} m)",
+        f"top {len(result.rescored)} re-scored (search -> {phys}): {ranked}",
+    ]
+
+
+def _stats_lines(result: Any) -> list[str]:
+    """What the search simulated, and what its early ends saved."""
+    st = result.search_stats
+    if not st:
+        return []
+    ends = ", ".join(f"{k} {v}" for k, v in st["ends"].items() if v)
+    return [
+        f"search simulated {st['simulated_s']:.0f} s in {st['episodes']} episodes ({ends}); early ends saved "
+        f"{100 * st['saved_share']:.0f} % of {st['full_length_s']:.0f} s"
+    ]

@@ -40,7 +40,8 @@ class Rollout:
         step_times: (S,) times of the detected touchdowns, s.
         step_feet: (S,) which foot touched down (0 left, 1 right).
         step_positions: (S, 3) where that foot's sole centre was at touchdown (world frame), m.
-        end_reason: why the episode ended: "steps", "fall", "time_limit" or "numerical_failure".
+        end_reason: why the episode ended: "steps", "fall", "time_limit" or "numerical_failure"; with early
+            ends (``EpisodeOptions.early_stop``) also "stalled" or "falling".
         metrics: scalar metrics (steps, T1, distance, T1_over_d, mean_speed, perr_sum, heading_drift, ...).
         model_path: the URDF the episode used.
         params: the walking parameters of the episode (a ``cpgwalk.WalkParams`` for simulated episodes).

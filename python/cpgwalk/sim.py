@@ -29,6 +29,13 @@ PRESETS: tuple[str, ...] = tuple(_core.walk_preset_names())
 
 _DEFAULTS = _core.walk_preset("walk")
 
+#: The named physics profiles (``physics=`` of :class:`EpisodeOptions` and :class:`Simulation`): name ->
+#: ``dt`` s, ``solver_iterations``, ``stabilization_iterations``, ``servo_solver`` ("motor": rapier joint
+#: motors with the torque limit; "implicit": implicit joint springs wherever the limit cannot bind) and
+#: ``collisions`` ("all", or "feet": only the feet collide). ``reference`` is the yardstick, ``accurate`` the
+#: default, ``fast`` the optimizer's search (README "Physics profiles" has their speed and deviation).
+PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
+
 
 @dataclass(frozen=True)
 class WalkParams:
@@ -105,9 +112,11 @@ class EpisodeOptions:
     """How an episode runs and ends. ``None`` keeps the core's default (given in brackets).
 
     Attributes:
-        dt: Physics time step, s [0.001].
+        physics: Physics profile, a name of :data:`PHYSICS_PROFILES` ["accurate"]; ``dt`` and
+            ``solver_iterations``, if given, override its values.
+        dt: Physics time step, s [the profile's: 0.001].
         control_period: Control period, s, a multiple of ``dt`` [0.008].
-        solver_iterations: rapier solver iterations per step [1].
+        solver_iterations: rapier solver iterations per step [the profile's: 1].
         friction: Ground friction coefficient [1.0].
         gravity: Gravity, m/s^2 [9.81].
         sensor_noise: Standard deviation of the noise on each sole-force reading, N [0].
@@ -124,8 +133,14 @@ class EpisodeOptions:
         min_swing: Shortest unloaded time of a counted step, s [0.05].
         record_links: Record every link's pose at every tick [True].
         pushes: External pushes on the torso, ``(time s, duration s, (fx, fy, fz) N)`` each.
+        early_stop: End hopeless episodes early [False]: ``"stalled"`` after ``no_step_time`` s without a
+            step [3], ``"falling"`` when the torso tilts beyond ``falling_tilt`` rad and still tips [0.5]; the
+            fitness scores each as the full episode it stands for (the optimizer turns this on).
+        no_step_time: See ``early_stop``, s [3.0].
+        falling_tilt: See ``early_stop``, rad [0.5].
     """
 
+    physics: str | None = None
     dt: float | None = None
     control_period: float | None = None
     solver_iterations: int | None = None
@@ -144,6 +159,9 @@ class EpisodeOptions:
     min_swing: float | None = None
     record_links: bool | None = None
     pushes: tuple[tuple[float, float, tuple[float, float, float]], ...] = ()
+    early_stop: bool | None = None
+    no_step_time: float | None = None
+    falling_tilt: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The set fields as a dict (the form the Rust core takes)."""
@@ -354,9 +372,10 @@ class Simulation:
 
     Args:
         model: A :class:`Model`, a URDF path, or ``None`` for the built-in robot.
-        dt: Physics time step, s [0.001].
+        physics: Physics profile, a name of :data:`PHYSICS_PROFILES` ["accurate"].
+        dt: Physics time step, s [the profile's: 0.001].
         control_period: Control period, s, a multiple of ``dt`` [0.008].
-        solver_iterations: rapier solver iterations per step [1].
+        solver_iterations: rapier solver iterations per step [the profile's: 1].
         friction: Ground friction coefficient [1.0].
         gravity: Gravity, m/s^2 [9.81].
         sensor_noise: Noise on each sole-force reading, N [0].
@@ -373,6 +392,7 @@ class Simulation:
         self,
         model: Model | str | os.PathLike[str] | None = None,
         *,
+        physics: str | None = None,
         dt: float | None = None,
         control_period: float | None = None,
         solver_iterations: int | None = None,
@@ -385,6 +405,7 @@ class Simulation:
         fixed_base_lift: float | None = None,
     ):
         given = {
+            "physics": physics,
             "dt": dt,
             "control_period": control_period,
             "solver_iterations": solver_iterations,

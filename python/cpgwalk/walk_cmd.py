@@ -63,6 +63,12 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help=f"simulated time limit, s (default: {_default_max_time()})",
     )
     p.add_argument("--model", type=Path, default=None, metavar="URDF", help="robot model (default: built-in hsr9)")
+    p.add_argument(
+        "--physics",
+        default=None,
+        metavar="PROFILE",
+        help="physics profile: reference, accurate or fast (default: accurate)",
+    )
     p.add_argument("--no-feedback", action="store_true", help="open loop: switch off the sole-force feedback")
     p.add_argument("--no-lateral", action="store_true", help="switch off the lateral hip trajectory (eq. 8)")
     p.add_argument("--json", action="store_true", help="print the result as JSON instead of a table")
@@ -88,6 +94,8 @@ def run(args: argparse.Namespace) -> int:
         kwargs["max_time"] = args.max_time
     if args.model is not None:
         kwargs["model"] = str(args.model)
+    if args.physics is not None:
+        kwargs["physics"] = args.physics
 
     t0 = time.perf_counter()
     rollout = cpgwalk.walk(params, **kwargs)

@@ -21,7 +21,7 @@ use crate::error::{Error, Result};
 use crate::world::{Collisions, ServoSolver, WorldParams};
 
 /// Physics time step of the `fast` profile, s.
-pub const FAST_DT: f64 = 0.004;
+pub const FAST_DT: f64 = 0.002;
 
 /// A named set of physics settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -10,10 +10,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use cpg_core::fitness::FitnessWeights;
 use cpg_core::qea::{Qea, QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
-    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, EpisodeScore, OptimizeOptions, ParamName, SearchSpace, WalkingObjective,
-    optimize, resolve_bounds,
+    ALL_PARAMS, CandidateScore, Checkpoint, DEFAULT_PARAMS, END_REASONS, EpisodeScore, OptimizeOptions, ParamName,
+    Rescore, SearchSpace, WalkingObjective, optimize, resolve_bounds,
 };
-use hsr_sim::rollout::Metrics;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
@@ -21,7 +20,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::conv;
 use crate::errors::core_err;
-use crate::sim::{PyModel, model_arg, sim_err};
+use crate::sim::{PyModel, metrics_dict, model_arg, sim_err};
 
 // The same dict parsers of walking parameters and episode options as `walk`, so both bindings agree.
 use crate::sim::options::{Opts, options_from, params_from};
@@ -85,24 +84,6 @@ fn objective_from(
     };
     let k = count("episodes_per_candidate", episodes_per_candidate)? as usize;
     WalkingObjective::new(model, space, weights, episode, k, count("seed", seed)?).map_err(sim_err)
-}
-
-fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("steps", m.steps)?;
-    d.set_item("T1", m.t1)?;
-    d.set_item("distance", m.distance)?;
-    d.set_item("T1_over_d", m.t1_over_d)?;
-    d.set_item("mean_speed", m.mean_speed)?;
-    d.set_item("perr_sum", m.perr_sum)?;
-    d.set_item("perr_max", m.perr_max)?;
-    d.set_item("heading_drift", m.heading_drift)?;
-    d.set_item("commanded_speed", m.commanded_speed)?;
-    d.set_item("speed_ratio", m.speed_ratio)?;
-    d.set_item("duration", m.duration)?;
-    d.set_item("ik_reach_clamps", m.ik_reach_clamps)?;
-    d.set_item("ik_limit_clamps", m.ik_limit_clamps)?;
-    Ok(d)
 }
 
 fn episode_dict<'py>(py: Python<'py>, e: &EpisodeScore) -> PyResult<Bound<'py, PyDict>> {
@@ -182,7 +163,8 @@ fn record_dict<'py>(py: Python<'py>, q: &Qea) -> PyResult<Bound<'py, PyDict>> {
 /// The whole optimization; the GIL is released except in the per-generation callback.
 #[pyfunction]
 #[pyo3(signature = (params, options, *, names, bounds, kx, ky, fall_penalty, episodes_per_candidate, generations,
-    population, bits, seed, threads, qea_options, checkpoint, resume, progress, model))]
+    population, bits, seed, threads, qea_options, checkpoint, resume, progress, model, rescore_top = 0,
+    rescore_options = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -204,6 +186,8 @@ fn optimize_walk<'py>(
     resume: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
     model: Option<&Bound<'py, PyModel>>,
+    rescore_top: i128,
+    rescore_options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let objective = objective_from(
         params,
@@ -220,11 +204,25 @@ fn optimize_walk<'py>(
     let (qea, termination) = qea_from(population, bits, seed, generations, qea_options)?;
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
     let resume = resume.map(|p| Checkpoint::read(&p)).transpose().map_err(sim_err)?;
+    let rescore_top = count("rescore_top", rescore_top)? as usize;
+    let rescore = match (rescore_top, rescore_options) {
+        (0, _) => None,
+        (top_k, Some(d)) => Some(Rescore {
+            top_k,
+            episode: options_from(d)?,
+        }),
+        (_, None) => {
+            return Err(PyValueError::new_err(
+                "invalid parameter `rescore_options` = None: required when rescore_top > 0",
+            ));
+        }
+    };
     let opts = OptimizeOptions {
         qea,
         termination,
         threads,
         checkpoint,
+        rescore,
     };
     let stop = AtomicBool::new(false);
     let mut callback_error: Option<PyErr> = None;
@@ -258,15 +256,9 @@ fn optimize_walk<'py>(
     let space = objective.space();
     let d = PyDict::new(py);
     d.set_item("x", conv::pyarray1(py, result.x))?;
+    // The best candidate's search episodes simulated again: their mean is `fitness` bit for bit.
+    candidate_into(py, &d, &result.best)?;
     d.set_item("fitness", result.fitness)?;
-    let episodes: Vec<Bound<'py, PyDict>> = result
-        .best
-        .episodes
-        .iter()
-        .map(|e| episode_dict(py, e))
-        .collect::<PyResult<_>>()?;
-    d.set_item("episodes", PyList::new(py, episodes)?)?;
-    d.set_item("rescored_fitness", result.best.fitness)?;
     d.set_item("history", history_dict(py, &result.history)?)?;
     let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
     d.set_item("names", names)?;
@@ -276,7 +268,42 @@ fn optimize_walk<'py>(
     d.set_item("generations", result.generations)?;
     d.set_item("evaluations", result.evaluations)?;
     d.set_item("episode_seeds", objective.seeds().to_vec())?;
+    let rescored: Vec<Bound<'py, PyDict>> = result
+        .rescored
+        .iter()
+        .map(|c| {
+            let r = PyDict::new(py);
+            r.set_item("x", conv::pyarray1(py, c.x.clone()))?;
+            r.set_item("search_fitness", c.search_fitness)?;
+            candidate_into(py, &r, &c.score)?;
+            Ok(r)
+        })
+        .collect::<PyResult<_>>()?;
+    d.set_item("rescored", PyList::new(py, rescored)?)?;
+    let st = &result.search_stats;
+    let sd = PyDict::new(py);
+    sd.set_item("episodes", st.episodes)?;
+    sd.set_item("simulated_s", st.simulated_s)?;
+    sd.set_item("full_length_s", st.full_length_s)?;
+    sd.set_item("saved_share", st.saved_share())?;
+    let ends = PyDict::new(py);
+    for (reason, n) in END_REASONS.iter().zip(st.ends) {
+        ends.set_item(reason.as_str(), n)?;
+    }
+    sd.set_item("ends", ends)?;
+    d.set_item("search_stats", sd)?;
     Ok(d)
+}
+
+/// `fitness` and `episodes` of a candidate's score, into `d`.
+fn candidate_into<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, c: &CandidateScore) -> PyResult<()> {
+    d.set_item("fitness", c.fitness)?;
+    let episodes: Vec<Bound<'py, PyDict>> = c
+        .episodes
+        .iter()
+        .map(|e| episode_dict(py, e))
+        .collect::<PyResult<_>>()?;
+    d.set_item("episodes", PyList::new(py, episodes)?)
 }
 
 /// Eq. (15) of each row of `x` (n, D) in parallel, with the same code path as the optimization.

@@ -85,23 +85,28 @@ fn rollout_dict<'py>(py: Python<'py>, r: Rollout) -> PyResult<Bound<'py, PyDict>
     let pos: Vec<f64> = r.steps.iter().flat_map(|e| e.position).collect();
     d.set_item("step_positions", conv::pyarray2(py, pos, s, 3)?)?;
     d.set_item("end_reason", r.end_reason.map_or("time_limit", |e| e.as_str()))?;
-    let m = &r.metrics;
-    let md = PyDict::new(py);
-    md.set_item("steps", m.steps)?;
-    md.set_item("T1", m.t1)?;
-    md.set_item("distance", m.distance)?;
-    md.set_item("T1_over_d", m.t1_over_d)?;
-    md.set_item("mean_speed", m.mean_speed)?;
-    md.set_item("perr_sum", m.perr_sum)?;
-    md.set_item("perr_max", m.perr_max)?;
-    md.set_item("heading_drift", m.heading_drift)?;
-    md.set_item("commanded_speed", m.commanded_speed)?;
-    md.set_item("speed_ratio", m.speed_ratio)?;
-    md.set_item("duration", m.duration)?;
-    md.set_item("ik_reach_clamps", m.ik_reach_clamps)?;
-    md.set_item("ik_limit_clamps", m.ik_limit_clamps)?;
-    d.set_item("metrics", md)?;
+    d.set_item("metrics", metrics_dict(py, &r.metrics)?)?;
     d.set_item("model_path", r.model_path)?;
+    Ok(d)
+}
+
+/// An episode's metrics as the dict of `Rollout.metrics` (also the optimizer's per-episode metrics).
+pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &hsr_sim::rollout::Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("steps", m.steps)?;
+    d.set_item("T1", m.t1)?;
+    d.set_item("distance", m.distance)?;
+    d.set_item("T1_over_d", m.t1_over_d)?;
+    d.set_item("mean_speed", m.mean_speed)?;
+    d.set_item("perr_sum", m.perr_sum)?;
+    d.set_item("perr_max", m.perr_max)?;
+    d.set_item("heading_drift", m.heading_drift)?;
+    d.set_item("commanded_speed", m.commanded_speed)?;
+    d.set_item("speed_ratio", m.speed_ratio)?;
+    d.set_item("duration", m.duration)?;
+    d.set_item("ik_reach_clamps", m.ik_reach_clamps)?;
+    d.set_item("ik_limit_clamps", m.ik_limit_clamps)?;
+    d.set_item("torque_limited_steps", m.torque_limited_steps)?;
     Ok(d)
 }
 
@@ -303,8 +308,36 @@ fn builtin_model_urdf(name: &str) -> PyResult<&'static str> {
     }
 }
 
+/// The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
+/// `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").
+#[pyfunction]
+fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    use hsr_sim::world::{Collisions, ServoSolver, WorldParams};
+    let out = PyDict::new(py);
+    for p in hsr_sim::profile::PhysicsProfile::ALL {
+        let w = p.world(WorldParams::default());
+        let d = PyDict::new(py);
+        d.set_item("dt", w.dt)?;
+        d.set_item("solver_iterations", w.solver_iterations)?;
+        d.set_item("stabilization_iterations", w.stabilization_iterations)?;
+        let servo = match w.servo_solver {
+            ServoSolver::Motor => "motor",
+            ServoSolver::Implicit => "implicit",
+        };
+        d.set_item("servo_solver", servo)?;
+        let collisions = match w.collisions {
+            Collisions::All => "all",
+            Collisions::Feet => "feet",
+        };
+        d.set_item("collisions", collisions)?;
+        out.set_item(p.name(), d)?;
+    }
+    Ok(out)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ModelError", m.py().get_type::<ModelError>())?;
+    m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
     m.add_class::<PyModel>()?;
     m.add_class::<PySimulation>()?;
     m.add_function(wrap_pyfunction!(builtin_model_urdf, m)?)?;

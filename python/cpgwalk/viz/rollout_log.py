@@ -50,7 +50,7 @@ FORCE_ARROW_M_PER_N = 0.004
 #: Foot colours (RGB) shared by arrows, footsteps and force plots: left blue, right red.
 FOOT_COLORS = ((66, 133, 244), (219, 68, 55))
 #: End reasons that are failures, logged at warning level.
-_BAD_ENDS = {"fall": "WARN", "numerical_failure": "ERROR"}
+_BAD_ENDS = {"fall": "WARN", "falling": "WARN", "numerical_failure": "ERROR"}
 
 
 def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelShapes | None = None) -> None:

@@ -1,8 +1,9 @@
 //! Walking parameters and episode / simulation options from Python `dict`s: typed access by key, unknown
 //! keys refused, Python (centimetre) names in errors; the values are validated in `hsr_sim`.
 
-use hsr_sim::episode::{EpisodeOptions, Push};
+use hsr_sim::episode::{EarlyStop, EpisodeOptions, Push};
 use hsr_sim::params::WalkParams;
+use hsr_sim::profile::PhysicsProfile;
 use hsr_sim::sim::SimParams;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -124,11 +125,16 @@ pub fn params_to<'py>(py: Python<'py>, p: &WalkParams) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
+/// Simulation settings: the `physics` profile (default `accurate`), then `dt` and `solver_iterations`
+/// override the profile's values if given.
 pub fn sim_params_from(o: &mut Opts<'_, '_>) -> PyResult<SimParams> {
     let d = SimParams::default();
     let mut s = d;
-    s.world.dt = o.get("dt", d.world.dt)?;
-    s.world.solver_iterations = o.get("solver_iterations", d.world.solver_iterations)?;
+    let physics: String = o.get("physics", PhysicsProfile::default().name().to_string())?;
+    let profile: PhysicsProfile = physics.parse().map_err(sim_err)?;
+    s.world = profile.world(d.world);
+    s.world.dt = o.get("dt", s.world.dt)?;
+    s.world.solver_iterations = o.get("solver_iterations", s.world.solver_iterations)?;
     s.world.ground_friction = o.get("friction", d.world.ground_friction)?;
     s.world.gravity = o.get("gravity", d.world.gravity)?;
     s.control_period = o.get("control_period", d.control_period)?;
@@ -172,6 +178,15 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
             .map(|(time, duration, force)| Push { time, duration, force })
             .collect(),
         record_links: o.get("record_links", e.record_links)?,
+        early_stop: {
+            let on: bool = o.get("early_stop", false)?;
+            let d = EarlyStop::default();
+            let stop = EarlyStop {
+                no_step_time: o.get("no_step_time", d.no_step_time)?,
+                falling_tilt: o.get("falling_tilt", d.falling_tilt)?,
+            };
+            on.then_some(stop)
+        },
     };
     o.finish()?;
     opts.validate().map_err(sim_err)?;
