@@ -594,6 +594,14 @@ class Simulation:
         Raises:
             ValueError: Wrong shape or non-finite targets. RuntimeError: non-finite physics state.
         """
+    def replay(self, joint_targets: ArrayLike, max_speed: float = 100.0) -> dict[str, Any]:
+        """(T, 12) servo targets (rad), one control period per row, GIL released; returns the rows simulated:
+        ``time`` (T,), ``sole_forces`` (T, 2, 4), ``torso_pose`` (T, 7), ``joint_angles`` (T, 12), ``end_reason``
+        (``"completed"`` or ``"numerical_failure"``) and ``message``.
+
+        Raises:
+            ValueError: Wrong shape or a non-finite target (named by row), ``max_speed`` <= 0.
+        """
     def observe(self) -> dict[str, Any]:
         """The observation now."""
     def sole_forces(self) -> NDArray[np.float64]:
@@ -612,6 +620,10 @@ class Simulation:
         """Pushes the torso with a (3,) world-frame force, N."""
     def clear_forces(self) -> None:
         """Removes the external force."""
+    @property
+    def servo_params(self) -> dict[str, Any]:
+        """Per leg joint (joint order): (12,) arrays ``kp``, ``kd``, ``armature``, ``damping``, ``friction``,
+        ``effort``, ``velocity``, ``lower``, ``upper``, and the ``torque_model`` names."""
     @property
     def time(self) -> float:
         """Simulated time, s."""

@@ -32,6 +32,7 @@ BENCHMARKS: dict[str, str] = {
     "qea": "cpgwalk.bench_qea",
     "cpg": "cpgwalk.bench",
     "sim": "cpgwalk.bench_sim",
+    "engines": "cpgwalk.bench_engines",
 }
 
 #: One-line description of the ``cpg`` benchmark (each benchmark module defines ``HELP``).

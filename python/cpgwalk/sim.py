@@ -432,6 +432,20 @@ class Simulation:
         """
         return Observation(**self._inner.step(joint_targets))
 
+    def replay(self, joint_targets: ArrayLike, max_speed: float = 100.0) -> dict[str, Any]:
+        """Steps once per row of the (T, 12) servo targets (rad) in one Rust call with the GIL released, the
+        same as :meth:`step` in a loop (bit-identical), and returns the rows actually simulated.
+
+        Returns:
+            ``time`` (T,) s, ``sole_forces`` (T, 2, 4) N, ``torso_pose`` (T, 7), ``joint_angles`` (T, 12) rad,
+            ``end_reason`` (``"completed"``, or ``"numerical_failure"``: a non-finite state, whose row is left
+            out, or a generalized speed above ``max_speed`` m/s or rad/s, whose row is kept) and ``message``.
+
+        Raises:
+            ValueError: ``joint_targets`` not of shape (T, 12), or not finite (the message names the row).
+        """
+        return self._inner.replay(joint_targets, max_speed)
+
     def observe(self) -> Observation:
         """The observation now, without stepping."""
         return Observation(**self._inner.observe())

@@ -1,10 +1,11 @@
 //! The control-rate `Simulation` class.
 
 use cpg_core::ik::Vector3;
-use hsr_sim::model::LEG_JOINT_NAMES;
+use hsr_sim::model::{LEG_JOINT_NAMES, TorqueModel};
 use hsr_sim::rollout::pose7;
 use hsr_sim::sim::Simulation;
 use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -33,6 +34,53 @@ fn observation<'py>(py: Python<'py>, o: &hsr_sim::sim::Observation) -> PyResult<
     Ok(d)
 }
 
+/// What [`PySimulation::replay`] recorded: one row per control tick actually simulated.
+struct Replay {
+    time: Vec<f64>,
+    sole_forces: Vec<f64>,
+    torso_pose: Vec<f64>,
+    joint_angles: Vec<f64>,
+    /// `None`: every row simulated; else why the replay stopped early.
+    failure: Option<String>,
+}
+
+/// Steps `sim` once per row of `targets` (row-major, 12 per row), recording the observations; stops at a
+/// numerical failure (the step's own check: a non-finite state, whose row is not recorded; or a
+/// generalized speed above `max_speed`, whose row is recorded).
+fn replay_rows(sim: &mut Simulation, targets: &[f64], max_speed: f64) -> Replay {
+    let rows = targets.len() / 12;
+    let mut r = Replay {
+        time: Vec::with_capacity(rows),
+        sole_forces: Vec::with_capacity(rows * 8),
+        torso_pose: Vec::with_capacity(rows * 7),
+        joint_angles: Vec::with_capacity(rows * 12),
+        failure: None,
+    };
+    for (i, row) in targets.chunks_exact(12).enumerate() {
+        let q: [f64; 12] = row.try_into().expect("rows of 12");
+        let o = match sim.step(&q) {
+            Ok(o) => o,
+            Err(e) => {
+                r.failure = Some(format!("row {i}: {e}"));
+                break;
+            }
+        };
+        r.time.push(o.time);
+        r.sole_forces.extend(o.sole_forces.iter().flatten());
+        r.torso_pose.extend(pose7(&o.torso_pose));
+        r.joint_angles.extend(o.joint_angles);
+        let (vmax, _) = sim.world().health();
+        if vmax > max_speed {
+            r.failure = Some(format!(
+                "row {i}: a generalized speed of {vmax:.3e} exceeds max_speed = {max_speed} (m/s or rad/s) at t = {:.4} s",
+                o.time
+            ));
+            break;
+        }
+    }
+    r
+}
+
 #[pymethods]
 impl PySimulation {
     #[new]
@@ -59,6 +107,52 @@ impl PySimulation {
         let q: [f64; 12] = conv::fixed(joint_targets, "joint_targets")?;
         let o = self.inner.step(&q).map_err(sim_err)?;
         observation(py, &o)
+    }
+
+    /// Steps once per row of the `(T, 12)` servo targets with the GIL released; returns the rows
+    /// simulated: `time` (T,), `sole_forces` (T, 2, 4), `torso_pose` (T, 7), `joint_angles` (T, 12),
+    /// and `end_reason` ("completed" or "numerical_failure") with a `message`.
+    #[pyo3(signature = (joint_targets, max_speed = 100.0))]
+    fn replay<'py>(
+        &mut self,
+        py: Python<'py>,
+        joint_targets: &Bound<'py, PyAny>,
+        max_speed: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (data, [rows, _]) = conv::matrix(joint_targets, "joint_targets", None, Some(12))?;
+        for (i, row) in data.chunks_exact(12).enumerate() {
+            if let Some(k) = row.iter().position(|x| !x.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "`joint_targets` of shape ({rows}, 12) has a non-finite value in row {i}: joint_targets[{i}, {k}] = {}",
+                    row[k]
+                )));
+            }
+        }
+        if max_speed.is_nan() || max_speed <= 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "invalid parameter `max_speed` = {max_speed}: must be > 0"
+            )));
+        }
+        // The class is `unsendable` (only ever touched from its creating thread), but `hsr_sim::Simulation`
+        // itself is `Send`, and `detach` runs the closure on this thread with the GIL released.
+        let sim = &mut self.inner;
+        let r = py.detach(|| replay_rows(sim, &data, max_speed));
+        let t = r.time.len();
+        let d = PyDict::new(py);
+        d.set_item("time", conv::pyarray1(py, r.time))?;
+        d.set_item("sole_forces", conv::pyarray3(py, r.sole_forces, [t, 2, 4])?)?;
+        d.set_item("torso_pose", conv::pyarray2(py, r.torso_pose, t, 7)?)?;
+        d.set_item("joint_angles", conv::pyarray2(py, r.joint_angles, t, 12)?)?;
+        d.set_item(
+            "end_reason",
+            if r.failure.is_some() {
+                "numerical_failure"
+            } else {
+                "completed"
+            },
+        )?;
+        d.set_item("message", r.failure.unwrap_or_default())?;
+        Ok(d)
     }
 
     fn observe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -103,6 +197,34 @@ impl PySimulation {
 
     fn clear_forces(&mut self) {
         self.inner.world_mut().clear_forces();
+    }
+
+    /// The servo and joint constants the world uses, per leg joint (joint order): arrays (12,) of `kp`,
+    /// `kd`, `armature`, `damping`, `friction`, `effort` (torque limit), `velocity`, `lower`, `upper`, and
+    /// `torque_model`, a list of names ("constant" or "dc_motor").
+    #[getter]
+    fn servo_params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let joints = &self.inner.model().joints;
+        let d = PyDict::new(py);
+        let column = |f: &dyn Fn(&hsr_sim::model::JointSpec) -> f64| conv::pyarray1(py, joints.iter().map(f).collect());
+        d.set_item("kp", column(&|j| j.servo.kp))?;
+        d.set_item("kd", column(&|j| j.servo.kd))?;
+        d.set_item("armature", column(&|j| j.servo.armature))?;
+        d.set_item("damping", column(&|j| j.servo.damping))?;
+        d.set_item("friction", column(&|j| j.servo.friction))?;
+        d.set_item("effort", column(&|j| j.effort))?;
+        d.set_item("velocity", column(&|j| j.velocity))?;
+        d.set_item("lower", column(&|j| j.lower))?;
+        d.set_item("upper", column(&|j| j.upper))?;
+        let names: Vec<&str> = joints
+            .iter()
+            .map(|j| match j.servo.torque_model {
+                TorqueModel::Constant => "constant",
+                TorqueModel::DcMotor { .. } => "dc_motor",
+            })
+            .collect();
+        d.set_item("torque_model", names)?;
+        Ok(d)
     }
 
     #[getter]

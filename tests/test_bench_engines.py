@@ -1,0 +1,160 @@
+"""``cpgwalk bench engines`` and what it stands on: ``Simulation.replay`` (bit-identical to a ``step`` loop),
+the MuJoCo model of the robot (same mass, standing on m g), the touchdown counter, and the command at a tiny
+size (not timing-asserted)."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+
+import cpgwalk
+from cpgwalk.bench_engines import count_steps, outcome, same_robot
+from cpgwalk.cli import main
+
+
+@pytest.fixture(scope="module")
+def targets() -> np.ndarray:
+    """The first 1.2 s of the `walk` episode's servo targets (standing, then the ramp)."""
+    r = cpgwalk.walk(cpgwalk.WalkParams.preset("walk"), seed=0, steps=2, max_time=1.2)
+    return np.ascontiguousarray(r.joint_targets)
+
+
+def test_replay_is_a_step_loop(targets: np.ndarray) -> None:
+    out = cpgwalk.Simulation().replay(targets)
+    assert out["end_reason"] == "completed" and out["message"] == ""
+    sim = cpgwalk.Simulation()
+    obs = [sim.step(q) for q in targets]
+    n = len(targets)
+    assert out["time"].shape == (n,) and out["sole_forces"].shape == (n, 2, 4)
+    assert out["torso_pose"].shape == (n, 7) and out["joint_angles"].shape == (n, 12)
+    assert np.array_equal(out["time"], [o.time for o in obs])
+    assert np.array_equal(out["sole_forces"], np.stack([o.sole_forces for o in obs]))
+    assert np.array_equal(out["torso_pose"], np.stack([o.torso_pose for o in obs]))
+    assert np.array_equal(out["joint_angles"], np.stack([o.joint_angles for o in obs]))
+    # It continues from where the simulation is, like step.
+    more = sim.replay(targets[:3])
+    assert more["time"][0] == pytest.approx(obs[-1].time + sim.control_period)
+
+
+def test_replay_reproduces_the_closed_loop_episode(targets: np.ndarray) -> None:
+    p = cpgwalk.WalkParams.preset("walk")
+    r = cpgwalk.walk(p, seed=0, steps=2, max_time=1.2)
+    out = cpgwalk.Simulation(stand_height=p.zc).replay(r.joint_targets)  # an episode stands at its Zc
+    assert np.array_equal(out["torso_pose"], r.torso_pose)
+    assert np.array_equal(out["sole_forces"], r.sole_forces)
+
+
+def test_replay_refuses_bad_targets() -> None:
+    sim = cpgwalk.Simulation()
+    q = sim.stand_posture()
+    for bad in (q, np.zeros((3, 11)), np.zeros((2, 12, 1))):
+        with pytest.raises(ValueError, match=r"joint_targets.*\(n, 12\)"):
+            sim.replay(bad)
+    rows = np.tile(q, (5, 1))
+    rows[3, 7] = np.nan
+    with pytest.raises(ValueError, match=r"joint_targets.*row 3.*\[3, 7\]"):
+        sim.replay(rows)
+    rows[3, 7] = np.inf
+    with pytest.raises(ValueError, match="row 3"):
+        sim.replay(rows)
+    assert sim.time == 0.0  # nothing was simulated
+    empty = sim.replay(np.zeros((0, 12)))
+    assert empty["time"].shape == (0,) and empty["sole_forces"].shape == (0, 2, 4)
+
+
+def test_count_steps_uses_cpgwalk_rule() -> None:
+    w = 10.0
+    t = np.arange(1, 101) * 0.008
+    f = np.full((100, 2, 4), w / 8)  # both feet carry half the weight
+    f[10:20, 0] = 0.0  # left foot unloaded 80 ms, then loaded: one step
+    f[40:45, 1] = 0.0  # right foot unloaded 40 ms < 50 ms: no step
+    f[60:70, 1] = 0.2 * w / 4  # 0.2 m g: between off and on, never unloaded: no step
+    assert count_steps(f, t, w) == 1
+    o = outcome(t, f, np.tile([0.1, 0, 0.3, 0, 0, 0, 1.0], (100, 1)), [0, 0, 0.3, 0, 0, 0, 1], w)
+    assert o["steps"] == 1 and o["distance_x"] == pytest.approx(0.1) and not o["fell"]
+    tilted = np.tile([0, 0, 0.3, np.sin(0.45), 0, 0, np.cos(0.45)], (100, 1))  # 0.9 rad about x
+    assert outcome(t, f, tilted, [0, 0, 0.3, 0, 0, 0, 1], w)["fell"]
+
+
+def test_missing_mujoco_says_how_to_install(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # import mujoco -> ImportError
+    assert main(["bench", "engines", "--ticks", "5", "--repeats", "1"]) == 2
+    assert 'pip install "cpgwalk[bench]"' in capsys.readouterr().err
+
+
+def test_mujoco_model_matches_the_robot() -> None:
+    pytest.importorskip("mujoco")
+    from cpgwalk.mujoco_model import CONTACT_BITS, build
+
+    robot = build()
+    sim = cpgwalk.Simulation()
+    assert robot.total_mass == pytest.approx(sim.total_mass, abs=1e-6)
+    assert robot.total_mass == pytest.approx(3.85, abs=1e-9)
+    m, mj = robot.model, robot.mujoco
+    assert m.opt.timestep == 0.001 and m.opt.integrator == mj.mjtIntegrator.mjINT_EULER
+    assert m.nu == 12 and np.allclose(m.actuator_gainprm[:, 0], 21.1)
+    assert np.allclose(m.actuator_forcerange, [[-4.1, 4.1]] * 12)
+    assert np.allclose(m.dof_armature[robot.dof_adr], 0.045)
+    assert np.allclose(m.dof_frictionloss[robot.dof_adr], 0.03)
+    assert np.allclose(m.dof_damping[robot.dof_adr], 1.084)
+    assert np.allclose(m.dof_damping[:6], 0.0)
+    assert np.allclose(robot.joint_angles(), sim.stand_posture())
+    assert np.allclose(robot.torso_pose(), sim.observe().torso_pose)
+    sensors = robot.sensor_geoms.ravel()
+    assert np.allclose(m.geom_size[sensors, 0], 0.004)
+    assert (m.geom_contype[sensors] == 0).all()
+    assert (m.geom_conaffinity[sensors] == CONTACT_BITS["ground"]).all()
+
+
+def test_standing_sole_sum_is_body_weight_in_both_engines() -> None:
+    pytest.importorskip("mujoco")
+    c = same_robot(None, stand_time=1.0)
+    assert c["ok"], c
+    for e in ("cpgwalk", "mujoco"):
+        assert abs(c["sole_sum_rel_error"][e]) < 0.005
+    assert c["sensor_max_abs_diff"] < 1.0  # N, per sensor, at about 4.7 N each
+    assert abs(c["unsensed_mujoco"]) < 1e-9  # only the sensors touch the ground
+
+
+def test_cli_bench_engines_tiny(capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("mujoco")
+    argv = ["bench", "engines", "--dt", "0.004", "--repeats", "1", "--ticks", "40", "--stand-time", "0.5"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "SAME ROBOT" in out and "cpgwalk/MuJoCo" in out and "load average" in out
+    assert main([*argv, "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    (r,) = res["results"]
+    assert r["dt"] == 0.004 and r["substeps"] == 2
+    assert r["ratio_cpgwalk_over_mujoco"]["median"] > 0
+    assert r["mujoco"]["force_pass_matches_timed_pass"] and r["cpgwalk"]["repeats_identical"]
+    assert res["trajectory"]["ticks"] == 40 and res["trajectory"]["replay_reproduces_closed_loop"]
+
+
+def test_cli_bench_engines_skips_physics_profiles_cpgwalk_lacks(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("mujoco")
+    monkeypatch.delattr(cpgwalk, "PHYSICS_PROFILES", raising=False)
+    monkeypatch.delattr(cpgwalk.sim, "PHYSICS_PROFILES", raising=False)
+    argv = ["bench", "engines", "--physics", "fast", "--ticks", "5", "--repeats", "1", "--stand-time", "0.5", "--json"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "no PHYSICS_PROFILES" in captured.err and json.loads(captured.out)["results"] == []
+
+
+def test_cli_bench_engines_physics_profile(capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("mujoco")
+    profiles = getattr(cpgwalk.sim, "PHYSICS_PROFILES", None)
+    if not profiles or "fast" not in profiles:
+        pytest.skip("this cpgwalk has no `fast` physics profile")
+    argv = ["bench", "engines", "--physics", "fast", "--ticks", "10", "--repeats", "1", "--stand-time", "0.5", "--json"]
+    assert main(argv) == 0
+    (r,) = json.loads(capsys.readouterr().out)["results"]
+    assert r["label"] == "physics fast" and r["options"]["physics"] == "fast"
+    assert r["dt"] == pytest.approx(profiles["fast"]["dt"])  # MuJoCo runs at the profile's dt
