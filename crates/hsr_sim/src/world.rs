@@ -28,7 +28,7 @@ pub enum ServoSolver {
     /// A servo whose torque limit cannot bind during the step (|kp (q* - q) - kd qdot| at the start of the
     /// step, below [`IMPLICIT_TORQUE_MARGIN`] times the limit) is an implicit joint spring in the
     /// multibody's mass matrix (stiffness kp, rest q*, kd added to the joint damping: backward Euler, no
-    /// constraint row); the others stay motors with the torque limit. [`World::saturated_steps`]
+    /// constraint row); the others stay motors with the torque limit. [`World::torque_limited_steps`]
     /// counts the joint-steps that needed the limit.
     Implicit,
 }
