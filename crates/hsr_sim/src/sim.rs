@@ -3,8 +3,10 @@
 //! interface for users who bring their own controller; the CPG episode ([`crate::episode`]) drives it.
 //!
 //! # Defaults and why
-//! Physics dt 1 ms, control period 8 ms (the OP2/OP3 servo bus period), 1 rapier solver iteration
-//! (`examples/dt_study.rs` measures them; README "Physics settings"): standing, the eight sensors sum to
+//! Physics dt 1 ms, control period 8 ms (the OP2/OP3 servo bus period), 1 rapier solver iteration: the
+//! `accurate` profile of [`crate::profile`], which also names a reference and a faster setting
+//! (`examples/dt_study.rs` and `examples/profile_study.rs` measure them; README "Physics profiles"):
+//! standing, the eight sensors sum to
 //! m g within 0.001 % at every dt from 0.5 to 4 ms; walking, the `walk` preset's speed at 1 ms / 1
 //! iteration is within 3 % of the 0.5 ms / 4 iterations reference (2 ms: 5 %, 4 ms: 8 % slower), and
 //! every extra iteration costs about as much as the whole step. 1 ms is the lead of the rapier notes
