@@ -14,6 +14,10 @@ import cpgwalk
 from cpgwalk.bench_engines import count_steps, outcome, same_robot
 from cpgwalk.cli import main
 
+#: Why a MuJoCo test may skip: MuJoCo is the optional `bench` extra, which `scripts/test.sh` (the README's test
+#: command, and CI) installs; a plain `pip install .[dev]` lacks it.
+MUJOCO_MISSING = 'MuJoCo is the optional extra `pip install ".[bench]"` (scripts/test.sh installs it)'
+
 
 @pytest.fixture(scope="module")
 def targets() -> np.ndarray:
@@ -88,7 +92,7 @@ def test_missing_mujoco_says_how_to_install(
 
 
 def test_mujoco_model_matches_the_robot() -> None:
-    pytest.importorskip("mujoco")
+    pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
     from cpgwalk.mujoco_model import CONTACT_BITS, build
 
     robot = build()
@@ -112,7 +116,7 @@ def test_mujoco_model_matches_the_robot() -> None:
 
 
 def test_standing_sole_sum_is_body_weight_in_both_engines() -> None:
-    pytest.importorskip("mujoco")
+    pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
     c = same_robot(None, stand_time=1.0)
     assert c["ok"], c
     for e in ("cpgwalk", "mujoco"):
@@ -122,7 +126,7 @@ def test_standing_sole_sum_is_body_weight_in_both_engines() -> None:
 
 
 def test_cli_bench_engines_tiny(capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("mujoco")
+    pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
     argv = ["bench", "engines", "--dt", "0.004", "--repeats", "1", "--ticks", "40", "--stand-time", "0.5"]
     assert main(argv) == 0
     out = capsys.readouterr().out
@@ -136,23 +140,9 @@ def test_cli_bench_engines_tiny(capsys: pytest.CaptureFixture[str]) -> None:
     assert res["trajectory"]["ticks"] == 40 and res["trajectory"]["replay_reproduces_closed_loop"]
 
 
-def test_cli_bench_engines_skips_physics_profiles_cpgwalk_lacks(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    pytest.importorskip("mujoco")
-    monkeypatch.delattr(cpgwalk, "PHYSICS_PROFILES", raising=False)
-    monkeypatch.delattr(cpgwalk.sim, "PHYSICS_PROFILES", raising=False)
-    argv = ["bench", "engines", "--physics", "fast", "--ticks", "5", "--repeats", "1", "--stand-time", "0.5", "--json"]
-    assert main(argv) == 0
-    captured = capsys.readouterr()
-    assert "no PHYSICS_PROFILES" in captured.err and json.loads(captured.out)["results"] == []
-
-
 def test_cli_bench_engines_physics_profile(capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("mujoco")
-    profiles = getattr(cpgwalk.sim, "PHYSICS_PROFILES", None)
-    if not profiles or "fast" not in profiles:
-        pytest.skip("this cpgwalk has no `fast` physics profile")
+    pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
+    profiles = cpgwalk.PHYSICS_PROFILES
     argv = ["bench", "engines", "--physics", "fast", "--ticks", "10", "--repeats", "1", "--stand-time", "0.5", "--json"]
     assert main(argv) == 0
     (r,) = json.loads(capsys.readouterr().out)["results"]

@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .mujoco_model import MujocoMissingError, MujocoRobot, build, import_mujoco
-from .sim import Model, Simulation, WalkParams, walk
+from .sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
 
 #: One-line description for ``cpgwalk bench``.
 HELP = "cpgwalk (rapier) against MuJoCo on the same robot and targets: steps/s, real-time factor, ratio, gait"
@@ -341,20 +341,10 @@ def compare(
 
 def _settings(args: argparse.Namespace) -> list[Setting]:
     settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": float(dt)}) for dt in (args.dt or [])]
-    profiles = getattr(sys.modules["cpgwalk"], "PHYSICS_PROFILES", None)
-    if profiles is None:
-        from . import sim as sim_module
-
-        profiles = getattr(sim_module, "PHYSICS_PROFILES", None)
     for name in args.physics or []:
-        if profiles is None:
-            print(f"note: cpgwalk has no PHYSICS_PROFILES: --physics {name} skipped", file=sys.stderr)
-            continue
-        if name not in profiles:
-            raise ValueError(f"unknown physics profile `{name}`: the profiles are {list(profiles)}")
-        settings.append(
-            Setting(f"physics {name}", {"physics": name}, profiles[name] if isinstance(profiles, dict) else None)
-        )
+        if name not in PHYSICS_PROFILES:
+            raise ValueError(f"unknown physics profile `{name}`: the profiles are {list(PHYSICS_PROFILES)}")
+        settings.append(Setting(f"physics {name}", {"physics": name}, PHYSICS_PROFILES[name]))
     if not settings and not args.physics:
         settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": dt}) for dt in DEFAULT_DTS]
     return settings

@@ -211,7 +211,7 @@ def build(
     if model is not None and not isinstance(model, Model):
         model = Model(model)
     sim = Simulation(model, gravity=gravity, friction=friction, stand_height=stand_height)
-    servo = sim._inner.servo_params
+    servo = sim.servo_params
     if any(t != "constant" for t in servo["torque_model"]):
         raise ValueError("MuJoCo's actuators have a constant force range: the servo torque_model must be 'constant'")
     joint_names = list(sim.joint_names)

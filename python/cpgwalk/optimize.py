@@ -210,7 +210,7 @@ def _episode_options(
     if max_time is not None:
         d["max_time"] = max_time
     d["physics"] = physics or o.physics or SEARCH_PHYSICS
-    d["early_stop"] = early_stop if early_stop is not None else (o.early_stop if o.early_stop is not None else True)
+    d["early_stop"] = next(v for v in (early_stop, o.early_stop, True) if v is not None)
     return d
 
 
@@ -383,6 +383,7 @@ def optimize(
         "early_stop": search["early_stop"],
         "rescore_top": rescore_top,
         "rescore_physics": rescore_physics if rescore_top else None,
+        "rescore_options": rescore,
         "base": base.to_dict(),
         "model": _model_source(model),
     }

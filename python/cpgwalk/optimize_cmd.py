@@ -239,10 +239,7 @@ def _log_best_gait(result: Any, rec: Any) -> None:
     from . import viz
 
     s = result.settings
-    episode = dict(s["episode_options"])
-    if s.get("rescore_physics"):
-        episode = {k: v for k, v in episode.items() if k not in ("dt", "solver_iterations")}
-        episode["physics"] = s["rescore_physics"]
+    episode = dict(s["rescore_options"] or s["episode_options"])
     episode["early_stop"] = False
     for k in ("steps", "max_time"):
         episode.pop(k, None)

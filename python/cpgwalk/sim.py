@@ -493,6 +493,13 @@ class Simulation:
         return self._inner.total_mass
 
     @property
+    def servo_params(self) -> dict[str, Any]:
+        """The servo model the world uses, per leg joint (joint order): (12,) arrays ``kp`` N m/rad, ``kd``
+        N m s/rad, ``armature`` kg m^2, ``damping`` N m s/rad, ``friction`` N m, ``effort`` N m, ``velocity``
+        rad/s, ``lower``/``upper`` rad, and the ``torque_model`` names."""
+        return self._inner.servo_params
+
+    @property
     def dt(self) -> float:
         """Physics time step, s."""
         return self._inner.dt

@@ -144,6 +144,11 @@ impl Default for EpisodeOptions {
 }
 
 impl EpisodeOptions {
+    /// Control ticks of an episode that runs to its time limit.
+    pub fn max_ticks(&self) -> usize {
+        (self.max_time / self.sim.control_period).ceil() as usize
+    }
+
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<()> {
         self.sim.validate()?;
@@ -247,7 +252,7 @@ pub fn run_episode(
     let left = Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0);
     let z0 = p0.z;
 
-    let n_max = (options.max_time / dt).ceil() as usize;
+    let n_max = options.max_ticks();
     let mut r = Rollout {
         link_names: model.links.iter().map(|l| l.name.clone()).collect(),
         model_path: model.source.clone(),

@@ -34,11 +34,6 @@ impl EndReason {
             EndReason::Falling => "falling",
         }
     }
-
-    /// True for the early ends of [`crate::episode::EarlyStop`].
-    pub fn is_early(self) -> bool {
-        matches!(self, EndReason::Stalled | EndReason::Falling)
-    }
 }
 
 /// A detected step: a touchdown of the swing foot.

@@ -33,6 +33,16 @@ pub enum ServoSolver {
     Implicit,
 }
 
+impl ServoSolver {
+    /// `"motor"` or `"implicit"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ServoSolver::Motor => "motor",
+            ServoSolver::Implicit => "implicit",
+        }
+    }
+}
+
 /// Share of the torque limit below which [`ServoSolver::Implicit`] solves a servo as a spring: the torque
 /// can grow during a step (the spring pulls harder as the joint lags), so the limit is left some room.
 pub const IMPLICIT_TORQUE_MARGIN: f64 = 0.9;
@@ -47,6 +57,16 @@ pub enum Collisions {
     /// Only the feet: the sole sensors and the foot boxes against the ground, the two feet against each
     /// other. The rest of the body can only reach the ground in a fall, which ends an episode first.
     Feet,
+}
+
+impl Collisions {
+    /// `"all"` or `"feet"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Collisions::All => "all",
+            Collisions::Feet => "feet",
+        }
+    }
 }
 
 /// Physics settings of a [`World`].
@@ -442,7 +462,7 @@ impl World {
                     link.joint.data.motor_axes.insert(JointAxesMask::ANG_X);
                     link.joint.set_spring(ANG_X_DOF, 0.0, 0.0);
                 }
-                if s.model != TorqueModel::Constant || solver == ServoSolver::Implicit {
+                if s.model != TorqueModel::Constant {
                     link.joint.data.set_motor_max_force(JointAxis::AngX, limit);
                 }
             }

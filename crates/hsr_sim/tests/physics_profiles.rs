@@ -14,20 +14,16 @@ use hsr_sim::sim::{SimParams, Simulation};
 use hsr_sim::world::{ServoSolver, World, WorldParams};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-fn held_in_air(model: &RobotModel, world: WorldParams) -> (World, [f64; 12]) {
+/// The robot held in the air at its standing posture, its servos solved by `solver`.
+fn held_in_air(model: &RobotModel, solver: ServoSolver) -> (World, [f64; 12]) {
     let q0 = model.legs.crouch(0.20).unwrap();
     let root = Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.45), UnitQuaternion::identity());
-    let w = World::new(
-        model,
-        &WorldParams {
-            fixed_base: true,
-            ..world
-        },
-        &root,
-        &q0,
-    )
-    .unwrap();
-    (w, q0)
+    let params = WorldParams {
+        fixed_base: true,
+        servo_solver: solver,
+        ..Default::default()
+    };
+    (World::new(model, &params, &root, &q0).unwrap(), q0)
 }
 
 /// Index of the left knee in the model's joint order.
@@ -41,13 +37,7 @@ fn a_joint_driven_past_its_limit_stops_at_the_limit() {
     let k = knee(&model);
     let lower = model.joints[k].lower;
     for solver in [ServoSolver::Motor, ServoSolver::Implicit] {
-        let (mut w, q0) = held_in_air(
-            &model,
-            WorldParams {
-                servo_solver: solver,
-                ..Default::default()
-            },
-        );
+        let (mut w, q0) = held_in_air(&model, solver);
         // The servo pulls the knee 0.6 rad beyond its lower limit (World does not clamp targets).
         let mut q = q0;
         q[k] = lower - 0.6;
@@ -72,13 +62,7 @@ fn implicit_servos_apply_the_torque_limit_where_it_binds() {
     let mut traj = Vec::new();
     let mut limited = Vec::new();
     for solver in [ServoSolver::Motor, ServoSolver::Implicit] {
-        let (mut w, q0) = held_in_air(
-            &model,
-            WorldParams {
-                servo_solver: solver,
-                ..Default::default()
-            },
-        );
+        let (mut w, q0) = held_in_air(&model, solver);
         // A 1 rad step asks kp x 1 = 21 N m of a 4.1 N m servo: the limit binds until the knee catches up.
         let mut q = q0;
         q[k] += 1.0;

@@ -312,24 +312,15 @@ fn builtin_model_urdf(name: &str) -> PyResult<&'static str> {
 /// `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").
 #[pyfunction]
 fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    use hsr_sim::world::{Collisions, ServoSolver, WorldParams};
     let out = PyDict::new(py);
     for p in hsr_sim::profile::PhysicsProfile::ALL {
-        let w = p.world(WorldParams::default());
+        let w = p.world(hsr_sim::world::WorldParams::default());
         let d = PyDict::new(py);
         d.set_item("dt", w.dt)?;
         d.set_item("solver_iterations", w.solver_iterations)?;
         d.set_item("stabilization_iterations", w.stabilization_iterations)?;
-        let servo = match w.servo_solver {
-            ServoSolver::Motor => "motor",
-            ServoSolver::Implicit => "implicit",
-        };
-        d.set_item("servo_solver", servo)?;
-        let collisions = match w.collisions {
-            Collisions::All => "all",
-            Collisions::Feet => "feet",
-        };
-        d.set_item("collisions", collisions)?;
+        d.set_item("servo_solver", w.servo_solver.as_str())?;
+        d.set_item("collisions", w.collisions.as_str())?;
         out.set_item(p.name(), d)?;
     }
     Ok(out)

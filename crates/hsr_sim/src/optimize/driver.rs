@@ -99,16 +99,8 @@ pub struct OptimizeResult {
     /// re-scoring are not included.
     pub search_stats: EpisodeStats,
     /// With [`OptimizeOptions::rescore`]: the re-scored candidates, best search fitness first. The
-    /// result (`params`, `x`, `fitness`, `best`) is then the one with the best re-scored fitness; its
-    /// re-scored episodes are [`Self::rescored_best`].
+    /// result (`params`, `x`, `fitness`, `best`) is then the one with the best re-scored fitness.
     pub rescored: Vec<RescoredCandidate>,
-}
-
-impl OptimizeResult {
-    /// The re-scored episodes of the result's candidate (with [`OptimizeOptions::rescore`]).
-    pub fn rescored_best(&self) -> Option<&RescoredCandidate> {
-        self.rescored.iter().find(|c| c.x == self.x)
-    }
 }
 
 const FORMAT: &str = "cpgwalk.optimize/1";

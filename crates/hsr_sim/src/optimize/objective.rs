@@ -56,7 +56,7 @@ struct Counters {
     /// limit, as the fitness scores it).
     full_ticks: AtomicU64,
     /// Per [`EndReason`], in [`END_REASONS`] order.
-    ends: [AtomicU64; 6],
+    ends: [AtomicU64; END_REASONS.len()],
 }
 
 /// Every end reason, in the order of [`EpisodeStats::ends`].
@@ -80,7 +80,7 @@ pub struct EpisodeStats {
     /// counted to its time limit, as the fitness scores it).
     pub full_length_s: f64,
     /// Episodes per end reason, in [`END_REASONS`] order.
-    pub ends: [u64; 6],
+    pub ends: [u64; END_REASONS.len()],
 }
 
 impl EpisodeStats {
@@ -246,8 +246,7 @@ impl WalkingObjective {
         match run_episode(&self.model, &params, &self.episode, seed) {
             Ok(r) => {
                 let end_reason = r.end_reason.unwrap_or(EndReason::TimeLimit);
-                let limit_ticks = (self.episode.max_time / self.episode.sim.control_period).ceil() as usize;
-                self.count(end_reason, r.len(), limit_ticks);
+                self.count(end_reason, r.len(), self.episode.max_ticks());
                 EpisodeScore {
                     seed,
                     fitness: walking_fitness(&r.outcome(), &self.weights),
