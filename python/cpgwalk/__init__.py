@@ -5,7 +5,16 @@ Units: SI inside (m, s, rad, N); the paper's amplitudes AX, AY, AZ are in centim
 """
 
 from ._core import __version__
-from .exceptions import UnreachableError
+from .exceptions import (
+    CpgwalkError,
+    FileError,
+    InvalidParameterError,
+    MissingFileError,
+    ModelError,
+    ParameterTypeError,
+    SimulationError,
+    UnreachableError,
+)
 
 # --- oscillator ---
 # isort: split
@@ -34,7 +43,6 @@ from .sim import (
     PHYSICS_PROFILES,
     EpisodeOptions,
     Model,
-    ModelError,
     Observation,
     Simulation,
     WalkParams,
@@ -55,8 +63,16 @@ from .optimize import (
 )
 
 __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
-    "UnreachableError",
     "__version__",
+    # --- errors ---
+    "CpgwalkError",
+    "FileError",
+    "InvalidParameterError",
+    "MissingFileError",
+    "ModelError",
+    "ParameterTypeError",
+    "SimulationError",
+    "UnreachableError",
     # --- oscillator ---
     "WEIGHT_VARIANTS",
     "MatsuokaNetwork",
@@ -87,7 +103,6 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "PHYSICS_PROFILES",
     "EpisodeOptions",
     "Model",
-    "ModelError",
     "Observation",
     "Simulation",
     "WalkParams",

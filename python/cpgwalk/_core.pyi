@@ -6,11 +6,8 @@ argument; wrong types raise ``TypeError``.
 
 __version__: str
 
-class UnreachableError(ValueError):
-    """An IK target outside the leg's workspace."""
-
 # --- oscillator ---
-import typing  # noqa: E402  (for typing.final; np, ArrayLike, NDArray and Any are imported further down)
+import typing
 
 def paper_weights(variant: str | None = None) -> NDArray[np.float64]:
     """The paper's 6x6 weight matrix (section 2.2), ``W[i, j]`` = weight of neuron j's output on neuron i.
@@ -489,10 +486,6 @@ class Qea:
         """
 
 # --- sim ---
-class ModelError(ValueError):
-    """A robot model (URDF or servo config) that cannot be simulated: missing joint or sensor, invalid numbers,
-    unreadable file content."""
-
 @final
 class Model:
     """A validated robot model (URDF + servo config).

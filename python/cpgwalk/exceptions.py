@@ -1,10 +1,51 @@
-"""Exceptions raised by cpgwalk.
+"""The exceptions of cpgwalk: every error the package raises is a :class:`CpgwalkError`.
 
-Invalid parameters, non-finite values and wrong array shapes raise the built-in ``ValueError`` (wrong types
-raise ``TypeError``); the message names the argument and its value. The classes below are the more specific
-errors, each a subclass of ``ValueError``.
+Each class also subclasses the built-in exception a Python user would expect (``ValueError`` for a bad value,
+``TypeError`` for a wrong type, ...), so ``except ValueError`` keeps working. Messages name the offending
+argument and its value. The Rust extension raises these same classes (``crates/py_cpg/src/errors.rs``); this
+module imports nothing, so the extension can load it while ``cpgwalk`` itself is still importing.
 """
 
-from ._core import UnreachableError
+__all__ = [
+    "CpgwalkError",
+    "FileError",
+    "InvalidParameterError",
+    "MissingFileError",
+    "ModelError",
+    "ParameterTypeError",
+    "SimulationError",
+    "UnreachableError",
+]
 
-__all__ = ["UnreachableError"]
+
+class CpgwalkError(Exception):
+    """The base class of every error cpgwalk raises."""
+
+
+class InvalidParameterError(CpgwalkError, ValueError):
+    """An argument out of range, not finite, of the wrong shape, or an unknown name."""
+
+
+class ParameterTypeError(CpgwalkError, TypeError):
+    """An argument of the wrong type, or an unknown option."""
+
+
+class UnreachableError(InvalidParameterError):
+    """An IK target outside the leg's workspace."""
+
+
+class ModelError(CpgwalkError, ValueError):
+    """A robot model (URDF or servo config) that cannot be simulated: missing joint or sensor, invalid
+    numbers, unreadable file content."""
+
+
+class MissingFileError(CpgwalkError, FileNotFoundError):
+    """A file that cpgwalk was asked to read does not exist."""
+
+
+class FileError(CpgwalkError, OSError):
+    """A file that cannot be read or written."""
+
+
+class SimulationError(CpgwalkError, RuntimeError):
+    """A simulation or integration whose state stopped being finite."""

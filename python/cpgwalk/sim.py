@@ -22,8 +22,6 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from .rollout import Rollout
 
-ModelError = _core.ModelError
-
 #: Names accepted by :meth:`WalkParams.preset`.
 PRESETS: tuple[str, ...] = tuple(_core.walk_preset_names())
 

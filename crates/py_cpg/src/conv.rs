@@ -13,7 +13,6 @@
 
 use cpg_core::Error;
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
 use crate::errors::core_err;
@@ -60,7 +59,7 @@ pub fn shape_err(name: &str, expected: &str, actual: &[usize]) -> PyErr {
 pub fn array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Array> {
     let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj
         .extract()
-        .map_err(|e| PyTypeError::new_err(format!("`{name}` must be an array of real numbers ({e})")))?;
+        .map_err(|e| crate::errors::wrong_type(format!("`{name}` must be an array of real numbers ({e})")))?;
     let shape = arr.shape().to_vec();
     let data: Vec<f64> = arr.as_array().iter().copied().collect();
     Ok(Array { data, shape })

@@ -2,7 +2,6 @@
 //! batches loop in Rust with the GIL released.
 
 use cpg_core::ik::{self, FootPoint, JOINT_NAMES, LegGeometry, LegLimits, Rotation3, Side, Vector3};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -20,14 +19,14 @@ fn geometry(obj: Option<&Bound<'_, PyAny>>) -> PyResult<LegGeometry> {
         Some(obj) => {
             let field = |name: &str| -> PyResult<f64> {
                 let value = obj.getattr(name).map_err(|_| {
-                    PyTypeError::new_err(format!(
+                    crate::errors::wrong_type(format!(
                         "`geometry` must have float attributes hip_offset_y, thigh, shank, ankle_height \
                          (a cpgwalk.LegGeometry), got {} without `{name}`",
                         type_name(obj)
                     ))
                 })?;
                 value.extract::<f64>().map_err(|_| {
-                    PyTypeError::new_err(format!(
+                    crate::errors::wrong_type(format!(
                         "`geometry.{name}` must be a real number, got {}",
                         type_name(&value)
                     ))
@@ -54,7 +53,7 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
 /// A `str` argument, with a `TypeError` naming it otherwise.
 fn string_arg(obj: &Bound<'_, PyAny>, name: &str, expected: &str) -> PyResult<String> {
     obj.extract::<String>()
-        .map_err(|_| PyTypeError::new_err(format!("`{name}` must be a str ({expected}), got {}", type_name(obj))))
+        .map_err(|_| crate::errors::wrong_type(format!("`{name}` must be a str ({expected}), got {}", type_name(obj))))
 }
 
 fn parse_side(obj: &Bound<'_, PyAny>) -> PyResult<Side> {

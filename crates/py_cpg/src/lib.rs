@@ -9,6 +9,7 @@ mod errors;
 mod feedback;
 mod generator;
 mod ik;
+mod model;
 mod optimize;
 mod oscillator;
 mod qea;
@@ -17,13 +18,13 @@ mod sim;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    errors::register(m)?;
     oscillator::register(m)?;
     generator::register(m)?;
     feedback::register(m)?;
     ik::register(m)?;
     analysis::register(m)?;
     qea::register(m)?;
+    model::register(m)?;
     sim::register(m)?;
     optimize::register(m)?;
     Ok(())

@@ -14,7 +14,7 @@ use hsr_sim::optimize::{
     Rescore, SearchSpace, WalkingObjective, optimize, resolve_bounds,
 };
 use numpy::PyArray1;
-use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -28,7 +28,7 @@ use crate::sim::options::{Opts, options_from, params_from};
 /// A non-negative integer argument, or a `ValueError` naming it.
 fn count(name: &str, value: i128) -> PyResult<u64> {
     u64::try_from(value)
-        .map_err(|_| PyValueError::new_err(format!("invalid parameter `{name}` = {value}: must be >= 0")))
+        .map_err(|_| crate::errors::invalid(format!("invalid parameter `{name}` = {value}: must be >= 0")))
 }
 
 fn names_from(names: Option<Vec<String>>) -> PyResult<Vec<ParamName>> {
@@ -212,7 +212,7 @@ fn optimize_walk<'py>(
             episode: options_from(d)?,
         }),
         (_, None) => {
-            return Err(PyValueError::new_err(
+            return Err(crate::errors::invalid(
                 "invalid parameter `rescore_options` = None: required when rescore_top > 0",
             ));
         }

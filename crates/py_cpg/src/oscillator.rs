@@ -7,7 +7,7 @@ use cpg_core::oscillator::{
     TAU_PER_A_TAU, TAU_PRIME_PER_A_TAU, WeightVariant,
 };
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -28,7 +28,7 @@ pub fn parse_name<T: std::str::FromStr<Err = Error>>(
             .get_type()
             .name()
             .map_or_else(|_| "?".to_string(), |n| n.to_string());
-        PyTypeError::new_err(format!("`{name}` must be a str ({expected}), got {t}"))
+        crate::errors::wrong_type(format!("`{name}` must be a str ({expected}), got {t}"))
     })?;
     s.parse().map_err(|e| {
         // The core's parse errors name a generic argument ("variant"); report the caller's name.
@@ -127,7 +127,7 @@ type StatePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 #[pyfunction]
 fn default_initial_state(py: Python<'_>, n: i64) -> PyResult<StatePair<'_>> {
     if n < 1 {
-        return Err(PyValueError::new_err(format!(
+        return Err(crate::errors::invalid(format!(
             "invalid parameter `n` = {n}: must be >= 1"
         )));
     }

@@ -3,7 +3,7 @@
 
 use cpg_core::qea::{Qea, QeaOptions, Termination};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -14,7 +14,7 @@ fn unsigned(name: &str, value: i128, max: u64) -> PyResult<u64> {
     u64::try_from(value)
         .ok()
         .filter(|v| *v <= max)
-        .ok_or_else(|| PyValueError::new_err(format!("invalid parameter `{name}` = {value}: must be in [0, {max}]")))
+        .ok_or_else(|| crate::errors::invalid(format!("invalid parameter `{name}` = {value}: must be in [0, {max}]")))
 }
 
 fn shape_str(shape: &[usize]) -> String {
@@ -85,7 +85,7 @@ impl PyQea {
 
     /// The population P(t) to evaluate, shape (P, D).
     fn ask<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        PyArray2::from_vec2(py, &self.inner.ask()).map_err(|e| PyValueError::new_err(e.to_string()))
+        PyArray2::from_vec2(py, &self.inner.ask()).map_err(|e| crate::errors::invalid(e.to_string()))
     }
 
     /// Scores the population `ask()` returned (shape (P,)) and advances one generation.
@@ -146,7 +146,7 @@ impl PyQea {
                             .get_type()
                             .name()
                             .map_or_else(|_| "?".to_string(), |n| n.to_string());
-                        PyTypeError::new_err(format!("the objective must return a float, got {kind}"))
+                        crate::errors::wrong_type(format!("the objective must return a float, got {kind}"))
                     })
                 })
                 .collect()
@@ -212,7 +212,7 @@ impl PyQea {
             .iter()
             .map(|&(lo, hi)| vec![lo, hi])
             .collect();
-        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+        PyArray2::from_vec2(py, &rows).map_err(|e| crate::errors::invalid(e.to_string()))
     }
 
     /// Q-bit angles theta, rad, shape (P, D * N); P(bit = 1) = sin(theta)^2.

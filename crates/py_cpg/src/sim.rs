@@ -4,48 +4,24 @@
 //! Walking parameters and episode options cross the boundary as `dict`s (the Python dataclasses'
 //! fields); they are parsed here, unknown keys refused, and validated once in `hsr_sim`.
 
-use std::path::Path;
-use std::sync::Arc;
-
 use hsr_sim::batch::{EpisodeSpec, run_episodes as run_batch};
 use hsr_sim::episode::run_episode;
-use hsr_sim::model::{LEG_JOINT_NAMES, RobotModel, SENSOR_NAMES, ServoConfig};
+use hsr_sim::model::LEG_JOINT_NAMES;
 use hsr_sim::params::{PRESET_NAMES, WalkParams};
 use hsr_sim::rollout::Rollout;
 use numpy::PyArray1;
-use pyo3::create_exception;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::conv;
-use crate::errors::core_err;
+pub(crate) use crate::errors::sim_err;
+pub(crate) use crate::model::{PyModel, model_arg};
 
 pub(crate) mod options;
 mod simulation;
 
 use options::{options_from, params_from, params_to};
 use simulation::PySimulation;
-
-create_exception!(
-    cpgwalk._core,
-    ModelError,
-    PyValueError,
-    "A robot model (URDF or servo config) that cannot be simulated: missing joint or sensor, invalid numbers, unreadable file content."
-);
-
-/// Converts an `hsr_sim` error into the matching Python exception.
-pub fn sim_err(e: hsr_sim::Error) -> PyErr {
-    use hsr_sim::Error as E;
-    match e {
-        E::File { not_found: true, .. } => PyFileNotFoundError::new_err(e.to_string()),
-        E::File { .. } => PyOSError::new_err(e.to_string()),
-        E::Read { .. } | E::MissingJoint(_) | E::MissingSensor(_) | E::InvalidModel { .. } => {
-            ModelError::new_err(e.to_string())
-        }
-        E::Core(c) => core_err(c),
-    }
-}
 
 fn flat<const N: usize>(rows: &[[f64; N]]) -> Vec<f64> {
     rows.iter().flatten().copied().collect()
@@ -110,111 +86,6 @@ pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &hsr_sim::rollout::Metrics) 
     Ok(d)
 }
 
-/// A validated robot model.
-#[pyclass(name = "Model", module = "cpgwalk._core", frozen)]
-pub struct PyModel {
-    pub(crate) inner: Arc<RobotModel>,
-}
-
-fn servo_arg(servo: Option<&str>) -> PyResult<Option<ServoConfig>> {
-    servo
-        .map(|s| {
-            if s.trim_start().starts_with('{') {
-                ServoConfig::from_json(s, "<servo>")
-            } else {
-                ServoConfig::from_file(Path::new(s))
-            }
-        })
-        .transpose()
-        .map_err(sim_err)
-}
-
-#[pymethods]
-impl PyModel {
-    #[new]
-    #[pyo3(signature = (urdf = None, servo = None))]
-    fn new(urdf: Option<std::path::PathBuf>, servo: Option<&str>) -> PyResult<Self> {
-        let servo = servo_arg(servo)?;
-        let inner = match urdf {
-            None => match servo {
-                None => RobotModel::hsr9(),
-                Some(s) => {
-                    RobotModel::from_urdf_str(hsr_sim::model::HSR9_URDF, "builtin:hsr9", Some(&s)).map_err(sim_err)?
-                }
-            },
-            Some(p) => RobotModel::from_urdf_file(&p, servo.as_ref()).map_err(sim_err)?,
-        };
-        Ok(PyModel { inner: Arc::new(inner) })
-    }
-
-    #[staticmethod]
-    #[pyo3(signature = (text, servo = None))]
-    fn from_string(text: &str, servo: Option<&str>) -> PyResult<Self> {
-        let servo = servo_arg(servo)?;
-        let inner = RobotModel::from_urdf_str(text, "<string>", servo.as_ref()).map_err(sim_err)?;
-        Ok(PyModel { inner: Arc::new(inner) })
-    }
-
-    #[getter]
-    fn name(&self) -> String {
-        self.inner.name.clone()
-    }
-
-    #[getter]
-    fn source(&self) -> String {
-        self.inner.source.clone()
-    }
-
-    #[getter]
-    fn total_mass(&self) -> f64 {
-        self.inner.total_mass()
-    }
-
-    #[getter]
-    fn joint_names(&self) -> Vec<&'static str> {
-        LEG_JOINT_NAMES.to_vec()
-    }
-
-    #[getter]
-    fn sensor_names(&self) -> Vec<Vec<&'static str>> {
-        SENSOR_NAMES.iter().map(|f| f.to_vec()).collect()
-    }
-
-    #[getter]
-    fn link_names(&self) -> Vec<String> {
-        self.inner.links.iter().map(|l| l.name.clone()).collect()
-    }
-
-    #[getter]
-    fn legs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let l = &self.inner.legs;
-        let d = PyDict::new(py);
-        d.set_item("hip_offset_y", l.hip_offset_y)?;
-        d.set_item("thigh", l.thigh)?;
-        d.set_item("shank", l.shank)?;
-        d.set_item("ankle_height", l.ankle_height)?;
-        Ok(d)
-    }
-
-    #[getter]
-    fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let v: Vec<f64> = self.inner.joints.iter().flat_map(|j| [j.lower, j.upper]).collect();
-        conv::pyarray2(py, v, 12, 2)
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "Model(name={:?}, source={:?}, total_mass={:.4})",
-            self.inner.name,
-            self.inner.source,
-            self.inner.total_mass()
-        )
-    }
-}
-
-pub(crate) fn model_arg(model: Option<&Bound<'_, PyModel>>) -> Arc<RobotModel> {
-    model.map_or_else(|| Arc::new(RobotModel::hsr9()), |m| m.get().inner.clone())
-}
 
 /// The named walking preset's fields (Python units: cm).
 #[pyfunction]
@@ -271,7 +142,7 @@ fn walk_many<'py>(
     model: Option<&Bound<'py, PyModel>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     if params.len() != seeds.len() {
-        return Err(PyValueError::new_err(format!(
+        return Err(crate::errors::invalid(format!(
             "`params` and `seeds` must have the same length, got {} and {}",
             params.len(),
             seeds.len()
@@ -302,7 +173,7 @@ fn walk_many<'py>(
 fn builtin_model_urdf(name: &str) -> PyResult<&'static str> {
     match name {
         "hsr9" => Ok(hsr_sim::model::HSR9_URDF),
-        _ => Err(PyValueError::new_err(format!(
+        _ => Err(crate::errors::invalid(format!(
             "unknown built-in model `name` = {name:?}: the built-in models are [\"hsr9\"]"
         ))),
     }
@@ -327,9 +198,7 @@ fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("ModelError", m.py().get_type::<ModelError>())?;
     m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
-    m.add_class::<PyModel>()?;
     m.add_class::<PySimulation>()?;
     m.add_function(wrap_pyfunction!(builtin_model_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(walk_preset, m)?)?;

@@ -5,7 +5,6 @@ use hsr_sim::episode::{EarlyStop, EpisodeOptions, Push};
 use hsr_sim::params::WalkParams;
 use hsr_sim::profile::PhysicsProfile;
 use hsr_sim::sim::SimParams;
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -35,7 +34,7 @@ impl<'a, 'py> Opts<'a, 'py> {
             Some(v) if v.is_none() => Ok(default),
             Some(v) => v.extract::<T>().map_err(|_| {
                 let t = v.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
-                PyTypeError::new_err(format!("`{key}` has the wrong type ({t}) for {}", self.what))
+                crate::errors::wrong_type(format!("`{key}` has the wrong type ({t}) for {}", self.what))
             }),
         }
     }
@@ -44,7 +43,7 @@ impl<'a, 'py> Opts<'a, 'py> {
         for k in self.dict.keys() {
             let k: String = k.extract()?;
             if !self.used.contains(&k) {
-                return Err(PyTypeError::new_err(format!("unknown {} option `{k}`", self.what)));
+                return Err(crate::errors::wrong_type(format!("unknown {} option `{k}`", self.what)));
             }
         }
         Ok(())

@@ -5,7 +5,6 @@ use hsr_sim::model::{LEG_JOINT_NAMES, TorqueModel};
 use hsr_sim::rollout::pose7;
 use hsr_sim::sim::Simulation;
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -122,14 +121,14 @@ impl PySimulation {
         let (data, [rows, _]) = conv::matrix(joint_targets, "joint_targets", None, Some(12))?;
         for (i, row) in data.chunks_exact(12).enumerate() {
             if let Some(k) = row.iter().position(|x| !x.is_finite()) {
-                return Err(PyValueError::new_err(format!(
+                return Err(crate::errors::invalid(format!(
                     "`joint_targets` of shape ({rows}, 12) has a non-finite value in row {i}: joint_targets[{i}, {k}] = {}",
                     row[k]
                 )));
             }
         }
         if max_speed.is_nan() || max_speed <= 0.0 {
-            return Err(PyValueError::new_err(format!(
+            return Err(crate::errors::invalid(format!(
                 "invalid parameter `max_speed` = {max_speed}: must be > 0"
             )));
         }
