@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cpgwalk import PatternGenerator
+from cpgwalk import InvalidParameterError, PatternGenerator
 from cpgwalk.analysis import gait_phases, period, phase_lag, upward_crossings
 
 DT = 1e-3
@@ -29,7 +29,9 @@ def test_period_of_sines(p: float, offset: float, amp: float, phase: float) -> N
 def test_phase_lag_recovers_the_shift(lag: float, p: float) -> None:
     a = np.cos(2 * np.pi * T / p)
     b = 0.3 + 2.0 * np.cos(2 * np.pi * T / p - lag)  # b lags a by `lag`
-    assert phase_lag(a, b, DT) == pytest.approx(lag, abs=1e-4)
+    got = phase_lag(a, b, DT)
+    assert -math.pi < got <= math.pi
+    assert math.remainder(got - lag, 2 * math.pi) == pytest.approx(0.0, abs=1e-4)  # pi and -pi + eps are one lag
 
 
 def test_lag_sign_convention_and_wrap() -> None:
@@ -54,11 +56,11 @@ def test_crossings_ignore_noise_near_the_mean() -> None:
 
 def test_gait_phases_of_the_paper_network() -> None:
     t = PatternGenerator().run(16.0, DT)
-    ph = gait_phases(t.outputs[4000:], DT)
+    ph = gait_phases(t.oscillator[4000:], DT)
     print(f"printed weights: period {ph.period:.4f} s, X-Z {ph.xz_lag_deg:.2f} deg, Z-COHY {ph.z_cohy_lag_deg:.3f} deg")
     assert ph.period == pytest.approx(0.8142, abs=1e-3)
-    with pytest.raises(ValueError, match="`outputs`"):
-        gait_phases(t.outputs[:, :5], DT)
+    with pytest.raises(InvalidParameterError, match="`oscillator`"):
+        gait_phases(t.oscillator[:, :5], DT)
 
 
 def test_refusals_name_the_argument() -> None:

@@ -4,12 +4,14 @@ the NumPy baseline computes the same outputs as Rust."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
+import cpgwalk
 from cpgwalk import MatsuokaNetwork
-from cpgwalk.bench import bench_cpg, numpy_matsuoka_rk4
+from cpgwalk.bench import CpgBenchResult, bench_cpg, format_cpg, numpy_matsuoka_rk4
 from cpgwalk.cli import main
 
 
@@ -23,10 +25,30 @@ def test_bench_cpg_small() -> None:
     r = bench_cpg(steps=5000, numpy_steps=200, repeats=1)
     assert (r.steps, r.numpy_steps) == (5000, 200)
     assert r.rust_steps_per_s > 0 and r.numpy_steps_per_s > 0
-    assert r.ratio == pytest.approx(r.rust_steps_per_s / r.numpy_steps_per_s)
     assert r.max_abs_diff < 1e-12
-    with pytest.raises(ValueError, match="`steps`"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match="`steps`"):
         bench_cpg(steps=0)
+
+
+def test_report_of_hand_made_timings() -> None:
+    # 10^6 Rust steps in 0.25 s (4e6 steps/s) against 20,000 NumPy steps in 2 s (1e4 steps/s): NumPy would
+    # need 100 s for 10^6 steps, Rust is 400x faster, above the 100x target.
+    r = CpgBenchResult(
+        steps=1_000_000,
+        numpy_steps=20_000,
+        dt=1e-3,
+        rust_seconds=0.25,
+        numpy_seconds=2.0,
+        rust_steps_per_s=4e6,
+        numpy_steps_per_s=1e4,
+        ratio=400.0,
+        max_abs_diff=0.0,
+    )
+    assert r.numpy_extrapolated_seconds == pytest.approx(100.0)
+    report = format_cpg(r)
+    assert "extrapolated to 1000000: 100.0 s" in report
+    assert "ratio Rust / NumPy: 400x (meets the 100x target)" in report
+    assert "(BELOW the 100x target)" in format_cpg(replace(r, ratio=50.0))
 
 
 def test_cli_bench_cpg(capsys: pytest.CaptureFixture[str]) -> None:

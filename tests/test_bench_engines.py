@@ -46,7 +46,7 @@ def test_replay_is_a_step_loop(targets: np.ndarray) -> None:
 def test_replay_reproduces_the_closed_loop_episode(targets: np.ndarray) -> None:
     p = cpgwalk.WalkParams.preset("walk")
     r = cpgwalk.walk(p, seed=0, steps=2, max_time=1.2)
-    out = cpgwalk.Simulation(stand_height=p.zc).replay(r.joint_targets)  # an episode stands at its Zc
+    out = cpgwalk.Simulation(stand_height=p.zc_m).replay(r.joint_targets)  # an episode stands at its Zc
     assert np.array_equal(out["torso_pose"], r.torso_pose)
     assert np.array_equal(out["sole_forces"], r.sole_forces)
 
@@ -55,14 +55,14 @@ def test_replay_refuses_bad_targets() -> None:
     sim = cpgwalk.Simulation()
     q = sim.stand_posture()
     for bad in (q, np.zeros((3, 11)), np.zeros((2, 12, 1))):
-        with pytest.raises(ValueError, match=r"joint_targets.*\(n, 12\)"):
+        with pytest.raises(cpgwalk.InvalidParameterError, match=r"joint_targets.*\(n, 12\)"):
             sim.replay(bad)
     rows = np.tile(q, (5, 1))
     rows[3, 7] = np.nan
-    with pytest.raises(ValueError, match=r"joint_targets.*row 3.*\[3, 7\]"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"joint_targets.*row 3.*\[3, 7\]"):
         sim.replay(rows)
     rows[3, 7] = np.inf
-    with pytest.raises(ValueError, match="row 3"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match="row 3"):
         sim.replay(rows)
     assert sim.time == 0.0  # nothing was simulated
     empty = sim.replay(np.zeros((0, 12)))

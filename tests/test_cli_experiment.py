@@ -9,6 +9,9 @@ from pathlib import Path
 import pytest
 
 from cpgwalk.cli import main
+from cpgwalk.experiments.common import read_csv
+
+HSR9 = Path(__file__).resolve().parents[1] / "assets" / "hsr9" / "hsr9.urdf"
 
 #: Short episodes and tiny optimizations: the command is under test, not the gaits.
 SHORT = ["--trials", "2", "--max-time", "1.0"]
@@ -36,6 +39,18 @@ def test_on_off_experiments_write_csv_png_summary(
     assert f"summary: {out / 'summary.md'}" in printed.out
     assert "holds" in printed.out or "reversed" in printed.out or "not resolved" in printed.out
     assert f"cpgwalk experiment {name} --trials 2 --seed 3 --max-time 1" in (out / "summary.md").read_text()
+
+
+def test_simulation_set_up_reaches_the_trials_and_the_reproduce_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    setup = ["--model", str(HSR9), "--physics", "fast", "--dt", "0.002"]
+    assert main(["experiment", "fig4", *SHORT, "--threads", "0", *setup]) == 0
+    out = tmp_path / "runs" / "experiment-fig4"
+    row = read_csv(out / "trials.csv")[0]
+    assert (row["model"], row["physics"], row["dt"]) == (str(HSR9), "fast", "0.002")
+    assert f"--max-time 1 --model {HSR9} --physics fast --dt 0.002" in (out / "summary.md").read_text()
 
 
 def test_fig5_command(tmp_path: Path) -> None:
@@ -74,7 +89,8 @@ def test_help(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     ("argv", "message"),
     [
         (["experiment", "fig3", "--trials", "1"], "trials must be an integer >= 2, got 1"),
-        (["experiment", "fig4", "--threads", "0"], "--threads must be at least 1, got 0"),
+        (["experiment", "fig3", "--physics", "slow", "--trials", "2"], "`physics`"),
+        (["experiment", "fig5", "--search-box", "-0.5"], "search_box must be in (0, 1)"),
         (["experiment", "fig5", "--runs", "1"], "runs must be an integer >= 2, got 1"),
         (["experiment", "fig5", "--ky", "200", "100"], "kys must be at least two distinct values"),
         (["experiment", "fig3", "--max-time", "-1", "--trials", "2"], "max_time"),

@@ -31,7 +31,7 @@ def test_gait_writes_csv_and_png(tmp_path: Path, capsys: pytest.CaptureFixture[s
 
 
 def test_gait_w15_without_lateral(tmp_path: Path) -> None:
-    report = run_gait(preset="sec3.4", weights="w15", duration=20.0, dt=0.005, out_dir=tmp_path, lateral=False)
+    report = run_gait(preset="sec3.4", variant="w15", duration=20.0, dt=0.005, out_dir=tmp_path, lateral=False)
     assert report.phases is not None
     assert report.phases.xz_lag_deg == pytest.approx(90.0, abs=0.5)
     assert report.phases.period == pytest.approx(4 * 0.5133, rel=1e-3)
@@ -44,6 +44,12 @@ def test_too_short_to_measure_still_writes(tmp_path: Path, capsys: pytest.Captur
     assert main(["gait", "--duration", "0.5", "--out", str(tmp_path)]) == 0
     assert "not measured" in capsys.readouterr().out
     assert (tmp_path / "gait.csv").exists() and (tmp_path / "gait.png").exists()
+
+
+def test_default_output_directory_is_runs_gait(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert main(["gait", "--duration", "0.5"]) == 0
+    assert {p.name for p in (tmp_path / "runs" / "gait").iterdir()} == {"gait.csv", "gait.png"}
 
 
 def test_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -30,14 +30,15 @@ def test_optimize_writes_the_three_files_and_walk_replays_them(tmp_path: Path) -
     assert [int(r["generation"]) for r in rows] == [0, 1]
     # The search's best is the first re-scored candidate; the result is the best of them on the accurate profile.
     candidates = best["rescore"]["candidates"]
-    assert float(rows[-1]["best"]) == candidates[0]["search_fitness"]
-    assert best["fitness"] in [c["search_fitness"] for c in candidates]
-    assert best["rescore"]["fitness"] == min(c["fitness"] for c in candidates)
-    assert [int(r["evaluations"]) for r in rows] == [4, 8]
+    assert float(rows[-1]["best"]) == candidates[0]["search_fun"]
+    assert best["fun"] in [c["search_fun"] for c in candidates]
+    assert best["rescore"]["fun"] == min(c["fun"] for c in candidates)
+    assert [int(r["nfev"]) for r in rows] == [4, 8]
     # Progress: one line per generation when stderr is not a terminal.
     progress = [line for line in run.stderr.splitlines() if line.startswith("gen ")]
     assert len(progress) == 2 and "best" in progress[0] and "eval/s" in progress[0]
-    assert "best fitness" in run.stdout and "replay: cpgwalk walk --params" in run.stdout
+    assert "best fitness" in run.stdout
+    assert f"replay: cpgwalk walk --params {out / 'best.json'} --seed 0 --steps 15 --physics accurate" in run.stdout
     assert "re-scored on accurate" in run.stdout and "early ends saved" in run.stdout
 
     replay = [sys.executable, "-m", "cpgwalk", "walk", "--params", str(out / "best.json"), "--steps", "2"]
@@ -56,9 +57,8 @@ def test_walk_replays_the_optimized_episode_exactly(tmp_path: Path, capsys: pyte
     assert main([*args, "--save", str(tmp_path / "w.rrd")]) == 0
     walked = json.loads(capsys.readouterr().out)
     # `walk` runs the accurate profile: it replays the re-scored episode (the search ran on the fast one).
-    rescored = best["rescore"]["metrics"]
-    assert walked["metrics"] == {k: v for k, v in rescored.items() if k != "end_reason"}
-    assert walked["end_reason"] == rescored["end_reason"]
+    assert walked["metrics"] == best["rescore"]["metrics"]
+    assert walked["end_reason"] == best["rescore"]["episodes"][0]["end_reason"]
 
 
 def test_resume_continues_to_the_same_result(tmp_path: Path) -> None:
@@ -68,9 +68,9 @@ def test_resume_continues_to_the_same_result(tmp_path: Path) -> None:
     assert main([*full, "--generations", "2", "--out", str(b)]) == 0
     assert main([*full, "--generations", "3", "--out", str(b), "--resume", str(b / "checkpoint.json")]) == 0
     ra, rb = (json.loads((d / "best.json").read_text()) for d in (a, b))
-    assert ra["fitness"] == rb["fitness"] and ra["x"] == rb["x"] and ra["metrics"] == rb["metrics"]
+    assert ra["fun"] == rb["fun"] and ra["x"] == rb["x"] and ra["metrics"] == rb["metrics"]
     ha, hb = ((d / "history.csv").read_text().splitlines() for d in (a, b))
-    strip = [",".join(line.split(",")[:5]) for line in ha]  # without wall_time
+    strip = [",".join(line.split(",")[:5]) for line in ha]  # without wall_time_s
     assert strip == [",".join(line.split(",")[:5]) for line in hb]
 
 
@@ -94,7 +94,9 @@ def test_save_records_the_fitness_curves_and_the_best_gait(tmp_path: Path) -> No
         (["--bounds", "ax=5"], "NAME=LO:HI"),
         (["--bounds", "ax=5:2"], "bounds[ax]"),
         (["--params", "nosuchpreset"], "nosuchpreset"),
-        (["--resume", "missing/checkpoint.json"], "no such file"),
+        (["--resume", "missing/checkpoint.json"], "No such file"),
+        (["--rescore-top", "-1"], "`rescore_top`"),
+        (["--physics", "slow"], "`physics`"),
         (["--episodes-per-candidate", "0"], "`episodes_per_candidate`"),
     ],
 )

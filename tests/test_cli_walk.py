@@ -33,9 +33,11 @@ def test_walk_end_to_end_writes_a_readable_recording_and_json(tmp_path: Path) ->
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
-    assert result["end_reason"] in {"steps", "fall", "time_limit", "numerical_failure"}
+    # The `walk` preset takes its second step at about 2 s, well inside the 3 s limit.
+    assert result["end_reason"] == "steps"
     assert result["steps_requested"] == 2 and result["recording"] == str(path)
-    assert set(result["metrics"]) >= {"steps"}
+    assert result["metrics"]["steps"] == 2 and len(result["step_times_s"]) == 2
+    assert result["sim_time_s"] == result["step_times_s"][-1] < result["max_time_s"] == 3.0
     assert f"saving the recording to {path}" in out.stderr
     rows = _entity_rows(path)
     ticks = result["ticks"]
@@ -44,21 +46,23 @@ def test_walk_end_to_end_writes_a_readable_recording_and_json(tmp_path: Path) ->
         assert rows[entity] == ticks, entity
 
 
-def test_walk_defaults_to_saving_walk_rrd_and_prints_a_table(
+def test_walk_defaults_to_saving_into_runs_walk_and_prints_a_table(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     monkeypatch.chdir(tmp_path)
     assert main(["walk", *TINY]) == 0
     captured = capsys.readouterr()
-    assert "walk.rrd (no sink given: default)" in captured.err
-    assert "rerun walk.rrd" in captured.err
-    assert (tmp_path / "walk.rrd").stat().st_size > 0
+    assert "runs/walk/walk.rrd (no sink given: default)" in captured.err
+    assert "rerun runs/walk/walk.rrd" in captured.err
+    assert (tmp_path / "runs" / "walk" / "walk.rrd").stat().st_size > 0
     lines = captured.out.splitlines()
     assert lines[0].split() == ["end", "reason", lines[0].split()[-1]]
     assert any(line.startswith("simulated ") for line in lines)
+    assert main(["walk", *TINY, "--out", "elsewhere"]) == 0
+    assert (tmp_path / "elsewhere" / "walk.rrd").stat().st_size > 0
 
 
-def test_params_file_accepts_fields_directly_or_under_params(
+def test_params_takes_a_preset_or_a_file_with_fields_directly_or_under_params(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     name = "sec3.1"
@@ -66,12 +70,17 @@ def test_params_file_accepts_fields_directly_or_under_params(
     direct, nested = tmp_path / "direct.json", tmp_path / "best.json"
     direct.write_text(json.dumps(fields))
     nested.write_text(json.dumps({"params": fields, "fitness": 1.0}))
-    results = []
-    for source in (["--preset", name], ["--params", str(direct)], ["--params", str(nested)]):
+    results, warnings = [], []
+    sources = (["--params", name], ["--params", str(direct)], ["--params", str(nested)], ["--preset", name])
+    for source in sources:
         assert main(["walk", *TINY, *source, "--json", "--save", str(tmp_path / "w.rrd")]) == 0
-        results.append(json.loads(capsys.readouterr().out))
+        captured = capsys.readouterr()
+        results.append(json.loads(captured.out))
+        warnings.append(captured.err)
     assert results[0]["params"] == fields
-    assert results[0] == results[1] == results[2]
+    assert results[0] == results[1] == results[2] == results[3]
+    assert "--preset is deprecated; use --params sec3.1" in warnings[3]
+    assert "deprecated" not in warnings[0]
 
 
 def test_switches_reach_the_simulation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -84,14 +93,16 @@ def test_switches_reach_the_simulation(tmp_path: Path, capsys: pytest.CaptureFix
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--preset", "no_such_gait"], "--preset no_such_gait"),
+        (["--params", "no_such_gait"], "--params no_such_gait: no such file"),
         (["--params", "{missing}"], "cannot read"),
         (["--params", "{bad_json}"], "not valid JSON"),
         (["--params", "{list_json}"], "expected a JSON object"),
-        (["--params", "{unknown_field}"], "unknown field(s) wings"),
+        (["--params", "{unknown_field}"], "unknown walking parameter `wings`"),
         (["--params", "{bad_value}"], "a_tau"),
-        (["--steps", "0"], "--steps must be at least 1"),
-        (["--model", "{missing}"], "no such file"),
+        (["--steps", "0"], "`steps` = 0"),
+        (["--physics", "slow"], "`physics`"),
+        (["--dt", "-1"], "`dt`"),
+        (["--model", "{missing}"], "No such file"),
         ([*TINY, "--save", "{missing_dir}/w.rrd"], "does not exist"),
     ],
 )

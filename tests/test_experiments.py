@@ -102,6 +102,12 @@ def test_judge_outcomes(high: list[float], low: list[float], outcome: str) -> No
     assert "a beats b" in v.sentence()
 
 
+def test_numbers_keep_four_significant_digits() -> None:
+    got = [common.fmt_num(x) for x in (15.0, 0.0712345, -0.0041234, 0.0)]
+    assert got == ["15.000", "0.07123", "-0.004123", "0.000"]
+    assert common.fmt_ci(mean_ci([0.004, 0.005, 0.006])) == "0.005000 ± 0.002484"
+
+
 def test_registry_lists_the_four_experiments() -> None:
     assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34"]
     for name, e in experiments.EXPERIMENTS.items():
@@ -133,20 +139,21 @@ def test_fig3_outputs_and_the_summary_recomputed_from_the_csv(tmp_path: Path) ->
         (g, c) for g in ("sec3.1", "walk") for c in ("lateral on", "lateral off")
     }
     for r in rows:
-        assert int(r["total_steps"]) == min(int(r["steps"]), 2)
+        assert int(r["total_steps"]) == min(int(float(r["steps"])), 2)
         assert r["lateral"] == ("1" if r["condition"] == "lateral on" else "0")
-        assert float(r["perr_mean_cm"]) >= 0.0 and float(r["speed_cm_s"]) == pytest.approx(100 * float(r["mean_speed"]))
+        assert float(r["perr_mean_m"]) >= 0.0 and "mean_speed" in r
     assert sorted({int(r["seed"]) for r in rows}) == [5, 6, 7]
     # recompute one mean and 95 % CI from the CSV by hand and find it in summary.md
     summary = (tmp_path / "fig3" / "summary.md").read_text()
     for gait, cond, col, heading in [
-        ("walk", "lateral off", "perr_mean_cm", "lateral error per tick (cm)"),
+        ("walk", "lateral off", "perr_mean_m", "lateral error per tick (m)"),
         ("sec3.1", "lateral on", "perr_sum", "lateral error sum (m)"),
     ]:
         x = np.array([float(r[col]) for r in rows if r["group"] == gait and r["condition"] == cond])
         mean, half = x.mean(), T_TABLE[2] * x.std(ddof=1) / math.sqrt(x.size)
         got_mean, got_half = _table_cell(summary, [gait, cond, "3"], heading)
-        assert got_mean == pytest.approx(mean, abs=6e-4) and got_half == pytest.approx(half, abs=6e-4)
+        tol = 0.6 * 10 ** -common.decimals(mean, half)  # both printed to the decimals of the larger
+        assert got_mean == pytest.approx(mean, abs=tol) and got_half == pytest.approx(half, abs=tol)
     assert "cpgwalk experiment fig3 --trials 3 --seed 5" in summary
     assert len(result.verdicts) == 6
 
@@ -158,15 +165,15 @@ def test_report_is_a_function_of_the_csv_alone(tmp_path: Path) -> None:
     # edit the CSV: one trial's lateral error; the rewritten summary follows it
     rows = _read(out / "trials.csv")
     target = [r for r in rows if r["group"] == "sec3.2" and r["condition"] == "feedback on"]
-    target[0]["perr_mean_cm"] = "10.0"
-    target[1]["perr_mean_cm"] = "12.0"
+    target[0]["perr_mean_m"] = "0.010"
+    target[1]["perr_mean_m"] = "0.012"
     common.write_csv(out / "trials.csv", rows)
     again = fig4.report(out)
-    assert _table_cell(again.summary, ["sec3.2", "feedback on", "2"], "lateral error per tick (cm)") == pytest.approx(
-        (11.0, T_TABLE[1] * np.std([10.0, 12.0], ddof=1) / math.sqrt(2)), abs=6e-4
+    assert _table_cell(again.summary, ["sec3.2", "feedback on", "2"], "lateral error per tick (m)") == pytest.approx(
+        (0.011, T_TABLE[1] * np.std([0.010, 0.012], ddof=1) / math.sqrt(2)), abs=6e-6
     )
-    verdict = next(v for v in again.verdicts if v.claim.metric == "perr_mean_cm" and "sec3.2" in v.claim.text)
-    assert verdict.difference.b.mean == pytest.approx(11.0)
+    verdict = next(v for v in again.verdicts if v.claim.metric == "perr_mean_m" and "sec3.2" in v.claim.text)
+    assert verdict.difference.b.mean == pytest.approx(0.011)
 
 
 def test_bad_sizes_are_refused_by_name(tmp_path: Path) -> None:
@@ -195,9 +202,10 @@ def test_fig5_optimizes_each_ky_and_summarizes_over_runs(tmp_path: Path) -> None
         assert r["ax"] == run["ax"] and r["k3"] == run["k3"]
     # the per-ky speed is the mean over runs of the run means, with its t interval over the 2 runs
     a = [r for r in rows if r["ky"] == "100.0"]
-    means = [np.mean([float(r["speed_cm_s"]) for r in a if r["run"] == k]) for k in ("0", "1")]
-    got = _table_cell(result.summary, ["A: kx 500, ky 100", "2", "2"], "speed (cm/s)")
-    assert got == pytest.approx((np.mean(means), T_TABLE[1] * np.std(means, ddof=1) / math.sqrt(2)), abs=6e-4)
+    means = [np.mean([float(r["mean_speed"]) for r in a if r["run"] == k]) for k in ("0", "1")]
+    got = _table_cell(result.summary, ["A: kx 500, ky 100", "2", "2"], "speed (m/s)")
+    want = (np.mean(means), T_TABLE[1] * np.std(means, ddof=1) / math.sqrt(2))
+    assert got == pytest.approx(want, abs=0.6 * 10 ** -common.decimals(*want))
     assert [(v.claim.unit, v.difference.paired) for v in result.verdicts] == [("run", True)] * 3
 
 

@@ -15,7 +15,7 @@ from cpgwalk.feedback import SENSOR_CORNERS
 
 
 def test_corner_order() -> None:
-    assert SENSOR_CORNERS == ("front_left", "front_right", "back_left", "back_right")
+    assert tuple(SENSOR_CORNERS) == ("front_left", "front_right", "back_left", "back_right")
 
 
 def test_hand_computed_example() -> None:

@@ -3,7 +3,6 @@ outputs, the lateral switch, presets, units (cm in, m out), the lifted foot's sw
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -12,8 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import cpgwalk
-from cpgwalk import PRESETS, GaitTrajectory, PatternGenerator
-from cpgwalk.generator import COMMANDED_COLUMNS
+from cpgwalk.generator import COMMANDED_COLUMNS, GAIT_PRESETS, GaitPreset, GaitTrajectory, PatternGenerator
 from cpgwalk.rollout import COMMANDED_COLUMNS as ROLLOUT_COLUMNS
 
 DT = 1e-3
@@ -22,7 +20,7 @@ DT = 1e-3
 def test_trajectories_are_eqs_4_to_8_of_the_outputs() -> None:
     ax, ay, az, zc = 3.0, 4.0, 1.2, 19.0  # cm
     traj = PatternGenerator(ax, ay, az, zc, 1.5).run(3.0, DT)
-    o = traj.outputs
+    o = traj.oscillator
     assert len(traj) == 3000 and o.shape == (3000, 6)
     x, z, y = o[:, 0] - o[:, 1], o[:, 2] - o[:, 3], o[:, 4] - o[:, 5]
     np.testing.assert_allclose(traj.plx, -ax / 100 * x, rtol=0, atol=1e-15)
@@ -32,13 +30,15 @@ def test_trajectories_are_eqs_4_to_8_of_the_outputs() -> None:
     np.testing.assert_allclose(traj.pcohy, ay / 100 * y, rtol=0, atol=1e-15)
     assert np.array_equal(traj.plx, -traj.prx)
     np.testing.assert_allclose(traj.time, DT * np.arange(1, 3001), rtol=1e-12)
+    assert traj.dt == DT and PatternGenerator().run(0.5).dt == DT
     assert traj.commanded.shape == (3000, 5) and COMMANDED_COLUMNS == ROLLOUT_COLUMNS
 
 
 def test_outputs_are_the_networks() -> None:
-    g = PatternGenerator.preset("sec3.2", weights="w15")
-    net = cpgwalk.MatsuokaNetwork.from_a_tau(1.5, "w15")
-    assert np.array_equal(g.run(1.0, DT).outputs, net.run(1000, DT))
+    g = PatternGenerator.preset("sec3.2", variant="w15")
+    net = cpgwalk.MatsuokaNetwork.from_a_tau(1.5, variant="w15")
+    assert np.array_equal(g.run(1.0, DT).oscillator, net.run(1000, DT))
+    assert np.array_equal(g.oscillator, net.outputs) and g.variant == "w15"
 
 
 def test_lateral_off_gives_zero_pcohy() -> None:
@@ -57,37 +57,43 @@ def test_step_and_run_agree_and_time_continues() -> None:
 
 
 def test_presets_hold_the_paper_values() -> None:
-    assert set(PRESETS) == {"sec3.1", "sec3.2", "sec3.4"}
-    p = PRESETS["sec3.1"]
+    assert set(GAIT_PRESETS) == {"sec3.1", "sec3.2", "sec3.4"}
+    p = GAIT_PRESETS["sec3.1"]
     assert (p.ax, p.az, p.a_tau, p.zc) == (2.0, 1.0, 1.5, 20.0)
-    p = PRESETS["sec3.2"]
+    d = PatternGenerator()
+    assert (d.ax, d.ay, d.az, d.zc, d.a_tau, d.lateral) == (p.ax, p.ay, p.az, p.zc, p.a_tau, p.lateral)
+    p = GAIT_PRESETS["sec3.2"]
     assert (p.ax, p.az, p.a_tau) == (3.0, 1.2, 1.5)
-    p = PRESETS["sec3.4"]
+    p = GAIT_PRESETS["sec3.4"]
     assert (p.ax, p.ay, p.az, p.a_tau) == (2.0, 3.0, 0.5, 4.0)
+    assert all(isinstance(q, GaitPreset) and q.name == name for name, q in GAIT_PRESETS.items())
     g = PatternGenerator.preset("sec3.4", ay=5.0)
-    assert g.params["ay"] == 5.0 and g.params["a_tau"] == 4.0 and g.params["tau"] == pytest.approx(0.42)
-    with pytest.raises(dataclasses.FrozenInstanceError):
+    assert g.ay == 5.0 and g.ax == 2.0 and g.a_tau == 4.0 and g.tau == pytest.approx(0.42)
+    with pytest.raises(AttributeError):
         p.ax = 1.0  # type: ignore[misc]
     with pytest.raises(ValueError, match="`preset`"):
         PatternGenerator.preset("sec9")
 
 
 def test_the_lifted_left_foot_swings_forward() -> None:
-    for weights in ("printed", "w15"):
-        g = PatternGenerator.preset("sec3.1", weights=weights)
+    for variant in ("printed", "w15"):
+        g = PatternGenerator.preset("sec3.1", variant=variant)
         t = g.run(12.0, DT)
         s = slice(4000, None)
         lifted = t.plz[s][:-1] < 0.20
         forward = np.diff(t.plx[s])[lifted] > 0
-        print(f"{weights}: while the left foot is lifted, PLX increases {100 * forward.mean():.1f}% of the time")
+        print(f"{variant}: while the left foot is lifted, PLX increases {100 * forward.mean():.1f}% of the time")
         assert forward.mean() > 0.85
 
 
-def test_result_is_a_frozen_dataclass() -> None:
+def test_result_is_a_frozen_record() -> None:
     t = PatternGenerator().run(0.01, DT)
-    assert isinstance(t, GaitTrajectory)
-    with pytest.raises(dataclasses.FrozenInstanceError):
+    assert isinstance(t, GaitTrajectory) and len(t) == 10
+    with pytest.raises(AttributeError):
         t.plx = t.prx  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        t.plx[0] = 1.0
+    assert t.plx is t.plx and t.commanded.flags.writeable is False
 
 
 @settings(max_examples=30, deadline=None)
@@ -112,8 +118,8 @@ def test_bad_values_are_named() -> None:
         g.run(1.0, -DT)
     with pytest.raises(ValueError, match="`feed`"):
         g.step(DT, np.zeros(5))
-    with pytest.raises(ValueError, match="`weights`"):
-        PatternGenerator(weights="w16")
+    with pytest.raises(ValueError, match="`variant`"):
+        PatternGenerator(variant="w16")
     with pytest.raises(ValueError, match="`weights`"):
         PatternGenerator(weights=np.zeros((4, 4)))
     with pytest.raises(TypeError):

@@ -33,8 +33,9 @@ SEC32: dict[str, Any] = {
 
 def reproducible(r: cpgwalk.OptimizeResult) -> dict[str, Any]:
     """Everything that must match between equivalent runs (the history without wall time)."""
-    h = {k: v.tolist() for k, v in r.history.items() if k != "wall_time"}
-    return {"history": h, "x": r.x.tolist(), "fitness": r.fitness, "metrics": r.metrics, "episodes": r.episodes}
+    h = {k: v.tolist() for k, v in r.history.to_dict().items() if k != "wall_time_s"}
+    episodes = [(e.seed, e.fitness, e.end_reason, e.metrics.to_dict(), e.error) for e in r.episodes]
+    return {"history": h, "x": r.x.tolist(), "fun": r.fun, "metrics": r.metrics.to_dict(), "episodes": episodes}
 
 
 def test_defaults_are_the_papers_eight_with_documented_bounds() -> None:
@@ -52,9 +53,12 @@ def test_one_and_two_threads_give_identical_results() -> None:
     one = optimize(threads=1, episodes_per_candidate=2, **SHORT)
     two = optimize(threads=2, episodes_per_candidate=2, **SHORT)
     assert reproducible(one) == reproducible(two)
-    assert one.evaluations == 12 and one.generations == 3
-    assert [e["seed"] for e in one.episodes] == [5, 6]
-    assert one.stopped == "generations"
+    assert one.nfev == 12 and one.nit == 3 and len(one.history) == 3
+    assert [e.seed for e in one.episodes] == [5, 6]
+    assert one.stop_reason == "generations"
+    # The result's metrics are the mean over its episodes.
+    for k in cpgwalk.Metrics.keys(one.metrics):
+        assert one.metrics[k] == pytest.approx(np.mean([e.metrics[k] for e in one.episodes]), rel=1e-12)
 
 
 def test_result_replays_and_the_objective_is_the_same_code_path(tmp_path: Path) -> None:
@@ -62,46 +66,53 @@ def test_result_replays_and_the_objective_is_the_same_code_path(tmp_path: Path) 
     # walking_objective (what CMA-ES uses) gives the optimizer's fitness bit for bit.
     common = {k: SHORT[k] for k in ("steps", "max_time", "seed")}
     f = walking_objective(r.x[None, :], threads=2, **common)
-    assert f.shape == (1,) and f[0] == r.fitness
+    assert f.shape == (1,) and f[0] == r.fun
     # The best's first episode, replayed by cpgwalk.walk on its seed: on the search's physics with early ends
     # it has the search metrics; on the default (accurate) physics, the re-scored metrics.
     seed = r.settings["episode_seeds"][0]
     searched = cpgwalk.walk(r.params, steps=3, max_time=3.0, seed=seed, physics="fast", early_stop=True)
-    assert searched.metrics == {k: v for k, v in r.metrics.items() if k != "end_reason"}
-    assert searched.end_reason == r.metrics["end_reason"]
-    assert r.settings["physics"] == "fast" and r.settings["rescore_physics"] == "accurate"
-    assert r.rescore_metrics is not None and r.rescore_fitness is not None
+    assert searched.metrics == r.metrics == r.episodes[0].metrics
+    assert searched.end_reason == r.episodes[0].end_reason
+    assert r.settings["episode_options"]["physics"] == "fast"
+    assert r.settings["rescore_options"]["physics"] == "accurate"
+    assert r.rescore_metrics is not None and r.rescore_fun is not None
     replayed = cpgwalk.walk(r.params, steps=3, max_time=3.0, seed=seed)
-    assert replayed.metrics == {k: v for k, v in r.rescore_metrics.items() if k != "end_reason"}
+    assert replayed.metrics == r.rescore_metrics
     f_exact = walking_objective(r.x[None, :], physics="accurate", early_stop=False, **common)
-    assert f_exact[0] == r.rescore_fitness
-    # best.json: the promised keys, and WalkParams that load back.
-    saved = json.loads(r.save(tmp_path / "best.json").read_text())
-    for key in ("params", "fitness", "metrics", "names", "seed", "kx", "ky", "rescore", "search_stats"):
+    assert f_exact[0] == r.rescore_fun
+    # The recorded episode options rebuild the same episodes.
+    again = cpgwalk.walk(r.params, seed=seed, options=cpgwalk.EpisodeOptions(**r.settings["rescore_options"]))
+    assert again.metrics == r.rescore_metrics
+    # best.json: the record's names, and WalkParams that load back.
+    saved = json.loads(Path(r.save(tmp_path / "best.json")).read_text())
+    assert saved == r.to_dict()
+    for key in ("params", "x", "fun", "nit", "nfev", "stop_reason", "metrics", "names", "seed", "settings"):
         assert key in saved, key
-    assert cpgwalk.WalkParams(**saved["params"]) == r.params
-    assert saved["fitness"] == r.fitness and saved["kx"] == 500.0 and saved["ky"] == 100.0
-    assert saved["rescore"]["fitness"] == r.rescore_fitness and saved["rescore"]["physics"] == "accurate"
+    assert cpgwalk.WalkParams.from_dict(saved["params"]) == r.params
+    assert saved["fun"] == r.fun and saved["settings"]["kx"] == 500.0 and saved["settings"]["ky"] == 100.0
+    assert saved["settings"]["fall_penalty"] == 1e5 and saved["nit"] == r.nit and saved["nfev"] == r.nfev
+    assert saved["rescore"]["fun"] == r.rescore_fun
+    assert saved["metrics"] == r.metrics.to_dict()
     assert saved["names"] == list(DEFAULT_NAMES)
 
 
 def test_the_result_is_the_best_re_scored_of_the_top_candidates() -> None:
     r = optimize(**SHORT | {"rescore_top": 3})
     assert 1 <= len(r.rescored) <= 3
-    search = [c["search_fitness"] for c in r.rescored]
-    assert search == sorted(search) and search[0] == r.history["best"][-1]
-    assert len({tuple(c["x"]) for c in r.rescored}) == len(r.rescored)
-    assert r.rescore_fitness == min(c["fitness"] for c in r.rescored)
+    search = [c.search_fun for c in r.rescored]
+    assert search == sorted(search) and search[0] == r.history.best[-1]
+    assert len({tuple(c.x) for c in r.rescored}) == len(r.rescored)
+    assert r.rescore_fun == min(c.fun for c in r.rescored)
     # Each re-scored fitness is the exact objective of its candidate.
-    xs = np.array([c["x"] for c in r.rescored])
+    xs = np.array([c.x for c in r.rescored])
     common = {k: SHORT[k] for k in ("steps", "max_time", "seed")}
     exact = walking_objective(xs, physics="accurate", early_stop=False, **common)
-    assert exact.tolist() == [c["fitness"] for c in r.rescored]
+    assert exact.tolist() == [c.fun for c in r.rescored]
     # Without re-scoring the result is the search's best.
     plain = optimize(**SHORT | {"rescore_top": 0})
-    assert plain.rescored == [] and plain.rescore_fitness is None and plain.fitness == plain.history["best"][-1]
+    assert plain.rescored == [] and plain.rescore_fun is None and plain.fun == plain.history.best[-1]
     st = plain.search_stats
-    assert st["episodes"] == plain.evaluations and sum(st["ends"].values()) == st["episodes"]
+    assert st["episodes"] == plain.nfev and sum(st["ends"].values()) == st["episodes"]
     assert 0 <= st["simulated_s"] <= st["full_length_s"] and 0.0 <= st["saved_share"] <= 1.0
 
 
@@ -114,7 +125,7 @@ def test_stop_after_k_generations_and_resume_gives_the_uninterrupted_result(tmp_
     ck = tmp_path / "checkpoint.json"
     seen: list[int] = []
 
-    def stop_after_two(record: cpgwalk.GenerationProgress) -> None:
+    def stop_after_two(record: cpgwalk.GenerationRecord) -> None:
         seen.append(record.generation)
         if record.generation == 1:
             raise Halt  # an exception from progress stops the run after the checkpoint is written
@@ -139,25 +150,25 @@ def test_stop_after_k_generations_and_resume_gives_the_uninterrupted_result(tmp_
 def test_ctrl_c_stops_cleanly_with_the_best_so_far() -> None:
     # The interrupt comes from the run's own progress (after generation 1), not a wall-clock timer, so a
     # loaded machine cannot let the whole run finish first.
-    def interrupt_after_generation_1(p: cpgwalk.GenerationProgress) -> None:
+    def interrupt_after_generation_1(p: cpgwalk.GenerationRecord) -> None:
         if p.generation == 1:
             os.kill(os.getpid(), signal.SIGINT)
 
     r = optimize(**SHORT | {"generations": 30}, progress=interrupt_after_generation_1)
-    assert r.stopped == "stopped"
-    assert r.generations == 2
-    assert r.fitness in [c["search_fitness"] for c in r.rescored]
-    assert r.rescored[0]["search_fitness"] == r.history["best"][-1]
-    assert math.isfinite(r.fitness)
+    assert r.stop_reason == "stopped"
+    assert r.nit == 2
+    assert r.fun in [c.search_fun for c in r.rescored]
+    assert r.rescored[0].search_fun == r.history.best[-1]
+    assert math.isfinite(r.fun)
 
 
 def test_a_short_walking_optimization_improves_over_its_first_generation() -> None:
     """Recorded (seed 0, population 6, 5 generations, 6-step episodes around sec3.2): best per generation
     12960, 6777, 6777, 6777, 6777; sec3.2 itself scores 23967 (the Rust test optimize_improves agrees)."""
     r = optimize(population=6, generations=5, seed=0, **SEC32)
-    print("best per generation:", np.round(r.history["best"]).tolist(), "x:", np.round(r.x, 3).tolist())
-    assert r.fitness < r.history["best"][0]
-    assert np.all(np.diff(r.history["best"]) <= 0)
+    print("best per generation:", np.round(r.history.best).tolist(), "x:", np.round(r.x, 3).tolist())
+    assert r.fun < r.history.best[0]
+    assert np.all(np.diff(r.history.best) <= 0)
 
 
 def test_an_objective_failure_gets_the_documented_penalty() -> None:
@@ -174,10 +185,10 @@ def test_an_objective_failure_gets_the_documented_penalty() -> None:
         physics="accurate",
         rescore_top=0,
     )
-    assert r.metrics["end_reason"] == "numerical_failure"
+    assert [e.end_reason for e in r.episodes] == ["numerical_failure"]
     # kx / 0.01 m/s + ky sum|Perr| + 2 BP (cpg_core::fitness)
     expected = 500.0 / 0.01 + 100.0 * r.metrics["perr_sum"] + 2 * 1e5
-    assert r.fitness == pytest.approx(expected, rel=1e-12)
+    assert r.fun == pytest.approx(expected, rel=1e-12)
     f = walking_objective(
         np.full((2, 3), 5e307), names=("k1", "k2", "k3"), bounds=bounds, steps=3, max_time=3.0, physics="accurate"
     )
@@ -199,7 +210,6 @@ def test_an_objective_failure_gets_the_documented_penalty() -> None:
         ({"population": 0}, ValueError, r"`population`"),
         ({"generations": 0}, ValueError, r"`generations`"),
         ({"population": -1}, ValueError, r"`population`"),
-        ({"threads": 0}, ValueError, r"`threads`"),
         ({"episodes_per_candidate": 0}, ValueError, r"`episodes_per_candidate`"),
         ({"bits": 0}, ValueError, r"`bits`"),
         ({"kx": math.nan}, ValueError, r"`kx`"),
@@ -210,8 +220,9 @@ def test_an_objective_failure_gets_the_documented_penalty() -> None:
     ],
 )
 def test_bad_input_is_refused_naming_it(kwargs: dict[str, Any], error: type[Exception], match: str) -> None:
-    with pytest.raises(error, match=match):
+    with pytest.raises(error, match=match) as excinfo:
         optimize(**SHORT | kwargs)
+    assert isinstance(excinfo.value, cpgwalk.CpgwalkError)
 
 
 def test_walking_objective_checks_its_rows() -> None:

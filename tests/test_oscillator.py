@@ -41,7 +41,8 @@ def test_defaults_are_a_tau_1_5_and_match_from_a_tau() -> None:
     assert (b.tau, b.tau_prime) == pytest.approx((0.105 * 1.5, 0.132 * 1.5))
     assert np.array_equal(a.run(100, DT), b.run(100, DT))
     assert len(a) == a.n == 6 and a.weights.shape == (6, 6)
-    assert np.array_equal(MatsuokaNetwork("w15").weights, paper_weights("w15"))
+    assert np.array_equal(MatsuokaNetwork(variant="w15").weights, paper_weights("w15"))
+    assert (a.variant, MatsuokaNetwork(weights=paper_weights()).variant) == ("printed", None)
 
 
 def test_default_state_and_explicit_state() -> None:
@@ -116,7 +117,7 @@ def test_period_is_proportional_to_a_tau(variant: str) -> None:
     ratios = []
     for a_tau in (0.5, 1.0, 1.5, 2.0, 4.0):
         n = int(25 * 0.55 * a_tau / DT)
-        o = MatsuokaNetwork.from_a_tau(a_tau, variant).run(n, DT)[n // 5 :]
+        o = MatsuokaNetwork.from_a_tau(a_tau, variant=variant).run(n, DT)[n // 5 :]
         p = period(o[:, 0] - o[:, 1], DT)
         ratios.append(p / a_tau)
         print(f"{variant}: A_tau {a_tau}: period {p:.5f} s, period/A_tau {p / a_tau:.5f} s")
@@ -126,7 +127,7 @@ def test_period_is_proportional_to_a_tau(variant: str) -> None:
 
 @pytest.mark.parametrize(("variant", "xz_deg"), [("printed", 75.23), ("w15", 90.0)])
 def test_paper_phase_differences(variant: str, xz_deg: float) -> None:
-    o = MatsuokaNetwork.from_a_tau(1.5, variant).run(20_000, DT)[4000:]
+    o = MatsuokaNetwork.from_a_tau(1.5, variant=variant).run(20_000, DT)[4000:]
     ph = gait_phases(o, DT)
     print(f"{variant}: X-Z lag {ph.xz_lag_deg:.3f} deg (paper 90), Z-COHY lag {ph.z_cohy_lag_deg:.4f} deg (paper 0)")
     assert ph.xz_lag_deg == pytest.approx(xz_deg, abs=0.3)
@@ -205,14 +206,14 @@ def test_non_finite_values_anywhere_are_named(bad: float, index: int, which: str
         w = paper_weights()
         w[index, 0] = bad
         with pytest.raises(ValueError, match=rf"`weights\[{index * 6}\]`"):
-            MatsuokaNetwork(w)
+            MatsuokaNetwork(weights=w)
 
 
 def test_wrong_shapes_are_value_errors() -> None:
     with pytest.raises(ValueError, match="`weights`"):
-        MatsuokaNetwork(np.zeros((3, 4)))
+        MatsuokaNetwork(weights=np.zeros((3, 4)))
     with pytest.raises(ValueError, match="`weights`"):
-        MatsuokaNetwork(np.zeros(36))
+        MatsuokaNetwork(weights=np.zeros(36))
     with pytest.raises(ValueError, match="`u`"):
         MatsuokaNetwork(u=np.zeros(5))
     with pytest.raises(ValueError, match="`v`"):
@@ -231,8 +232,12 @@ def test_wrong_shapes_are_value_errors() -> None:
 def test_unknown_names_and_wrong_types() -> None:
     with pytest.raises(ValueError, match="`variant`"):
         paper_weights("w14")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match="`weights`"):
-        MatsuokaNetwork("w14")
+    with pytest.raises(ValueError, match="`variant`"):
+        MatsuokaNetwork(variant="w14")
+    with pytest.raises(TypeError, match="`weights` must be an \\(N, N\\) array, got the str 'w15'"):
+        MatsuokaNetwork(weights="w15")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="not both"):
+        MatsuokaNetwork(variant="w15", weights=paper_weights("w15"))
     with pytest.raises(ValueError, match="`integrator`"):
         MatsuokaNetwork(integrator="rk2")  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="`variant`"):
@@ -251,4 +256,5 @@ def test_unknown_names_and_wrong_types() -> None:
 
 def test_public_names() -> None:
     assert cpgwalk.WEIGHT_VARIANTS == ("printed", "w15")
-    assert cpgwalk.MatsuokaNetwork is MatsuokaNetwork
+    assert cpgwalk.MatsuokaNetwork is MatsuokaNetwork is cpgwalk._core.MatsuokaNetwork
+    assert "tau_prime" in (MatsuokaNetwork.__doc__ or "") and (MatsuokaNetwork.run.__doc__ or "").strip()

@@ -28,9 +28,9 @@ def test_the_profiles_and_their_settings() -> None:
 
 
 def test_an_unknown_profile_is_refused_by_name() -> None:
-    with pytest.raises(ValueError, match=r"`physics`.*quick"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"`physics`.*quick"):
         Simulation(physics="quick")
-    with pytest.raises(ValueError, match=r"`physics`.*quick"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"`physics`.*quick"):
         walk("walk", steps=1, physics="quick")
 
 
@@ -85,9 +85,9 @@ def test_a_robot_tipping_over_ends_as_falling_with_the_steps_of_its_fall() -> No
 
 
 def test_early_stop_thresholds_are_checked() -> None:
-    with pytest.raises(ValueError, match="no_step_time"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match="no_step_time"):
         walk("walk", steps=1, early_stop=True, no_step_time=0.0)
-    with pytest.raises(ValueError, match="falling_tilt"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match="falling_tilt"):
         walk("walk", steps=1, early_stop=True, falling_tilt=1.0)  # not below fall_tilt (0.8 rad)
 
 

@@ -49,27 +49,30 @@ def test_tell_advances_and_records_history() -> None:
     for _ in range(5):
         xs = q.ask()
         q.tell(np.sum(xs**2, axis=1))
-    assert (q.generation, q.evaluations, q.population, q.dimension) == (5, 50, 10, 2)
+    assert (q.generation, q.nfev, q.population, q.dimension) == (5, 50, 10, 2)
     h = q.history
     np.testing.assert_array_equal(h.generation, np.arange(5))
-    np.testing.assert_array_equal(h.evaluations, np.arange(1, 6) * 10)
+    np.testing.assert_array_equal(h.nfev, np.arange(1, 6) * 10)
     assert np.all(np.diff(h.best) <= 0) and np.all(h.best <= h.mean) and np.all(h.mean <= h.worst)
     assert np.all(np.diff(h.wall_time_s) >= 0)
     best = q.best
     assert best is not None
-    assert best.f == h.best[-1] and best.f == pytest.approx(sphere(best.x))
+    assert best[1] == h.best[-1] and best[1] == pytest.approx(sphere(best[0]))
 
 
 def test_qea_minimize_equals_the_ask_tell_loop_and_reaches_the_sphere_target() -> None:
     r = qea_minimize(sphere, [(-5.0, 5.0)] * 8, generations=None, max_evaluations=10_000, target=1e-3, seed=0)
-    assert r.reason == "target" and r.f <= 1e-3 and r.evaluations <= 10_000
-    assert r.x.shape == (8,) and r.f == pytest.approx(sphere(r.x))
+    assert r.stop_reason == "target" and r.fun <= 1e-3 and r.nfev <= 10_000
+    assert r.x.shape == (8,) and r.fun == pytest.approx(sphere(r.x))
     q = QEA([(-5.0, 5.0)] * 8, seed=0)
-    while q.evaluations < r.evaluations:
+    while q.nfev < r.nfev:
         q.tell([sphere(x) for x in q.ask()])
     assert q.best is not None
-    np.testing.assert_array_equal(q.best.x, r.x)
+    np.testing.assert_array_equal(q.best[0], r.x)
     np.testing.assert_array_equal(q.history.best, r.history.best)
+    assert (r.nit, len(r.history)) == (q.generation, q.generation)
+    # One set of names: the History columns are the checkpoint's history keys.
+    assert set(r.history.columns) == set(json.loads(q.state_json())["history"][0])
 
 
 def test_resume_from_state_json_equals_the_uninterrupted_run() -> None:
@@ -88,21 +91,21 @@ def test_resume_from_state_json_equals_the_uninterrupted_run() -> None:
     assert resumed.run(rastrigin, generations=60) == "generations"
     assert reproducible(resumed) == reproducible(whole)
     assert resumed.best is not None and whole.best is not None
-    np.testing.assert_array_equal(resumed.best.x, whole.best.x)
+    np.testing.assert_array_equal(resumed.best[0], whole.best[0])
 
 
 def test_nan_fitness_is_scored_worst_and_counted() -> None:
     q = QEA([(0.0, 1.0)], population=4)
     q.tell([np.nan, 2.0, np.nan, 3.0])
     assert q.nan_evaluations == 2
-    assert q.best is not None and q.best.f == 2.0
+    assert q.best is not None and q.best[1] == 2.0
     assert q.history.worst[0] == math.inf
 
     r = qea_minimize(lambda x: math.nan, [(0.0, 1.0)], generations=3)
-    assert (r.f, r.nan_evaluations, r.evaluations) == (math.inf, 30, 30)
+    assert (r.fun, r.nan_evaluations, r.nfev) == (math.inf, 30, 30)
 
     r = qea_minimize(lambda x: math.nan if x[0] < 0 else float((x[0] - 1) ** 2), [(-5.0, 5.0)], generations=100)
-    assert 0 < r.nan_evaluations < r.evaluations and r.x[0] >= 0 and r.f < 1e-3
+    assert 0 < r.nan_evaluations < r.nfev and r.x[0] >= 0 and r.fun < 1e-3
 
 
 def test_an_exception_in_the_objective_propagates_and_keeps_the_state() -> None:
@@ -130,7 +133,7 @@ def test_a_non_numeric_objective_is_a_type_error() -> None:
         qea_minimize(lambda x: "fast", [(0.0, 1.0)])  # type: ignore[arg-type,return-value]
     # NumPy scalars and 0-d values are fine.
     r = qea_minimize(lambda x: np.float32(x[0]), [(0.0, 1.0)], generations=2)  # type: ignore[arg-type,return-value]
-    assert r.evaluations == 20
+    assert r.nfev == 20
 
 
 @pytest.mark.parametrize(
@@ -203,5 +206,5 @@ def test_any_float_bounds_construct_or_raise_value_error(lo: float, hi: float) -
 
 
 def test_public_names() -> None:
-    for name in ["QEA", "QeaBest", "QeaHistory", "QeaResult", "qea_minimize"]:
+    for name in ["QEA", "History", "QeaResult", "qea_minimize"]:
         assert name in cpgwalk.__all__

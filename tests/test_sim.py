@@ -3,14 +3,24 @@ bad input, numerical failure and the control-rate Simulation."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import pickle
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk import EpisodeOptions, Model, ModelError, Simulation, WalkParams
+from cpgwalk import (
+    EpisodeOptions,
+    InvalidParameterError,
+    MissingFileError,
+    Model,
+    ModelError,
+    Simulation,
+    WalkParams,
+)
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +54,7 @@ def test_models_that_cannot_be_simulated_are_refused(tmp_path) -> None:
         Model.from_string(text.replace('<mass value="0.12"/>', '<mass value="-0.12"/>', 1))
     with pytest.raises(ModelError, match="cannot read model"):
         Model.from_string("<robot name='x'><link name='a'>")
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(MissingFileError):
         Model(tmp_path / "missing.urdf")
     with pytest.raises(ModelError, match="servo"):
         Model(servo='{"kp": 1}')
@@ -59,16 +69,65 @@ def test_presets_and_parameter_checks() -> None:
     p = WalkParams.preset("sec3.1")
     assert (p.ax, p.az, p.a_tau, p.feedback) == (2.0, 1.0, 1.5, False)
     assert WalkParams.preset("sec3.4").a_tau == 4.0
-    with pytest.raises(ValueError, match=r"sec3\.2"):
+    with pytest.raises(InvalidParameterError, match=r"sec3\.2"):
         WalkParams.preset("trot")
-    with pytest.raises(ValueError, match=r"`ay` = NaN"):
+    with pytest.raises(InvalidParameterError, match=r"`ay` = NaN"):
         p.replace(ay=math.nan).validate()
-    with pytest.raises(ValueError, match="zc"):
-        p.replace(zc=-1.0).validate()
-    with pytest.raises(ValueError, match="variant"):
-        p.replace(variant="w42").validate()
+    with pytest.raises(InvalidParameterError, match="zc"):
+        p.replace(zc=-1.0)
+    with pytest.raises(InvalidParameterError, match="variant"):
+        p.replace(variant="w42")
+    with pytest.raises(InvalidParameterError, match="ax"):
+        WalkParams(math.inf, 3.0, 1.0, 20.0, 1.5, 0.0, 0.0, 0.0)  # checked when made
+    assert p.validate() == p
     g = WalkParams.preset("walk").commanded_gait()
-    assert 0.5 < g["period"] < 1.5 and g["speed"] == pytest.approx(2 * g["stride"] / g["period"])
+    assert 0.5 < g["period"] < 1.5
+
+
+def test_walk_params_are_a_frozen_record_that_round_trips() -> None:
+    p = WalkParams.preset("walk")
+    assert p.zc_m == pytest.approx(p.zc / 100.0)  # Zc is in cm, zc_m in metres
+    assert WalkParams.from_dict(p.to_dict()) == p and hash(WalkParams.from_dict(p.to_dict())) == hash(p)
+    assert pickle.loads(pickle.dumps(p)) == p
+    q = p.replace(ax=3.0)
+    assert (q.ax, p.ax) == (3.0, WalkParams.preset("walk").ax)  # replace makes a new record
+    with pytest.raises(AttributeError):
+        p.ax = 1.0  # type: ignore[misc]
+    assert not dataclasses.is_dataclass(p)
+
+
+def test_rollout_metrics_are_floats_by_attribute_and_key(walk_rollout) -> None:
+    m = walk_rollout.metrics
+    assert list(m) == m.keys() == list(cpgwalk._core.METRIC_NAMES)
+    assert set(m.keys()) >= {"steps", "T1", "distance", "T1_over_d", "mean_speed", "perr_sum", "duration"}
+    for key in m:
+        assert m[key] == getattr(m, key) == m.to_dict()[key] and isinstance(m[key], float), key
+    assert "steps" in m and "end_reason" not in m and len(m) == len(m.to_dict())
+
+
+def test_simulation_stands_at_a_height_in_metres() -> None:
+    low, high = Simulation(stand_height=0.18), Simulation(stand_height=0.21)
+    assert high.observe().torso_pose[2] - low.observe().torso_pose[2] == pytest.approx(0.03, abs=1e-6)
+    with pytest.raises(InvalidParameterError, match="leg's reach"):
+        Simulation(stand_height=19.8)  # centimetres are refused: beyond the leg's reach
+
+
+def test_commanded_gait_matches_the_controllers_pattern_and_the_steps(walk_rollout) -> None:
+    # Open loop (no feedback), once the ramp is over and the network has settled, the PLX the controller
+    # commands has the period and peak-to-peak stride that commanded_gait measures on the network alone.
+    p = WalkParams.preset("sec3.1")
+    g = p.commanded_gait()
+    r = cpgwalk.walk(p, max_time=8.0, options=EpisodeOptions(record_links=False))
+    settled = r.time > 3.0
+    t, plx = r.time[settled], r.commanded[settled, 0] - r.commanded[settled, 0].mean()
+    up = np.flatnonzero((plx[:-1] < 0) & (plx[1:] >= 0))
+    crossings = t[up] - plx[up] / (plx[up + 1] - plx[up]) * (t[up + 1] - t[up])
+    assert len(crossings) >= 4
+    assert np.diff(crossings) == pytest.approx(g["period"], rel=2e-3)
+    assert np.ptp(plx) == pytest.approx(g["stride"], rel=2e-3)
+    # The speed counts two steps per period: the walking robot's touchdowns come about half a period apart.
+    g = WalkParams.preset("walk").commanded_gait()
+    assert np.diff(walk_rollout.step_times).mean() == pytest.approx(g["period"] / 2, rel=0.1)
 
 
 def test_walk_preset_walks_fifteen_steps_forward(walk_rollout) -> None:
@@ -76,7 +135,12 @@ def test_walk_preset_walks_fifteen_steps_forward(walk_rollout) -> None:
     m = r.metrics
     assert r.end_reason == "steps" and m["steps"] == 15
     assert m["distance"] > 0 and m["mean_speed"] >= 0.25 * m["commanded_speed"]
-    assert m["T1_over_d"] == pytest.approx(m["T1"] / m["distance"])
+    # T1 and d against the recorded trajectory: the episode ends on the 15th touchdown, T1 counts from the
+    # end of the 0.5 s standing phase, d is the torso's advance along x (the initial heading).
+    assert r.time[-1] == r.step_times[-1]
+    assert m["T1"] == pytest.approx(r.step_times[-1] - 0.5)
+    assert m["distance"] == pytest.approx(r.torso_pose[-1, 0] - r.torso_pose[0, 0], abs=1e-4)
+    assert m["T1_over_d"] == pytest.approx((r.time[-1] - 0.5) / (r.torso_pose[-1, 0] - r.torso_pose[0, 0]), rel=1e-3)
     t = r.n_ticks
     assert r.oscillator.shape == (t, 6) and r.commanded.shape == (t, 5)
     assert r.joint_targets.shape == (t, 12) and r.joint_angles.shape == (t, 12)
@@ -106,19 +170,19 @@ def test_same_seed_same_rollout_different_seed_differs() -> None:
 
 
 def test_bad_input_gives_clear_errors() -> None:
-    with pytest.raises(ValueError, match="`dt`"):
+    with pytest.raises(InvalidParameterError, match="`dt`"):
         cpgwalk.walk("walk", dt=0.0)
-    with pytest.raises(ValueError, match="`dt`"):
+    with pytest.raises(InvalidParameterError, match="`dt`"):
         Simulation(dt=-0.001)
-    with pytest.raises(ValueError, match="control_period"):
+    with pytest.raises(InvalidParameterError, match="control_period"):
         cpgwalk.walk("walk", control_period=0.0015)
-    with pytest.raises(ValueError, match="steps"):
+    with pytest.raises(InvalidParameterError, match="steps"):
         cpgwalk.walk("walk", steps=0)
     with pytest.raises(TypeError):
         cpgwalk.walk("walk", warp_speed=9)
-    with pytest.raises(ValueError, match="a_tau"):
+    with pytest.raises(InvalidParameterError, match="a_tau"):
         cpgwalk.walk(WalkParams.preset("walk").replace(a_tau=-1.0))
-    with pytest.raises(ValueError, match="ax"):
+    with pytest.raises(InvalidParameterError, match="ax"):
         cpgwalk.walk(WalkParams.preset("walk").replace(ax=math.inf))
 
 
@@ -126,7 +190,7 @@ def test_absurd_gains_end_in_numerical_failure_with_finite_metrics() -> None:
     p = WalkParams.preset("walk").replace(k1=1e308, k2=1e308, k3=1e308)
     r = cpgwalk.walk(p, max_time=3.0)
     assert r.end_reason == "numerical_failure"
-    assert all(math.isfinite(v) for v in r.metrics.values())
+    assert all(math.isfinite(v) for v in r.metrics.to_dict().values())
 
 
 def test_standing_simulation_carries_the_weight() -> None:
@@ -158,7 +222,7 @@ def test_fixed_base_mode_holds_the_torso_in_the_air() -> None:
         o = sim.step(q)
     assert np.all(o.sole_forces == 0.0)
     assert o.torso_pose[2] == z0
-    with pytest.raises(ValueError, match=r"joint_targets\[2\]"):
+    with pytest.raises(InvalidParameterError, match=r"joint_targets\[2\]"):
         sim.step(np.where(np.arange(12) == 2, np.nan, q))
-    with pytest.raises(ValueError, match="joint_targets"):
+    with pytest.raises(InvalidParameterError, match="joint_targets"):
         sim.step(q[:6])

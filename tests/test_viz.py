@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 from collections import Counter
 from pathlib import Path
 
@@ -125,7 +124,7 @@ def test_measured_pattern_inverts_the_generator_convention(rollout: Rollout) -> 
 
 def test_rollouts_without_link_poses_log_everything_else(rollout: Rollout, tmp_path: Path) -> None:
     # walk_many's default (record_links=False): link_poses has shape (0, 0, 7).
-    bare = dataclasses.replace(rollout, link_poses=np.zeros((0, 0, 7)))
+    bare = rollout.replace(link_poses=np.zeros((0, 0, 7)))
     path = tmp_path / "bare.rrd"
     rec = rr.RecordingStream("cpgwalk_test")
     rec.save(path)
@@ -140,18 +139,18 @@ def test_rollouts_without_link_poses_log_everything_else(rollout: Rollout, tmp_p
 def test_inconsistent_rollouts_are_refused(rollout: Rollout) -> None:
     rec = rr.RecordingStream("cpgwalk_test")
     rec.memory_recording()
-    short = dataclasses.replace(rollout, oscillator=rollout.oscillator[:-1])
-    with pytest.raises(ValueError, match=r"rollout\.oscillator has shape"):
+    short = rollout.replace(oscillator=rollout.oscillator[:-1])
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"rollout\.oscillator has shape"):
         viz.log_rollout(short, rec)
-    steps = dataclasses.replace(rollout, step_feet=np.append(rollout.step_feet, 0))
-    with pytest.raises(ValueError, match="step events disagree"):
+    steps = rollout.replace(step_feet=np.append(rollout.step_feet, 0))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="step events disagree"):
         viz.log_rollout(steps, rec)
 
 
 def test_logging_needs_a_recording(rollout: Rollout) -> None:
     if rr.get_data_recording() is not None:
         pytest.skip("a global recording is active in this process")
-    with pytest.raises(ValueError, match="no Rerun recording"):
+    with pytest.raises(cpgwalk.InvalidParameterError, match="no Rerun recording"):
         viz.log_rollout(rollout)
 
 
@@ -159,4 +158,4 @@ def test_metrics_document_lists_every_metric(rollout: Rollout) -> None:
     text = metrics_markdown(rollout)
     assert f"**{rollout.end_reason}**" in text
     for key in rollout.metrics:
-        assert f"| {key} |" in text
+        assert f"| {key} | {rollout.metrics[key]:.6g} |" in text

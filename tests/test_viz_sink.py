@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import cpgwalk
 from cpgwalk import viz
 
 rr = pytest.importorskip("rerun")
@@ -51,15 +52,15 @@ def test_open_sink_saves_a_complete_file_with_the_blueprint(tmp_path: Path) -> N
         "best": np.array([3.0, 2.0, 1.5, 1.2]),
         "mean": np.array([5.0, 4.0, 3.0, 2.5]),
         "worst": np.array([9.0, 8.0, 7.0, 6.0]),
-        "evaluations": np.array([20, 40, 60, 80]),
-        "wall_time": np.array([0.5, 1.0, 1.5, 2.0]),
+        "nfev": np.array([20, 40, 60, 80]),
+        "wall_time_s": np.array([0.5, 1.0, 1.5, 2.0]),
     }
     viz.log_optimization(history, rec)
     viz.close_sink(rec, args)
     reader = RrdReader(path)
     assert [b.application_id for b in reader.blueprints()] == ["cpgwalk_test"]
     rows = _rows(path)
-    for name in ("fitness/best", "fitness/mean", "fitness/worst", "evaluations", "wall_time"):
+    for name in ("fitness/best", "fitness/mean", "fitness/worst", "nfev", "wall_time_s"):
         assert rows[f"/optimization/{name}"] == 4
     (chunk,) = RrdReader(path).stream().filter(content="/optimization/fitness/best", is_static=False).to_chunks()
     batch = chunk.to_record_batch()
@@ -68,9 +69,21 @@ def test_open_sink_saves_a_complete_file_with_the_blueprint(tmp_path: Path) -> N
 
 
 def test_open_sink_refuses_a_missing_directory(tmp_path: Path) -> None:
-    with pytest.raises(FileNotFoundError, match="does not exist"):
+    with pytest.raises(cpgwalk.MissingFileError, match="does not exist"):
         viz.open_sink(_parse(["--save", str(tmp_path / "no" / "such.rrd")]), "cpgwalk_test")
     assert viz.open_sink(_parse([], default_save=None), "cpgwalk_test") is None
+
+
+def test_a_qea_history_record_logs_every_column(tmp_path: Path) -> None:
+    history = cpgwalk.qea_minimize(lambda x: float(x @ x), [(-1.0, 1.0)], generations=3, population=2).history
+    rec = rr.RecordingStream("cpgwalk_test")
+    path = tmp_path / "q.rrd"
+    rec.save(path)
+    viz.log_optimization(history, rec)
+    rec.disconnect()
+    expected = {"/optimization/fitness/best", "/optimization/fitness/mean", "/optimization/fitness/worst"}
+    expected |= {"/optimization/nfev", "/optimization/wall_time_s"}
+    assert dict(_rows(path)) == dict.fromkeys(expected, len(history))
 
 
 def test_optimization_history_may_be_an_object_with_missing_fields(tmp_path: Path) -> None:
@@ -96,7 +109,7 @@ def test_optimization_history_may_be_an_object_with_missing_fields(tmp_path: Pat
 def test_bad_histories_are_refused(history: dict[str, list[float]], match: str) -> None:
     rec = rr.RecordingStream("cpgwalk_test")
     rec.memory_recording()
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(cpgwalk.InvalidParameterError, match=match):
         viz.log_optimization(history, rec)
 
 

@@ -9,11 +9,13 @@ from .exceptions import (
     CpgwalkError,
     FileError,
     InvalidParameterError,
+    MissingExtraError,
     MissingFileError,
     ModelError,
     ParameterTypeError,
     SimulationError,
     UnreachableError,
+    ViewerConnectionError,
 )
 
 # --- oscillator ---
@@ -22,7 +24,7 @@ from .oscillator import WEIGHT_VARIANTS, MatsuokaNetwork, paper_weights
 
 # --- generator ---
 # isort: split
-from .generator import PRESETS, GaitPreset, GaitTrajectory, PatternGenerator
+from .generator import GAIT_PRESETS, GaitPreset, GaitTrajectory, PatternGenerator
 
 # --- feedback ---
 # isort: split
@@ -36,11 +38,13 @@ from .ik import LEG_JOINT_NAMES, LegGeometry, leg_fk, leg_ik, leg_joint_limits
 from . import analysis
 
 # --- qea ---
-from .qea import QEA, QeaBest, QeaHistory, QeaResult, qea_minimize
+from .qea import QEA, History, QeaResult, qea_minimize
 
 # --- sim ---
+from .rollout import COMMANDED_COLUMNS, Metrics, Rollout
 from .sim import (
     PHYSICS_PROFILES,
+    PRESETS,
     EpisodeOptions,
     Model,
     Observation,
@@ -56,7 +60,7 @@ from .optimize import (
     DEFAULT_BOUNDS,
     DEFAULT_NAMES,
     PARAM_NAMES,
-    GenerationProgress,
+    GenerationRecord,
     OptimizeResult,
     optimize,
     walking_objective,
@@ -68,17 +72,20 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "CpgwalkError",
     "FileError",
     "InvalidParameterError",
+    "MissingExtraError",
     "MissingFileError",
     "ModelError",
     "ParameterTypeError",
     "SimulationError",
     "UnreachableError",
+    "ViewerConnectionError",
     # --- oscillator ---
     "WEIGHT_VARIANTS",
     "MatsuokaNetwork",
     "paper_weights",
     # --- generator ---
-    "PRESETS",
+    "COMMANDED_COLUMNS",
+    "GAIT_PRESETS",
     "GaitPreset",
     "GaitTrajectory",
     "PatternGenerator",
@@ -95,12 +102,14 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "analysis",
     # --- qea ---
     "QEA",
-    "QeaBest",
-    "QeaHistory",
+    "History",
     "QeaResult",
     "qea_minimize",
     # --- sim ---
+    "Metrics",
     "PHYSICS_PROFILES",
+    "PRESETS",
+    "Rollout",
     "EpisodeOptions",
     "Model",
     "Observation",
@@ -112,7 +121,7 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "DEFAULT_BOUNDS",
     "DEFAULT_NAMES",
     "PARAM_NAMES",
-    "GenerationProgress",
+    "GenerationRecord",
     "OptimizeResult",
     "optimize",
     "walking_objective",

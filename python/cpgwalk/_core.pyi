@@ -9,6 +9,9 @@ __version__: str
 # --- oscillator ---
 import typing
 
+WEIGHT_VARIANTS: tuple[str, ...]
+"""The weight readings of section 2.2, default first: ``"printed"``, ``"w15"``."""
+
 def paper_weights(variant: str | None = None) -> NDArray[np.float64]:
     """The paper's 6x6 weight matrix (section 2.2), ``W[i, j]`` = weight of neuron j's output on neuron i.
 
@@ -16,40 +19,38 @@ def paper_weights(variant: str | None = None) -> NDArray[np.float64]:
         variant: ``"printed"`` (default: as printed) or ``"w15"`` (w1,5 in place of w1,4).
 
     Raises:
-        ValueError: unknown variant. TypeError: not a str.
+        InvalidParameterError: unknown variant. ParameterTypeError: not a str.
     """
-
-def matsuoka_defaults() -> dict[str, float]:
-    """Defaults and constants: a_tau, tau (s), tau_prime (s), beta, u0, tau_per_a_tau, tau_prime_per_a_tau."""
 
 def default_initial_state(n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The deterministic initial state (u, v) of an n-neuron network: u = 0.1 on even (0-based) neurons.
 
     Raises:
-        ValueError: n < 1.
+        InvalidParameterError: n < 1.
     """
 
 @typing.final
 class MatsuokaNetwork:
-    """A network of N Matsuoka neurons (eqs. 1-3) with state (u, v); the public wrapper is
-    ``cpgwalk.MatsuokaNetwork``.
+    """A network of N Matsuoka neurons (eqs. 1-3) with state (u, v).
 
     Args:
-        weights: (N, N) array (``W[i, j]`` = weight of neuron j on neuron i), ``"printed"``, ``"w15"``, or
-            None (printed).
-        tau: time constant of u, s (> 0). tau_prime: time constant of v, s (> 0).
-        beta: self-inhibition weight (>= 0). u0: tonic input (finite).
+        variant: the paper's 6x6 weights in this reading, ``"printed"`` (default) or ``"w15"``.
+        weights: an explicit (N, N) array instead (``W[i, j]`` = weight of neuron j on neuron i).
+        tau: time constant of u, s (> 0) [0.1575]. tau_prime: time constant of v, s (> 0) [0.198].
+        beta: self-inhibition weight (>= 0) [2.5]. u0: tonic input (finite) [1.0].
         u, v: initial state (N,) each; default: u = 0.1 on even (0-based) neurons, v = 0.
         integrator: ``"rk4"`` (default) or ``"euler"``.
 
     Raises:
-        ValueError: invalid values or shapes, naming the argument. TypeError: wrong types.
+        InvalidParameterError: invalid values or shapes, or both variant and weights, naming the argument.
+        ParameterTypeError: wrong types.
     """
 
     def __new__(
         cls,
-        weights: ArrayLike | str | None = None,
         *,
+        variant: str | None = None,
+        weights: ArrayLike | None = None,
         tau: float = ...,
         tau_prime: float = ...,
         beta: float = ...,
@@ -61,8 +62,9 @@ class MatsuokaNetwork:
     @staticmethod
     def from_a_tau(
         a_tau: float,
-        weights: ArrayLike | str | None = None,
         *,
+        variant: str | None = None,
+        weights: ArrayLike | None = None,
         beta: float = ...,
         u0: float = ...,
         u: ArrayLike | None = None,
@@ -103,6 +105,10 @@ class MatsuokaNetwork:
         """(N, N) weights."""
 
     @property
+    def variant(self) -> str | None:
+        """``"printed"`` or ``"w15"``; None for explicit weights."""
+
+    @property
     def n(self) -> int:
         """Number of neurons."""
 
@@ -129,41 +135,130 @@ class MatsuokaNetwork:
     def __len__(self) -> int: ...
 
 # --- generator ---
-def gait_presets() -> list[dict[str, Any]]:
-    """The paper's parameter sets: name, description, ax, ay, az, zc (cm), a_tau, lateral."""
+COMMANDED_COLUMNS: tuple[str, ...]
+"""``("PLX", "PRX", "PLZ", "PRZ", "PCOHY")``: the columns of ``GaitTrajectory.commanded`` and ``Rollout.commanded``."""
+
+GAIT_PRESETS: dict[str, GaitPreset]
+"""The paper's parameter sets of the pattern generator by name: ``"sec3.1"``, ``"sec3.2"``, ``"sec3.4"``."""
+
+@typing.final
+class GaitPreset:
+    """A parameter set of the paper (lengths in cm)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str:
+        """Where the numbers come from and what was assumed."""
+    @property
+    def ax(self) -> float:
+        """AX, cm."""
+    @property
+    def ay(self) -> float:
+        """AY, cm."""
+    @property
+    def az(self) -> float:
+        """AZ, cm."""
+    @property
+    def zc(self) -> float:
+        """Zc, cm."""
+    @property
+    def a_tau(self) -> float: ...
+    @property
+    def lateral(self) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
+
+@typing.final
+class GaitTrajectory:
+    """Output of ``PatternGenerator.run``: T rows, the state after each step, as read-only arrays."""
+
+    @property
+    def time(self) -> NDArray[np.float64]:
+        """(T,) s."""
+    @property
+    def dt(self) -> float:
+        """The step, s."""
+    @property
+    def oscillator(self) -> NDArray[np.float64]:
+        """(T, 6) oscillator outputs o1..o6."""
+    @property
+    def plx(self) -> NDArray[np.float64]:
+        """(T,) PLX, m."""
+    @property
+    def prx(self) -> NDArray[np.float64]:
+        """(T,) PRX, m."""
+    @property
+    def plz(self) -> NDArray[np.float64]:
+        """(T,) PLZ, m."""
+    @property
+    def prz(self) -> NDArray[np.float64]:
+        """(T,) PRZ, m."""
+    @property
+    def pcohy(self) -> NDArray[np.float64]:
+        """(T,) PCOHY, m."""
+    @property
+    def commanded(self) -> NDArray[np.float64]:
+        """(T, 5) PLX, PRX, PLZ, PRZ, PCOHY, m (``COMMANDED_COLUMNS``)."""
+    def __len__(self) -> int: ...
 
 @typing.final
 class PatternGenerator:
-    """The 6-neuron network driving eqs. (4)-(8); the public wrapper is ``cpgwalk.PatternGenerator``.
+    """The 6-neuron network driving eqs. (4)-(8). Defaults: the section-3.1 preset.
 
     Args:
-        ax, ay, az: amplitudes AX, AY, AZ, cm (finite). zc: Zc, cm (> 0). a_tau: A_tau (> 0).
-        lateral: eq. (8) on (False: PCOHY = 0). weights: ``"printed"``, ``"w15"``, (6, 6) array or None.
+        ax, ay, az: amplitudes AX, AY, AZ, cm (finite) [2, 3, 1]. zc: Zc, cm (> 0) [20]. a_tau: A_tau (> 0)
+            [1.5].
+        lateral: eq. (8) on (False: PCOHY = 0). variant: ``"printed"`` (default) or ``"w15"``. weights: an
+            explicit (6, 6) array instead.
         beta, u0, u, v, integrator: as for ``MatsuokaNetwork``.
 
     Raises:
-        ValueError: invalid values or shapes, naming the argument. TypeError: wrong types.
+        InvalidParameterError: invalid values or shapes, naming the argument. ParameterTypeError: wrong types.
     """
 
     def __new__(
         cls,
-        ax: float,
-        ay: float,
-        az: float,
-        zc: float,
-        a_tau: float,
+        ax: float = ...,
+        ay: float = ...,
+        az: float = ...,
+        zc: float = ...,
+        a_tau: float = ...,
         *,
-        lateral: bool = True,
-        weights: ArrayLike | str | None = None,
+        lateral: bool = ...,
+        variant: str | None = None,
+        weights: ArrayLike | None = None,
         beta: float = ...,
         u0: float = ...,
         u: ArrayLike | None = None,
         v: ArrayLike | None = None,
         integrator: str | None = None,
     ) -> PatternGenerator: ...
-    def run(self, duration: float, dt: float) -> dict[str, NDArray[np.float64]]:
-        """floor(duration / dt) steps without feed (GIL released): time (T,) s, outputs (T, 6), plx, prx, plz,
-        prz, pcohy (T,) m."""
+    @staticmethod
+    def preset(
+        name: str,
+        *,
+        ax: float | None = None,
+        ay: float | None = None,
+        az: float | None = None,
+        zc: float | None = None,
+        a_tau: float | None = None,
+        lateral: bool | None = None,
+        variant: str | None = None,
+        weights: ArrayLike | None = None,
+        beta: float = ...,
+        u0: float = ...,
+        u: ArrayLike | None = None,
+        v: ArrayLike | None = None,
+        integrator: str | None = None,
+    ) -> PatternGenerator:
+        """A generator with ``GAIT_PRESETS[name]``'s values; any keyword replaces the preset's value.
+
+        Raises:
+            InvalidParameterError: unknown name (or as the constructor).
+        """
+
+    def run(self, duration: float, dt: float | None = None) -> GaitTrajectory:
+        """floor(duration / dt) steps without feed (GIL released); dt defaults to 1 ms."""
 
     def step(self, dt: float, feed: ArrayLike | None = None) -> NDArray[np.float64]:
         """One step of dt s with feed (6,); returns (5,) PLX, PRX, PLZ, PRZ, PCOHY, m."""
@@ -176,7 +271,7 @@ class PatternGenerator:
         """(5,) PLX, PRX, PLZ, PRZ, PCOHY of the current state, m."""
 
     @property
-    def outputs(self) -> NDArray[np.float64]:
+    def oscillator(self) -> NDArray[np.float64]:
         """(6,) oscillator outputs."""
 
     @property
@@ -190,6 +285,10 @@ class PatternGenerator:
     @property
     def weights(self) -> NDArray[np.float64]:
         """(6, 6) weights."""
+
+    @property
+    def variant(self) -> str | None:
+        """``"printed"`` or ``"w15"``; None for explicit weights."""
 
     @property
     def time(self) -> float:
@@ -245,21 +344,29 @@ def feedback(fsr_left: ArrayLike, fsr_right: ArrayLike, k1: float, k2: float, k3
     back_right) and the gains.
 
     Raises:
-        ValueError: wrong shapes or non-finite values, naming the argument.
+        InvalidParameterError: wrong shapes or non-finite values, naming the argument.
     """
 
 def derived_forces(fsr_left: ArrayLike, fsr_right: ArrayLike) -> dict[str, float]:
     """FL, FR, FLf, FLb, FRf, FRb, FLl, FLr, FRl, FRr from two (4,) sole readings."""
 
 # --- ik ---
-from typing import Literal, Protocol, overload  # noqa: E402  (section imports; see the markers)
+from typing import Literal, overload  # noqa: E402  (section imports; see the markers)
 
 import numpy as np  # noqa: E402
 from numpy.typing import ArrayLike, NDArray  # noqa: E402
 
-class _LegGeometryLike(Protocol):
-    """Any object with these float attributes (metres), e.g. ``cpgwalk.LegGeometry``."""
+LEG_JOINT_NAMES: tuple[str, ...]
+"""hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll: the column order of every joint array."""
 
+@typing.final
+class LegGeometry:
+    """Link lengths of one leg, m (validated: finite; thigh, shank > 0; the others >= 0). Defaults: the
+    HSR-IX-like (OP3) leg, hip_offset_y 0.035, thigh 0.110, shank 0.110, ankle_height 0.0305."""
+
+    def __new__(
+        cls, hip_offset_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...
+    ) -> LegGeometry: ...
     @property
     def hip_offset_y(self) -> float: ...
     @property
@@ -268,15 +375,14 @@ class _LegGeometryLike(Protocol):
     def shank(self) -> float: ...
     @property
     def ankle_height(self) -> float: ...
-
-LEG_JOINT_NAMES: tuple[str, ...]
-"""hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll: the column order of every joint array."""
+    def __eq__(self, value: object, /) -> bool: ...
 
 def leg_ik(
     ankle_pos: ArrayLike,
     side: str,
+    *,
     foot_rotation: ArrayLike | None = None,
-    geometry: _LegGeometryLike | None = None,
+    geometry: LegGeometry | None = None,
 ) -> NDArray[np.float64]:
     """Closed-form leg IK (knee-forward branch), one target or a batch (GIL released for batches).
 
@@ -284,31 +390,33 @@ def leg_ik(
         ankle_pos: (3,) or (n, 3) ankle joint centre in the pelvis frame, m.
         side: "left"/"right"/"l"/"r" (any case).
         foot_rotation: (3, 3) or (n, 3, 3) foot orientation in the pelvis frame; None = level.
-        geometry: leg lengths, m; None = the default (HSR-IX-like) leg.
+        geometry: leg lengths; None = the default (HSR-IX-like) leg.
 
     Returns:
         (6,) or (n, 6) joint angles, rad.
 
     Raises:
         UnreachableError: target out of reach (message names the side and the row).
-        ValueError: wrong shape, NaN/inf, non-rotation matrix, unknown side, invalid geometry.
-        TypeError: non-numeric input.
+        InvalidParameterError: wrong shape, NaN/inf, non-rotation matrix, unknown side.
+        ParameterTypeError: non-numeric input, geometry not a LegGeometry.
     """
 
 @overload
 def leg_fk(
     joints: ArrayLike,
     side: str,
-    geometry: _LegGeometryLike | None = None,
-    point: str | None = None,
+    *,
+    geometry: LegGeometry | None = None,
+    point: Literal["ankle", "sole"] | None = None,
     return_rotation: Literal[False] = False,
 ) -> NDArray[np.float64]: ...
 @overload
 def leg_fk(
     joints: ArrayLike,
     side: str,
-    geometry: _LegGeometryLike | None,
-    point: str | None,
+    *,
+    geometry: LegGeometry | None = None,
+    point: Literal["ankle", "sole"] | None = None,
     return_rotation: Literal[True],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Leg FK: ankle centre (or sole, ``point="sole"``) positions, m, and optionally foot rotations.
@@ -316,7 +424,7 @@ def leg_fk(
     Args:
         joints: (6,) or (n, 6) joint angles, rad.
         side: "left"/"right"/"l"/"r" (any case).
-        geometry: leg lengths, m; None = the default leg.
+        geometry: leg lengths; None = the default leg.
         point: "ankle" (None) or "sole".
         return_rotation: also return (3, 3) or (n, 3, 3) foot orientations.
 
@@ -324,24 +432,19 @@ def leg_fk(
         (3,) or (n, 3) positions, m (and the rotations).
 
     Raises:
-        ValueError: wrong shape, NaN/inf, unknown side or point, invalid geometry.
-        TypeError: non-numeric input.
+        InvalidParameterError: wrong shape, NaN/inf, unknown side or point.
+        ParameterTypeError: non-numeric input, geometry not a LegGeometry.
     """
 
 @overload
 def leg_fk(
     joints: ArrayLike,
     side: str,
-    geometry: _LegGeometryLike | None = None,
-    point: str | None = None,
+    *,
+    geometry: LegGeometry | None = None,
+    point: Literal["ankle", "sole"] | None = None,
     return_rotation: bool = False,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]: ...
-def default_leg_geometry() -> dict[str, float]:
-    """The default leg: hip_offset_y 0.035, thigh 0.110, shank 0.110, ankle_height 0.0305 (metres)."""
-
-def validate_leg_geometry(geometry: _LegGeometryLike) -> None:
-    """Raises ValueError naming the first invalid length (finite; thigh, shank > 0; others >= 0)."""
-
 def leg_joint_limits() -> NDArray[np.float64]:
     """The OP3 joint limits, (6, 2) rad: lower and upper bound per joint in LEG_JOINT_NAMES order."""
 
@@ -350,27 +453,68 @@ def period(x: ArrayLike, dt: float) -> float:
     """Period (s) of the 1-D signal x sampled every dt s (> 0), from its upward mean-crossings.
 
     Raises:
-        ValueError: non-finite samples, fewer than 3 samples or fewer than two whole periods.
+        InvalidParameterError: non-finite samples, fewer than 3 samples or fewer than two whole periods.
     """
 
 def phase_lag(a: ArrayLike, b: ArrayLike, dt: float) -> float:
     """Lag (rad, in (-pi, pi]) of b behind a, from the fundamental over a's whole periods.
 
     Raises:
-        ValueError: as ``period`` for a; b of another length, non-finite or without a's period.
+        InvalidParameterError: as ``period`` for a; b of another length, non-finite or without a's period.
     """
 
 def upward_crossings(x: ArrayLike, dt: float) -> NDArray[np.float64]:
     """Times (s) of the upward mean-crossings of x (5% hysteresis)."""
 
 # --- qea ---
+import os  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 from typing import Any, final  # noqa: E402
 
 # np, ArrayLike and NDArray come from the imports above (ik section).
 
 @final
-class Qea:
+class History:
+    """Every generation, as read-only column arrays."""
+
+    generation: NDArray[np.uint64]
+    best: NDArray[np.float64]
+    mean: NDArray[np.float64]
+    worst: NDArray[np.float64]
+    nfev: NDArray[np.uint64]
+    wall_time_s: NDArray[np.float64]
+    columns: tuple[str, str, str, str, str, str]
+    def __len__(self) -> int: ...
+    def to_dict(self) -> dict[str, NDArray[Any]]: ...
+
+@final
+class GenerationRecord:
+    """One generation (the progress callback's argument, a row of :class:`History`)."""
+
+    generation: int
+    best: float
+    mean: float
+    worst: float
+    nfev: int
+    wall_time_s: float
+
+@final
+class QeaResult:
+    """The outcome of :func:`qea_minimize` or ``QEA.result()`` (scipy's names)."""
+
+    x: NDArray[np.float64]
+    fun: float
+    nit: int
+    nfev: int
+    nan_evaluations: int
+    stop_reason: str
+    history: History
+    resolution: NDArray[np.float64]
+
+HISTORY_COLUMNS: list[str]
+
+@final
+class QEA:
     """Han & Kim's Quantum-inspired Evolutionary Algorithm with an ask/tell interface (minimisation).
 
     Parameters are binary-encoded within ``bounds``: ``x = lo + (hi - lo) * k / (2**bits - 1)``. Every random
@@ -381,7 +525,7 @@ class Qea:
         bits: Bits per parameter, 1..52.
         population: Number of individuals P, >= 1.
         seed: Seed, 0 <= seed < 2**64.
-        delta: Rotation angle, rad, in (0, pi/2]; ``None`` is the default 0.01 pi.
+        delta: Rotation angle, rad, in (0, pi/2].
         local_group: Local-migration group size, >= 1.
         local_period: Local migration period in generations (>= 1), ``None`` disables it.
         global_period: Global migration period in generations (>= 1), ``None`` disables it.
@@ -389,7 +533,7 @@ class Qea:
         gray: Read the bits as a reflected Gray code.
 
     Raises:
-        ValueError: An invalid argument, named in the message.
+        InvalidParameterError: An invalid argument, named in the message.
     """
 
     def __new__(
@@ -399,28 +543,29 @@ class Qea:
         bits: int = 16,
         population: int = 10,
         seed: int = 0,
-        delta: float | None = None,
+        delta: float = 0.031415926535897934,
         local_group: int = 2,
         local_period: int | None = 1,
         global_period: int | None = 100,
         h_epsilon: float | None = None,
         gray: bool = False,
-    ) -> Qea: ...
+    ) -> QEA: ...
     def ask(self) -> NDArray[np.float64]:
         """The population P(t) to evaluate, shape (P, D); pure (the same until ``tell``)."""
 
     def tell(self, fitness: ArrayLike) -> None:
-        """Scores the population ``ask()`` returned, shape (P,), and advances one generation.
+        """Scores the population ``ask()`` returned, shape (P,), and advances one generation."""
 
-        Raises:
-            ValueError: ``fitness`` does not have shape (P,).
-        """
-
+    @property
     def best(self) -> tuple[NDArray[np.float64], float] | None:
-        """``(x, f)`` of the best solution so far, ``None`` before the first ``tell``."""
+        """``(x, fun)`` of the best solution so far, ``None`` before the first ``tell``."""
 
-    def history(self) -> dict[str, NDArray[Any]]:
-        """Per-generation arrays: generation, best, mean, worst, evaluations, wall_time_s (s)."""
+    @property
+    def history(self) -> History:
+        """The per-generation history."""
+
+    def result(self, stop_reason: str = "stopped") -> QeaResult:
+        """The best solution and history so far."""
 
     def run(
         self,
@@ -430,24 +575,15 @@ class Qea:
         max_evaluations: int | None = None,
         target: float | None = None,
     ) -> str:
-        """Runs generations calling ``f`` on each (D,) row (GIL held) until a criterion holds.
-
-        ``generations`` counts from the start of the optimization (generation 0 included). Exceptions from
-        ``f`` propagate; ``TypeError`` if it returns a non-number.
-
-        Returns:
-            "target", "generations" or "evaluations".
-
-        Raises:
-            ValueError: Neither ``generations`` nor ``max_evaluations`` given, or an invalid value.
-        """
+        """Runs generations calling ``f`` on each (D,) row (GIL held) until a criterion holds; returns the stop
+        reason ("target", "generations" or "evaluations")."""
 
     @property
     def generation(self) -> int:
         """Generations told so far."""
 
     @property
-    def evaluations(self) -> int:
+    def nfev(self) -> int:
         """Objective evaluations told so far."""
 
     @property
@@ -478,12 +614,27 @@ class Qea:
         """The complete state as JSON: a checkpoint that resumes the run exactly."""
 
     @staticmethod
-    def from_state_json(state: str) -> Qea:
-        """Restores an optimizer from ``state_json()`` output.
+    def from_state_json(state: str) -> QEA:
+        """Restores an optimizer from ``state_json()`` output."""
 
-        Raises:
-            ValueError: The state is malformed or inconsistent (the message names the field).
-        """
+def qea_minimize(
+    f: Callable[[NDArray[np.float64]], float],
+    bounds: ArrayLike,
+    *,
+    generations: int | None = 100,
+    max_evaluations: int | None = None,
+    target: float | None = None,
+    bits: int = 16,
+    population: int = 10,
+    seed: int = 0,
+    delta: float = 0.031415926535897934,
+    local_group: int = 2,
+    local_period: int | None = 1,
+    global_period: int | None = 100,
+    h_epsilon: float | None = None,
+    gray: bool = False,
+) -> QeaResult:
+    """Minimises ``f`` over ``bounds`` with the QEA."""
 
 # --- sim ---
 @final
@@ -499,7 +650,9 @@ class Model:
         ModelError: Missing joint or sensor, invalid numbers, or a parse error.
     """
 
-    def __new__(cls, urdf: str | None = None, servo: str | None = None) -> Model: ...
+    def __new__(
+        cls, urdf: str | os.PathLike[str] | None = None, servo: str | os.PathLike[str] | None = None
+    ) -> Model: ...
     @staticmethod
     def from_string(text: str, servo: str | None = None) -> Model:
         """A model from URDF text."""
@@ -527,52 +680,215 @@ class Model:
     @property
     def joint_limits(self) -> NDArray[np.float64]:
         """(12, 2) joint limits, rad."""
+    @property
+    def visuals(self) -> list[Visual]:
+        """Every link's visual elements, links in URDF order."""
+    @property
+    def sole_sensors(self) -> list[SoleSensor]:
+        """The eight sole sensors, left FL, FR, BL, BR then right."""
+
+@final
+class Visual:
+    """One ``<visual>`` element of a link, as the model loader read it (SI units, link frame)."""
+
+    @property
+    def link(self) -> str: ...
+    @property
+    def leg(self) -> int | None:
+        """0 left, 1 right for a leg's links, None for the torso's."""
+    @property
+    def kind(self) -> Literal["box", "cylinder", "sphere", "capsule", "mesh"]: ...
+    @property
+    def size(self) -> tuple[float, ...]:
+        """Box: full edge lengths; cylinder, capsule: (radius, length); sphere: (radius,); mesh: its scale."""
+    @property
+    def xyz(self) -> tuple[float, float, float]: ...
+    @property
+    def quat(self) -> tuple[float, float, float, float]:
+        """(qx, qy, qz, qw)."""
+    @property
+    def rgba(self) -> tuple[float, float, float, float] | None:
+        """Material colour in [0, 1] as written, None if the visual names none."""
+    @property
+    def mesh_filename(self) -> str | None:
+        """The mesh ``filename`` as written."""
+    @property
+    def mesh_path(self) -> str | None:
+        """The mesh file, absolute, if found (relative paths in the URDF's folder; not ``package://``)."""
+
+@final
+class SoleSensor:
+    """One sole sensor sphere, in its foot link's frame (m)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def foot(self) -> int:
+        """0 left, 1 right."""
+    @property
+    def corner(self) -> int:
+        """0 FL, 1 FR, 2 BL, 3 BR."""
+    @property
+    def link(self) -> str: ...
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """The sphere's centre."""
+    @property
+    def radius(self) -> float: ...
+    @property
+    def contact_point(self) -> tuple[float, float, float]:
+        """The lowest point with the sole level: the centre minus the radius along the link's z."""
 
 def builtin_model_urdf(name: str) -> str:
     """The URDF text of a built-in model (``"hsr9"``); unknown names raise ValueError."""
 
-def walk_preset(name: str) -> dict[str, Any]:
-    """A walking preset's fields (AX, AY, AZ, Zc in cm).
+@final
+class WalkParams:
+    """The CPG controller's parameters (AX, AY, AZ, Zc in cm), checked when made."""
 
-    Raises:
-        ValueError: Unknown name.
-    """
+    def __new__(
+        cls,
+        ax: float,
+        ay: float,
+        az: float,
+        zc: float,
+        a_tau: float,
+        k1: float,
+        k2: float,
+        k3: float,
+        *,
+        lateral: bool | None = None,
+        feedback: bool | None = None,
+        variant: str | None = None,
+        beta: float | None = None,
+        u0: float | None = None,
+    ) -> WalkParams: ...
+    @staticmethod
+    def preset(name: str) -> WalkParams: ...
+    @staticmethod
+    def preset_names() -> list[str]: ...
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> WalkParams: ...
+    def replace(self, **changes: Any) -> WalkParams: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def validate(self) -> WalkParams: ...
+    def commanded_gait(self, control_period: float = 0.008) -> dict[str, float]: ...
+    def __hash__(self) -> int: ...
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
+    @property
+    def zc_m(self) -> float: ...
+    @property
+    def ax(self) -> float: ...
+    @property
+    def ay(self) -> float: ...
+    @property
+    def az(self) -> float: ...
+    @property
+    def zc(self) -> float: ...
+    @property
+    def a_tau(self) -> float: ...
+    @property
+    def k1(self) -> float: ...
+    @property
+    def k2(self) -> float: ...
+    @property
+    def k3(self) -> float: ...
+    @property
+    def lateral(self) -> bool: ...
+    @property
+    def feedback(self) -> bool: ...
+    @property
+    def variant(self) -> str: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def u0(self) -> float: ...
 
-def walk_preset_names() -> list[str]:
-    """The walking preset names."""
+@final
+class Metrics:
+    """An episode's scalar metrics, by attribute or key (counts as whole floats)."""
 
-def check_walk_params(params: dict[str, Any]) -> dict[str, Any]:
-    """Validates walking parameters (cm for AX, AY, AZ, Zc); returns them.
+    steps: float
+    T1: float
+    distance: float
+    T1_over_d: float
+    mean_speed: float
+    perr_sum: float
+    perr_max: float
+    heading_drift: float
+    commanded_speed: float
+    speed_ratio: float
+    duration: float
+    ik_reach_clamps: float
+    ik_limit_clamps: float
+    torque_limited_steps: float
+    def keys(self) -> list[str]: ...
+    def to_dict(self) -> dict[str, float]: ...
+    def __getitem__(self, key: str, /) -> float: ...
+    def __contains__(self, key: str, /) -> bool: ...
+    def __len__(self) -> int: ...
+    def __iter__(self) -> Any: ...
 
-    Raises:
-        ValueError: A field out of range (named). TypeError: unknown field or wrong type.
-    """
+METRIC_NAMES: list[str]
+SENSOR_CORNERS: tuple[str, ...]
+FEET: tuple[str, ...]
 
-def commanded_gait(params: dict[str, Any], dt: float = 0.008) -> tuple[float, float, float]:
-    """Open-loop period (s), stride (m) and speed 2 stride / period (m/s) of the pattern."""
+@final
+class Rollout:
+    """One walking episode: read-only arrays over T control ticks."""
 
-def walk(params: dict[str, Any], options: dict[str, Any], seed: int = 0, model: Model | None = None) -> dict[str, Any]:
-    """One walking episode (GIL released); a dict of the Rollout's arrays and ``metrics``.
+    time: NDArray[np.float64]
+    oscillator: NDArray[np.float64]
+    commanded: NDArray[np.float64]
+    joint_names: list[str]
+    joint_targets: NDArray[np.float64]
+    joint_angles: NDArray[np.float64]
+    sole_forces: NDArray[np.float64]
+    ankle_positions: NDArray[np.float64]
+    torso_pose: NDArray[np.float64]
+    link_names: list[str]
+    link_poses: NDArray[np.float64]
+    step_times: NDArray[np.float64]
+    step_feet: NDArray[np.int64]
+    step_positions: NDArray[np.float64]
+    perr: NDArray[np.float64]
+    end_reason: str
+    metrics: Metrics
+    model_path: str
+    params: WalkParams
+    @property
+    def n_ticks(self) -> int: ...
+    def replace(self, **changes: Any) -> Rollout: ...
 
-    Raises:
-        ValueError: A parameter or option out of range. TypeError: unknown option. ModelError: bad model.
-    """
+def walk(params: WalkParams, options: dict[str, Any], seed: int = 0, model: Model | None = None) -> Rollout:
+    """One walking episode (GIL released)."""
 
 def walk_many(
-    params: list[dict[str, Any]],
+    params: list[WalkParams],
     options: dict[str, Any],
     seeds: list[int],
-    threads: int = 0,
+    threads: int | None = None,
     model: Model | None = None,
-) -> list[dict[str, Any]]:
-    """Episodes in parallel (one world each; ``threads`` 0 = all cores), as :func:`walk` returns them."""
+) -> list[Rollout]:
+    """Episodes in parallel (one world each; ``threads`` None or 0 = all cores)."""
+
+@final
+class Observation:
+    """What the robot senses after a control period."""
+
+    time: float
+    joint_angles: NDArray[np.float64]
+    joint_velocities: NDArray[np.float64]
+    sole_forces: NDArray[np.float64]
+    torso_pose: NDArray[np.float64]
+    torso_velocity: NDArray[np.float64]
 
 @final
 class Simulation:
     """The robot on flat ground, stepped one control period at a time.
 
     Keyword options: dt (s), control_period (s), solver_iterations, friction, gravity (m/s^2), sensor_noise
-    (N), friction_jitter, stand_height (cm), fixed_base, fixed_base_lift (m).
+    (N), friction_jitter, stand_height (m), fixed_base, fixed_base_lift (m).
 
     Raises:
         ValueError: An option out of range (e.g. dt <= 0). TypeError: unknown option.
@@ -581,7 +897,7 @@ class Simulation:
     def __new__(cls, model: Model | None = None, **options: Any) -> Simulation: ...
     def reset(self, seed: int = 0) -> None:
         """Back to the standing posture at t = 0."""
-    def step(self, joint_targets: ArrayLike) -> dict[str, Any]:
+    def step(self, joint_targets: ArrayLike) -> Observation:
         """(12,) servo targets (rad) for one control period; returns the observation.
 
         Raises:
@@ -595,7 +911,7 @@ class Simulation:
         Raises:
             ValueError: Wrong shape or a non-finite target (named by row), ``max_speed`` <= 0.
         """
-    def observe(self) -> dict[str, Any]:
+    def observe(self) -> Observation:
         """The observation now."""
     def sole_forces(self) -> NDArray[np.float64]:
         """(2, 4) sole forces of the last control period, N."""
@@ -647,76 +963,91 @@ def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,
     ``servo_solver`` ("motor" or "implicit"), ``collisions`` ("all" or "feet")."""
 
+@final
+class EpisodeScore:
+    """One episode of a scored candidate."""
+
+    seed: int
+    fitness: float
+    end_reason: str
+    metrics: Metrics
+    error: str | None
+
+@final
+class RescoredCandidate:
+    """A search candidate re-scored with full episodes on the re-scoring profile."""
+
+    x: NDArray[np.float64]
+    search_fun: float
+    fun: float
+    metrics: Metrics
+    episodes: list[EpisodeScore]
+
+@final
+class OptimizeResult:
+    """The outcome of the walking optimization (scipy's names); ``save`` writes ``best.json``."""
+
+    x: NDArray[np.float64]
+    fun: float
+    nit: int
+    nfev: int
+    stop_reason: str
+    history: History
+    resolution: NDArray[np.float64]
+    params: WalkParams
+    names: tuple[str, ...]
+    bounds: dict[str, tuple[float, float]]
+    metrics: Metrics
+    episodes: list[EpisodeScore]
+    rescored: list[RescoredCandidate]
+    rescore_fun: float | None
+    rescore_metrics: Metrics | None
+    search_stats: dict[str, Any]
+    seed: int
+    settings: dict[str, Any]
+    def to_dict(self) -> dict[str, Any]: ...
+    def to_json(self, indent: int | None = 2) -> str: ...
+    def save(self, path: str | os.PathLike[str]) -> str | os.PathLike[str]: ...
+
 def optimize_walk(
-    params: dict[str, Any],
+    params: WalkParams | None,
     options: dict[str, Any],
     *,
-    names: list[str] | None,
-    bounds: list[tuple[str, tuple[float, float]]] | None,
-    kx: float,
-    ky: float,
-    fall_penalty: float | None,
-    episodes_per_candidate: int,
-    generations: int,
-    population: int,
-    bits: int,
-    seed: int,
-    threads: int | None,
-    qea_options: dict[str, Any] | None,
-    checkpoint: str | None,
-    resume: str | None,
-    progress: Callable[[dict[str, Any]], object] | None,
-    model: Model | None,
+    names: list[str] | None = None,
+    bounds: list[tuple[str, tuple[float, float]]] | None = None,
+    kx: float | None = None,
+    ky: float | None = None,
+    fall_penalty: float | None = None,
+    episodes_per_candidate: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    bits: int | None = None,
+    seed: int = 0,
+    threads: int | None = None,
+    qea_options: dict[str, Any] | None = None,
+    checkpoint: str | None = None,
+    resume: str | None = None,
+    progress: Callable[[GenerationRecord], object] | None = None,
+    model: Model | None = None,
     rescore_top: int = 0,
     rescore_options: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released).
-
-    Args:
-        params: Base walking parameters (cm for ax, ay, az, zc); they supply the fields not optimized.
-        options: Episode options as for :func:`walk` (``steps``, ``max_time`` s, ``dt`` s, ...).
-        names: Optimized fields (case-insensitive), ``None`` for the paper's eight.
-        bounds: ``(name, (lo, hi))`` overrides of the default bounds (cm for lengths).
-        kx: Weight of T1/d, s/m. ky: weight of sum |Perr|, per m. fall_penalty: BP (``None``: 1e5).
-        episodes_per_candidate: Episodes per candidate (seeds ``seed + 0 ..``), averaged.
-        generations: Generations including generation 0. population: QEA population. bits: bits per name.
-        seed: Run seed. threads: Worker threads (``None``: one per core).
-        qea_options: delta, local_group, local_period, global_period, h_epsilon, gray, target, max_evaluations.
-        checkpoint: Path written after every generation. resume: Checkpoint path to continue from.
-        progress: Called after every generation with a dict (generation, best, mean, worst, evaluations,
-            wall_time s); an exception it raises stops the run and propagates. Ctrl-C stops cleanly.
-        model: The robot, ``None`` for the built-in one.
-        rescore_top: Multi-fidelity: re-score this many of the search's best distinct candidates on
-            ``rescore_options`` after the run and return the best of them by that score (0: no re-scoring).
-        rescore_options: Episode options of the re-scoring (the same keys as ``options``).
-
-    Returns:
-        A dict: x (the best vector, cm for lengths), fitness, episodes (the best's search episodes: seed,
-        fitness, end_reason, metrics, error), history (arrays), names, bounds, resolution, stopped, generations,
-        evaluations, episode_seeds, rescored (one dict per re-scored candidate: x, search_fitness, fitness,
-        episodes), search_stats (episodes, simulated_s, full_length_s, saved_share, ends: reason -> count).
-
-    Raises:
-        ValueError: An invalid argument, named. TypeError: an unknown option key. FileNotFoundError: resume.
-    """
+) -> OptimizeResult:
+    """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released); ``None`` takes the
+    core's default."""
 
 def walking_objective(
     x: ArrayLike,
-    params: dict[str, Any],
+    params: WalkParams | None,
     options: dict[str, Any],
     *,
-    names: list[str] | None,
-    bounds: list[tuple[str, tuple[float, float]]] | None,
-    kx: float,
-    ky: float,
-    fall_penalty: float | None,
-    episodes_per_candidate: int,
-    seed: int,
-    threads: int | None,
-    model: Model | None,
+    names: list[str] | None = None,
+    bounds: list[tuple[str, tuple[float, float]]] | None = None,
+    kx: float | None = None,
+    ky: float | None = None,
+    fall_penalty: float | None = None,
+    episodes_per_candidate: int | None = None,
+    seed: int = 0,
+    threads: int | None = None,
+    model: Model | None = None,
 ) -> NDArray[np.float64]:
-    """Eq. (15) of each row of ``x`` (n, D; cm for lengths) in parallel, as :func:`optimize_walk` scores them.
-
-    Raises:
-        ValueError: Wrong shape, a value outside the bounds or not finite (row and name named), bad arguments.
-    """
+    """Eq. (15) of each row of ``x`` (n, D; cm for lengths) in parallel, as :func:`optimize_walk` scores them."""

@@ -16,35 +16,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from . import _core
+from ._core import period, phase_lag, upward_crossings
+from .exceptions import InvalidParameterError
 
 __all__ = ["GaitPhases", "gait_phases", "period", "phase_lag", "upward_crossings"]
-
-
-def period(x: ArrayLike, dt: float) -> float:
-    """Period of ``x`` (1-D, sampled every ``dt`` s), s.
-
-    Raises:
-        ValueError: dt <= 0, non-finite samples, fewer than 3 samples, or fewer than two whole periods.
-    """
-    return _core.period(x, dt)
-
-
-def phase_lag(a: ArrayLike, b: ArrayLike, dt: float) -> float:
-    """Lag of ``b`` behind ``a`` (same length, sampled every ``dt`` s), rad in (-pi, pi].
-
-    Raises:
-        ValueError: as :func:`period` for ``a``; ``b`` of another length, non-finite, or without a
-            component at ``a``'s period.
-    """
-    return _core.phase_lag(a, b, dt)
-
-
-def upward_crossings(x: ArrayLike, dt: float) -> NDArray[np.float64]:
-    """Times (s from the first sample) of the upward mean-crossings of ``x`` (with hysteresis)."""
-    return _core.upward_crossings(x, dt)
 
 
 @dataclass(frozen=True)
@@ -72,14 +49,15 @@ class GaitPhases:
         return math.degrees(self.z_cohy_lag)
 
 
-def gait_phases(outputs: ArrayLike, dt: float) -> GaitPhases:
-    """Measure :class:`GaitPhases` on (T, 6) oscillator outputs o1..o6 (transient already removed).
+def gait_phases(oscillator: ArrayLike, dt: float) -> GaitPhases:
+    """Measure :class:`GaitPhases` on (T, 6) oscillator outputs o1..o6 (transient already removed), e.g.
+    ``GaitTrajectory.oscillator`` or ``Rollout.oscillator``.
 
     Raises:
-        ValueError: outputs not (T, 6), or the signals do not oscillate over two whole periods.
+        InvalidParameterError: not (T, 6), or the signals do not oscillate over two whole periods.
     """
-    o = np.asarray(outputs, dtype=np.float64)
+    o = np.asarray(oscillator, dtype=np.float64)
     if o.ndim != 2 or o.shape[1] != 6:
-        raise ValueError(f"wrong shape for `outputs`: expected (T, 6), got {o.shape}")
+        raise InvalidParameterError(f"wrong shape for `oscillator`: expected (T, 6), got {o.shape}")
     x, z, y = o[:, 0] - o[:, 1], o[:, 2] - o[:, 3], o[:, 4] - o[:, 5]
     return GaitPhases(period=period(x, dt), xz_lag=phase_lag(x, z, dt), z_cohy_lag=phase_lag(z, y, dt))

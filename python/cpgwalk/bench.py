@@ -1,4 +1,4 @@
-"""``cpgwalk bench WHAT``: timing runs (not tests). ``cpg``: Matsuoka steps in Rust against a NumPy loop.
+"""The ``cpg`` benchmark (``cpgwalk bench cpg``; timing, not a test): Matsuoka steps in Rust against a NumPy loop.
 
 The ``cpg`` benchmark runs the paper's 6-neuron network with RK4 at dt = 1 ms: 10**6 steps through
 ``MatsuokaNetwork.run`` (one Rust call, GIL released) and the same equations as a plain NumPy loop (one
@@ -6,37 +6,21 @@ Python iteration per step, four right-hand-side evaluations of small array opera
 timed on fewer steps and extrapolated (its cost per step is constant); the output says so. Both start from
 the same state, and the report includes their largest output difference, so the two really compute the same
 thing.
-
-Each benchmark is a module listed in ``BENCHMARKS`` with ``add_arguments(parser)`` and ``run(args) -> int``.
 """
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import json
 import time
 from dataclasses import asdict, dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .exceptions import InvalidParameterError
 from .oscillator import MatsuokaNetwork
 
-__all__ = ["BENCHMARKS", "CpgBenchResult", "bench_cpg", "numpy_matsuoka_rk4"]
+__all__ = ["CpgBenchResult", "bench_cpg", "format_cpg", "numpy_matsuoka_rk4"]
 
-#: Benchmark name -> module providing ``add_arguments(parser)`` and ``run(args)``.
-BENCHMARKS: dict[str, str] = {
-    # --- benchmarks ---
-    "qea": "cpgwalk.bench_qea",
-    "cpg": "cpgwalk.bench",
-    "sim": "cpgwalk.bench_sim",
-    "engines": "cpgwalk.bench_engines",
-}
-
-#: One-line description of the ``cpg`` benchmark (each benchmark module defines ``HELP``).
-HELP = "Matsuoka oscillator steps/s: Rust against a plain NumPy loop (target >= 100x)"
 #: Speed-up the issue asks of the Rust oscillator over the NumPy loop.
 TARGET_RATIO = 100.0
 
@@ -109,16 +93,20 @@ class CpgBenchResult:
         """NumPy time for ``steps``, extrapolated, s."""
         return self.steps / self.numpy_steps_per_s
 
+    def to_dict(self) -> dict[str, float]:
+        """The fields and :attr:`numpy_extrapolated_seconds`, for JSON."""
+        return asdict(self) | {"numpy_extrapolated_seconds": self.numpy_extrapolated_seconds}
+
 
 def bench_cpg(steps: int = 1_000_000, numpy_steps: int = 20_000, dt: float = 1e-3, repeats: int = 3) -> CpgBenchResult:
     """Time ``steps`` RK4 steps of the paper's network in Rust and ``numpy_steps`` in the NumPy loop.
 
     Raises:
-        ValueError: steps, numpy_steps or repeats < 1.
+        InvalidParameterError: steps, numpy_steps or repeats < 1.
     """
     for name, value in (("steps", steps), ("numpy_steps", numpy_steps), ("repeats", repeats)):
         if value < 1:
-            raise ValueError(f"invalid parameter `{name}` = {value}: must be >= 1")
+            raise InvalidParameterError(f"invalid parameter `{name}` = {value}: must be >= 1")
     numpy_steps = min(numpy_steps, steps)
     template = MatsuokaNetwork()
     rust_seconds = float("inf")
@@ -170,41 +158,3 @@ def format_cpg(r: CpgBenchResult) -> str:
             f"  same equations: max |o_rust - o_numpy| over the NumPy steps = {r.max_abs_diff:.1e}",
         ]
     )
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options of ``cpgwalk bench cpg``."""
-    parser.add_argument("--steps", type=int, default=1_000_000, help="Rust steps (default: 10**6)")
-    parser.add_argument(
-        "--numpy-steps",
-        type=int,
-        default=20_000,
-        help="NumPy steps actually timed, extrapolated to --steps (default: 20000)",
-    )
-    parser.add_argument("--repeats", type=int, default=3, help="Rust repeats, best time kept (default: 3)")
-
-
-def run(args: argparse.Namespace) -> int:
-    """Run ``cpgwalk bench cpg``."""
-    result = bench_cpg(steps=args.steps, numpy_steps=args.numpy_steps, repeats=args.repeats)
-    if args.json:
-        print(json.dumps(asdict(result) | {"numpy_extrapolated_seconds": result.numpy_extrapolated_seconds}))
-    else:
-        print(format_cpg(result))
-    return 0
-
-
-def add_parser(sub: Any) -> argparse.ArgumentParser:
-    """Register ``bench`` (one nested parser per entry of ``BENCHMARKS``) on the ``cpgwalk`` subcommands."""
-    p: argparse.ArgumentParser = sub.add_parser(
-        "bench", help="timing runs: " + ", ".join(BENCHMARKS), description=__doc__.splitlines()[0]
-    )
-    what = p.add_subparsers(dest="what", metavar="WHAT", required=True)
-    for name, module_name in BENCHMARKS.items():
-        module = importlib.import_module(module_name)
-        doc = getattr(module, "HELP", name)
-        q = what.add_parser(name, help=doc, description=doc)
-        module.add_arguments(q)
-        q.add_argument("--json", action="store_true", help="print the result as JSON")
-        q.set_defaults(handler=module.run)
-    return p

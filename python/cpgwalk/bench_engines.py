@@ -1,4 +1,5 @@
-"""``cpgwalk bench engines``: cpgwalk's rapier simulation against MuJoCo on the same robot, side by side.
+"""The ``engines`` benchmark (``cpgwalk bench engines``): cpgwalk's rapier simulation against MuJoCo on the same
+robot, side by side.
 
 1. Same robot: total mass in both engines (equal within 1e-6 kg); standing ``--stand-time`` s on the nominal
    posture, the eight sole forces of the last control period sum to m g in both (within 0.5 %), per-sensor
@@ -24,15 +25,12 @@ pass that steps one physics step at a time, checked to end in the bit-identical 
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import gc
-import json
 import os
 import platform
 import shutil
 import subprocess
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -42,11 +40,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from .mujoco_model import MujocoMissingError, MujocoRobot, build, import_mujoco
+from .exceptions import InvalidParameterError
+from .mujoco_model import MujocoRobot, build, import_mujoco
 from .sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
-
-#: One-line description for ``cpgwalk bench``.
-HELP = "cpgwalk (rapier) against MuJoCo on the same robot and targets: steps/s, real-time factor, ratio, gait"
 
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)
@@ -208,8 +204,8 @@ def record_mujoco(robot: MujocoRobot, targets: NDArray[np.float64], substeps: in
 def same_robot(
     model: Model | None, stand_time: float = 2.0, dt: float = 0.001, stand_height: float | None = None
 ) -> dict[str, Any]:
-    """Total mass and ``stand_time`` s of standing on the nominal posture (at ``stand_height`` cm) in both
-    engines."""
+    """Total mass and ``stand_time`` s of standing on the nominal posture (at ``stand_height`` m; ``None``: the
+    core's default) in both engines."""
     sim = _simulation(model, {"dt": dt, "stand_height": stand_height})
     robot = build(model, dt=dt, stand_height=stand_height)
     substeps = round(sim.control_period / dt)
@@ -229,7 +225,7 @@ def same_robot(
     ok_sums = all(abs(r) <= SOLE_SUM_TOL for r in rel.values())
     return {
         "dt": dt,
-        "stand_height_cm": stand_height,
+        "stand_height_m": stand_height,
         "stand_time": ticks * sim.control_period,
         "mass": {"cpgwalk": m_cpg, "mujoco": m_mj, "diff": m_cpg - m_mj},
         "weight": weight,
@@ -336,16 +332,18 @@ def compare(
     return res
 
 
-# --- the command ---
+# --- the report ---
 
 
-def _settings(args: argparse.Namespace) -> list[Setting]:
-    settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": float(dt)}) for dt in (args.dt or [])]
-    for name in args.physics or []:
+def _settings(dts: Sequence[float] | None, physics: Sequence[str] | None) -> list[Setting]:
+    settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": float(dt)}) for dt in (dts or [])]
+    for name in physics or []:
         if name not in PHYSICS_PROFILES:
-            raise ValueError(f"unknown physics profile `{name}`: the profiles are {list(PHYSICS_PROFILES)}")
+            raise InvalidParameterError(
+                f"invalid parameter `physics` = {name!r}: must be one of {', '.join(PHYSICS_PROFILES)}"
+            )
         settings.append(Setting(f"physics {name}", {"physics": name}, PHYSICS_PROFILES[name]))
-    if not settings and not args.physics:
+    if not settings:
         settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": dt}) for dt in DEFAULT_DTS]
     return settings
 
@@ -365,29 +363,60 @@ def _load() -> dict[str, Any]:
     }
 
 
-def measure(args: argparse.Namespace) -> dict[str, Any]:
-    """Everything :func:`run` prints."""
+def measure(
+    *,
+    preset: str = "walk",
+    seed: int = 0,
+    model: str | os.PathLike[str] | None = None,
+    dts: Sequence[float] | None = None,
+    physics: Sequence[str] | None = None,
+    repeats: int = 5,
+    ticks: int | None = None,
+    stand_time: float = 2.0,
+) -> dict[str, Any]:
+    """The whole comparison (see the module doc); :func:`format_report` shows it.
+
+    Args:
+        preset: Walking preset whose episode makes the targets.
+        seed: Seed of that episode.
+        model: URDF path (``None``: the built-in robot).
+        dts: Physics time steps to compare, s; with neither ``dts`` nor ``physics``: :data:`DEFAULT_DTS`.
+        physics: cpgwalk physics profiles to compare as well (MuJoCo runs at their dt).
+        repeats: Timed replays per engine and setting.
+        ticks: Replay only the first ``ticks`` control ticks (``None``: the whole episode).
+        stand_time: Standing time of the same-robot check, s.
+
+    Raises:
+        InvalidParameterError: ``repeats`` or ``ticks`` < 1, ``stand_time`` <= 0, an unknown profile.
+        MujocoMissingError: MuJoCo is not installed.
+    """
+    for name, v in (("repeats", repeats), ("ticks", ticks)):
+        if v is not None and v < 1:
+            raise InvalidParameterError(f"invalid parameter `{name}` = {v}: must be >= 1")
+    if not stand_time > 0:
+        raise InvalidParameterError(f"invalid parameter `stand_time` = {stand_time}: must be > 0")
+    settings = _settings(dts, physics)
     mj = import_mujoco()
-    model = None if args.model is None else Model(args.model)
+    robot_model = None if model is None else Model(model)
     before = _load()
-    params = WalkParams.preset(args.preset)
+    params = WalkParams.preset(preset)
     # An episode starts standing at its gait's Zc: both engines start there.
-    start = {"stand_height": params.zc}
-    check = same_robot(model, stand_time=args.stand_time, stand_height=params.zc)
+    start = {"stand_height": params.zc_m}
+    check = same_robot(robot_model, stand_time=stand_time, stand_height=params.zc_m)
     # With --ticks, the episode itself only needs to run that long (it is deterministic: same first rows).
-    max_time = 20.0 if args.ticks is None else min(20.0, (args.ticks + 0.5) * CONTROL_PERIOD)
-    r = walk(params, seed=args.seed, model=model, max_time=max_time)
+    max_time = 20.0 if ticks is None else min(20.0, (ticks + 0.5) * CONTROL_PERIOD)
+    r = walk(params, seed=seed, model=robot_model, max_time=max_time)
     targets = np.ascontiguousarray(r.joint_targets, dtype=np.float64)
-    if args.ticks is not None:
-        targets = targets[: args.ticks]
-    start_pose = np.asarray(_simulation(model, start).observe().torso_pose)
+    if ticks is not None:
+        targets = targets[:ticks]
+    start_pose = np.asarray(_simulation(robot_model, start).observe().torso_pose)
     # The replay at the episode's own physics must reproduce the closed-loop episode.
-    rep = _simulation(model, start).replay(targets)
+    rep = _simulation(robot_model, start).replay(targets)
     n = len(rep["time"])
     reproduces = bool(np.array_equal(rep["torso_pose"], r.torso_pose[:n]))
     trajectory = {
-        "preset": args.preset,
-        "seed": args.seed,
+        "preset": preset,
+        "seed": seed,
         "ticks": int(targets.shape[0]),
         "control_period": CONTROL_PERIOD,
         "duration": float(targets.shape[0] * CONTROL_PERIOD),
@@ -398,21 +427,21 @@ def measure(args: argparse.Namespace) -> dict[str, Any]:
         },
         "replay_reproduces_closed_loop": reproduces,
     }
-    settings = [Setting(s.label, s.options | start, s.profile) for s in _settings(args)]
-    results = [compare(model, targets, s, args.repeats, start_pose) for s in settings]
+    settings = [Setting(s.label, s.options | start, s.profile) for s in settings]
+    results = [compare(robot_model, targets, s, repeats, start_pose) for s in settings]
     after = _load()
     return {
         "check": check,
         "trajectory": trajectory,
         "results": results,
-        "repeats": args.repeats,
+        "repeats": repeats,
         "environment": {
             "cpgwalk": _core.__version__,
             "mujoco": mj.__version__,
             "python": platform.python_version(),
             "machine": platform.machine(),
             "cpus": os.cpu_count(),
-            "model": "builtin:hsr9" if model is None else model.source,
+            "model": "builtin:hsr9" if robot_model is None else robot_model.source,
             "before": before,
             "after": after,
         },
@@ -452,7 +481,7 @@ def format_report(res: dict[str, Any]) -> str:
         f"(diff {m['diff']:.1e} kg, tolerance {MASS_TOL_KG:g}: {'ok' if c['same_mass'] else 'FAIL'})"
     )
     s, rel = c["sole_sum"], c["sole_sum_rel_error"]
-    zc = "default" if c["stand_height_cm"] is None else f"{c['stand_height_cm']:g} cm"
+    zc = "default" if c["stand_height_m"] is None else f"{c['stand_height_m']:g} m"
     lines.append(
         f"   standing {c['stand_time']:g} s (Zc {zc}) at dt {c['dt'] * 1e3:g} ms, "
         "sum of the 8 sole forces / m g - 1: "
@@ -520,60 +549,3 @@ def format_report(res: dict[str, Any]) -> str:
         la = ", ".join(f"{x:.2f}" for x in b["load_average"])
         lines.append(f"{when}: {b['date']}; load average {la}; uptime: {b['uptime']}")
     return "\n".join(lines)
-
-
-def add_arguments(ap: argparse.ArgumentParser) -> None:
-    """The options of ``cpgwalk bench engines``."""
-    ap.add_argument("--preset", default="walk", help="walking preset whose targets are replayed (default walk)")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the episode that makes the targets (default 0)")
-    ap.add_argument("--model", default=None, help="URDF path (default: the built-in robot)")
-    ap.add_argument(
-        "--dt",
-        type=float,
-        nargs="+",
-        default=None,
-        metavar="S",
-        help="physics time steps to compare, s (default 0.001 0.002 0.004; none if only --physics is given)",
-    )
-    ap.add_argument(
-        "--physics",
-        nargs="+",
-        default=None,
-        metavar="NAME",
-        help="cpgwalk physics profiles (cpgwalk.PHYSICS_PROFILES) to compare as well; MuJoCo runs at their dt",
-    )
-    ap.add_argument("--repeats", type=int, default=5, help="timed replays per engine and setting (default 5)")
-    ap.add_argument("--ticks", type=int, default=None, help="replay only the first N control ticks")
-    ap.add_argument("--stand-time", type=float, default=2.0, help="standing time of the same-robot check, s")
-
-
-def run(args: argparse.Namespace) -> int:
-    """Runs the benchmark; 0 if both engines hold the same robot, 1 if not, 2 without MuJoCo."""
-    for name in ("repeats", "ticks"):
-        v = getattr(args, name)
-        if v is not None and v < 1:
-            raise ValueError(f"invalid parameter `--{name}` = {v}: must be >= 1")
-    if args.stand_time <= 0:
-        raise ValueError(f"invalid parameter `--stand-time` = {args.stand_time}: must be > 0")
-    try:
-        res = measure(args)
-    except MujocoMissingError as e:
-        print(f"cpgwalk bench engines: {e}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(res))
-    else:
-        print(format_report(res))
-    return 0 if res["check"]["ok"] else 1
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m cpgwalk.bench_engines``: the same as ``cpgwalk bench engines``."""
-    ap = argparse.ArgumentParser(prog="cpgwalk bench engines", description=HELP)
-    add_arguments(ap)
-    ap.add_argument("--json", action="store_true", help="print the result as JSON")
-    return run(ap.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

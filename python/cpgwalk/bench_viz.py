@@ -1,22 +1,21 @@
-"""Benchmark: the time to log a walking episode to Rerun against the time it took to simulate it.
+"""The ``viz`` benchmark (``cpgwalk bench viz``): the time to log a walking episode to Rerun against the time
+it took to simulate it.
 
 Issue 5's target: logging a 15-step episode costs under 10 % of its simulation. Logging here is everything
 :func:`cpgwalk.viz.log_rollout` does (model file parsed, all entities sent in columns) plus closing the file
-sink (the recording encoded and written). Medians over ``--repeat`` runs, after one warm-up run.
-
-Run: ``python -m cpgwalk.bench_viz [--preset NAME] [--steps 15] [--repeat 5] [--json]``
+sink (the recording encoded and written). Medians over ``repeat`` runs, after one warm-up run.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import statistics
 import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
+
+from .exceptions import InvalidParameterError
 
 #: The issue's target for log time / simulation time.
 TARGET_RATIO = 0.10
@@ -59,15 +58,26 @@ class VizBench:
         """(log + close) / simulate."""
         return (self.log_s + self.close_s) / self.simulate_s if self.simulate_s > 0 else float("inf")
 
+    def to_dict(self) -> dict[str, Any]:
+        """The fields, :attr:`ratio` and the target ratio, for JSON."""
+        return {**asdict(self), "ratio": self.ratio, "target_ratio": TARGET_RATIO}
+
 
 def measure(
     *, preset: str | None = None, steps: int = 15, seed: int = 0, repeat: int = 5, max_time: float | None = None
 ) -> VizBench:
-    """Simulate and log the same episode ``repeat`` times (plus a warm-up) and return the median timings."""
+    """Simulate and log the same episode ``repeat`` times (plus a warm-up) and return the median timings.
+
+    Raises:
+        InvalidParameterError: ``repeat`` < 1.
+    """
     import rerun as rr
 
     import cpgwalk
     from cpgwalk import viz
+
+    if repeat < 1:
+        raise InvalidParameterError(f"invalid parameter `repeat` = {repeat}: must be >= 1")
 
     name = preset or "walk"
     params = cpgwalk.WalkParams.preset(name)
@@ -124,25 +134,3 @@ def report(b: VizBench) -> str:
             f"logging / simulation: {100 * b.ratio:.1f} % ({verdict} the < {100 * TARGET_RATIO:.0f} % target)",
         ]
     )
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Command line of the benchmark; prints the report (or JSON) and returns 0."""
-    parser = argparse.ArgumentParser(prog="python -m cpgwalk.bench_viz", description=__doc__.splitlines()[0])
-    parser.add_argument("--preset", default=None, help="gait preset (default: walk)")
-    parser.add_argument("--steps", type=int, default=15, help="episode step limit (default: 15)")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--max-time", type=float, default=None, help="simulated time limit, s (default: walk's)")
-    parser.add_argument("--repeat", type=int, default=5, help="timed runs, after one warm-up (default: 5)")
-    parser.add_argument("--json", action="store_true", help="print the numbers as JSON")
-    args = parser.parse_args(argv)
-    if args.repeat < 1:
-        parser.error(f"--repeat must be at least 1, got {args.repeat}")
-    b = measure(preset=args.preset, steps=args.steps, seed=args.seed, repeat=args.repeat, max_time=args.max_time)
-    out: dict[str, Any] = {**asdict(b), "ratio": b.ratio, "target_ratio": TARGET_RATIO}
-    print(json.dumps(out, indent=2) if args.json else report(b))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -57,7 +57,7 @@ def run_qea(budget: int, seed: int, population: int = 20, threads: int | None = 
     """The QEA (:func:`cpgwalk.optimize`) with ``budget // population`` generations."""
     t0 = time.perf_counter()
     r = optimize(population=population, generations=max(budget // population, 1), seed=seed, threads=threads)
-    c = Curve("QEA", seed, [int(e) for e in r.history["evaluations"]], [float(b) for b in r.history["best"]])
+    c = Curve("QEA", seed, [int(e) for e in r.history.nfev], [float(b) for b in r.history.best])
     c.x = [float(v) for v in r.x]
     c.wall_s = time.perf_counter() - t0
     return c

@@ -10,11 +10,13 @@ __all__ = [
     "CpgwalkError",
     "FileError",
     "InvalidParameterError",
+    "MissingExtraError",
     "MissingFileError",
     "ModelError",
     "ParameterTypeError",
     "SimulationError",
     "UnreachableError",
+    "ViewerConnectionError",
 ]
 
 
@@ -41,6 +43,14 @@ class ModelError(CpgwalkError, ValueError):
 
 class MissingFileError(CpgwalkError, FileNotFoundError):
     """A file that cpgwalk was asked to read does not exist."""
+
+
+class MissingExtraError(CpgwalkError, ImportError):
+    """An optional dependency (an extra such as ``cpgwalk[viz]``) that is not installed."""
+
+
+class ViewerConnectionError(CpgwalkError, ConnectionError):
+    """A recording that did not reach the Rerun viewer."""
 
 
 class FileError(CpgwalkError, OSError):

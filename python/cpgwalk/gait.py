@@ -1,27 +1,24 @@
-"""``cpgwalk gait``: generate the paper's gait trajectories (eqs. 1-8, no robot), write them as CSV and PNG.
+"""The paper's gait trajectories (eqs. 1-8, no robot), written as CSV and PNG (``cpgwalk gait``).
 
-Runs the pattern generator of a preset (``cpgwalk.PRESETS``) without feedback and writes into ``--out``:
+Runs the pattern generator of a preset (``cpgwalk.GAIT_PRESETS``) without feedback and writes into ``out_dir``:
 
 - ``gait.csv``: ``time_s, o1..o6, PLX_m, PRX_m, PLZ_m, PRZ_m, PCOHY_m``, one row per step (after the step);
-- ``gait.png``: the oscillator outputs and the five trajectories (cm) over time.
+- ``gait.png``: the oscillator outputs and the five trajectories (m) over time.
 
-It prints the measured period and the paper's two phase conditions (X-Z lag, paper pi/2; Z-COHY lag,
-paper 0), measured after a transient of five nominal periods, and whether the lifted foot swings forward.
+It measures the period and the paper's two phase conditions (X-Z lag, paper pi/2; Z-COHY lag, paper 0)
+after a transient of five nominal periods, and whether the lifted foot swings forward (:class:`GaitReport`).
 """
 
 from __future__ import annotations
 
-import argparse
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from .analysis import GaitPhases, gait_phases
-from .generator import PRESETS, GaitTrajectory, PatternGenerator
-from .oscillator import WEIGHT_VARIANTS
+from .generator import GaitTrajectory, PatternGenerator
 
 __all__ = ["CSV_COLUMNS", "GaitReport", "run_gait"]
 
@@ -38,16 +35,16 @@ class GaitReport:
     """What :func:`run_gait` wrote and measured.
 
     Attributes:
-        preset: preset name. weights: weight reading.
+        preset: preset name. variant: weight reading.
         duration: simulated time, s. dt: step, s. rows: CSV rows.
         transient: time discarded before measuring, s.
         phases: measured period and lags, or None if the run was too short to measure.
-        lifted_forward: fraction of the left foot's lifted time (PLZ < Zc) during which PLX increases.
+        lifted_forward: fraction of the left foot's lifted time (PLZ < PRZ) during which PLX increases.
         csv_path, png_path: the files written.
     """
 
     preset: str
-    weights: str
+    variant: str
     duration: float
     dt: float
     rows: int
@@ -60,7 +57,7 @@ class GaitReport:
     def summary(self) -> str:
         """Human-readable lines: files, period and phase lags next to the paper's values."""
         lines = [
-            f"gait: preset {self.preset}, weights {self.weights}, {self.duration:g} s at dt = {self.dt:g} s",
+            f"gait: preset {self.preset}, weights {self.variant}, {self.duration:g} s at dt = {self.dt:g} s",
             f"  wrote {self.csv_path} ({self.rows} rows) and {self.png_path}",
         ]
         if self.phases is None:
@@ -83,7 +80,7 @@ class GaitReport:
 
 def write_csv(path: Path, traj: GaitTrajectory) -> None:
     """Write ``traj`` with :data:`CSV_COLUMNS`."""
-    table = np.column_stack([traj.time, traj.outputs, traj.commanded])
+    table = np.column_stack([traj.time, traj.oscillator, traj.commanded])
     np.savetxt(path, table, delimiter=",", header=",".join(CSV_COLUMNS), comments="", fmt="%.9g")
 
 
@@ -98,16 +95,15 @@ def plot(path: Path, traj: GaitTrajectory, title: str, transient: float) -> None
     t = traj.time
     for i in range(6):
         # o5, o6 dashed: with the paper's weights they coincide with o3, o4 on the limit cycle.
-        ax_o.plot(t, traj.outputs[:, i], lw=1.0, ls="--" if i >= 4 else "-", label=f"o{i + 1}")
+        ax_o.plot(t, traj.oscillator[:, i], lw=1.0, ls="--" if i >= 4 else "-", label=f"o{i + 1}")
     ax_o.set_ylabel("oscillator output o_i (-)")
-    cm = 100.0
-    ax_x.plot(t, traj.plx * cm, label="PLX (left ankle)")
-    ax_x.plot(t, traj.prx * cm, label="PRX (right ankle)")
-    ax_x.plot(t, traj.pcohy * cm, label="PCOHY (hip centre,\n+ = toward right foot)")
-    ax_x.set_ylabel("sagittal / lateral (cm)")
-    ax_z.plot(t, traj.plz * cm, label="PLZ (left)")
-    ax_z.plot(t, traj.prz * cm, label="PRZ (right)")
-    ax_z.set_ylabel("hip to ankle, vertical (cm)\n(smaller = foot lifted)")
+    ax_x.plot(t, traj.plx, label="PLX (left ankle)")
+    ax_x.plot(t, traj.prx, label="PRX (right ankle)")
+    ax_x.plot(t, traj.pcohy, label="PCOHY (hip centre,\n+ = toward right foot)")
+    ax_x.set_ylabel("sagittal / lateral (m)")
+    ax_z.plot(t, traj.plz, label="PLZ (left)")
+    ax_z.plot(t, traj.prz, label="PRZ (right)")
+    ax_z.set_ylabel("hip to ankle, vertical (m)\n(smaller = foot lifted)")
     ax_z.set_xlabel("time (s)")
     for ax in (ax_o, ax_x, ax_z):
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
@@ -117,9 +113,9 @@ def plot(path: Path, traj: GaitTrajectory, title: str, transient: float) -> None
     fig.savefig(path, dpi=100)
 
 
-def lifted_forward_fraction(traj: GaitTrajectory, zc_m: float, start: int) -> float | None:
-    """Fraction of the samples with the left foot lifted (PLZ < Zc) during which PLX increases."""
-    lifted = traj.plz[start:-1] < zc_m
+def lifted_forward_fraction(traj: GaitTrajectory, start: int) -> float | None:
+    """Fraction of the samples with the left foot lifted (PLZ < PRZ, i.e. PLZ < Zc) during which PLX increases."""
+    lifted = traj.plz[start:-1] < traj.prz[start:-1]
     if not lifted.any():
         return None
     increasing = np.diff(traj.plx[start:]) > 0.0
@@ -129,44 +125,42 @@ def lifted_forward_fraction(traj: GaitTrajectory, zc_m: float, start: int) -> fl
 def run_gait(
     preset: str = "sec3.1",
     duration: float | None = None,
-    dt: float = 1e-3,
+    dt: float | None = None,
     out_dir: str | Path = "out/gait",
-    weights: str = "printed",
+    variant: str | None = None,
     lateral: bool | None = None,
 ) -> GaitReport:
     """Generate a preset's gait, write ``gait.csv`` and ``gait.png`` into ``out_dir`` and measure it.
 
     Args:
-        preset: a key of ``PRESETS``.
+        preset: a key of ``GAIT_PRESETS``.
         duration: simulated time, s; default 15 nominal periods (0.55 A_tau s each).
-        dt: step, s.
+        dt: step, s [``PatternGenerator.run``'s, 1 ms].
         out_dir: created if missing.
-        weights: ``"printed"`` or ``"w15"``.
+        variant: weight reading, ``"printed"`` [default] or ``"w15"``.
         lateral: override the preset's eq. (8) switch.
 
     Raises:
-        ValueError: unknown preset or weights, invalid duration or dt. OSError: cannot write.
+        InvalidParameterError: unknown preset or variant, invalid duration or dt. OSError: cannot write.
     """
-    generator = PatternGenerator.preset(preset, weights=weights, **({} if lateral is None else {"lateral": lateral}))
-    a_tau = generator.params["a_tau"]
-    period_guess = NOMINAL_PERIOD_PER_A_TAU * a_tau
+    g = PatternGenerator.preset(preset, variant=variant, lateral=lateral)
+    period_guess = NOMINAL_PERIOD_PER_A_TAU * g.a_tau
     if duration is None:
         duration = round(DEFAULT_PERIODS * period_guess, 1)
-    traj = generator.run(duration, dt)
+    traj = g.run(duration, dt)
     transient = min(TRANSIENT_PERIODS * period_guess, 0.5 * duration)
-    start = min(math.ceil(transient / dt), len(traj) - 1)
+    start = min(math.ceil(transient / traj.dt), len(traj) - 1)
     try:
-        phases: GaitPhases | None = gait_phases(traj.outputs[start:], dt)
+        phases: GaitPhases | None = gait_phases(traj.oscillator[start:], traj.dt)
     except ValueError:
         phases = None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     csv_path, png_path = out / "gait.csv", out / "gait.png"
     write_csv(csv_path, traj)
-    p = generator.params
     title = (
-        f"cpgwalk gait: preset {preset} (AX {p['ax']:g}, AY {p['ay']:g}, AZ {p['az']:g}, Zc {p['zc']:g} cm, "
-        f"A_tau {a_tau:g}, lateral {'on' if p['lateral'] else 'off'}), {weights} weights, no feedback"
+        f"cpgwalk gait: preset {preset} (AX {g.ax:g}, AY {g.ay:g}, AZ {g.az:g}, Zc {g.zc:g} cm, "
+        f"A_tau {g.a_tau:g}, lateral {'on' if g.lateral else 'off'}), {g.variant} weights, no feedback"
     )
     if phases is not None:
         title += (
@@ -176,43 +170,13 @@ def run_gait(
     plot(png_path, traj, title, transient)
     return GaitReport(
         preset=preset,
-        weights=weights,
+        variant=str(g.variant),
         duration=duration,
-        dt=dt,
+        dt=traj.dt,
         rows=len(traj),
         transient=transient,
         phases=phases,
-        lifted_forward=lifted_forward_fraction(traj, p["zc"] / 100.0, start),
+        lifted_forward=lifted_forward_fraction(traj, start),
         csv_path=csv_path,
         png_path=png_path,
     )
-
-
-def add_parser(sub: Any) -> argparse.ArgumentParser:
-    """Register ``gait`` on the ``cpgwalk`` subcommand parsers."""
-    doc = (__doc__ or "").splitlines()[0]
-    p: argparse.ArgumentParser = sub.add_parser(
-        "gait", help="generate the paper's gait trajectories as CSV and PNG", description=doc
-    )
-    p.add_argument("--preset", default="sec3.1", choices=sorted(PRESETS), help="parameter set (default: sec3.1)")
-    p.add_argument("--weights", default="printed", choices=WEIGHT_VARIANTS, help="weight reading (default: printed)")
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="seconds (default: 15 periods)")
-    p.add_argument("--dt", type=float, default=1e-3, metavar="S", help="step, s (default: 0.001)")
-    p.add_argument("--out", type=Path, default=Path("out/gait"), metavar="DIR", help="output directory")
-    p.add_argument("--no-lateral", action="store_true", help="switch off the lateral hip trajectory (eq. 8)")
-    p.set_defaults(handler=run)
-    return p
-
-
-def run(args: argparse.Namespace) -> int:
-    """Run ``cpgwalk gait``."""
-    report = run_gait(
-        preset=args.preset,
-        duration=args.duration,
-        dt=args.dt,
-        out_dir=args.out,
-        weights=args.weights,
-        lateral=False if args.no_lateral else None,
-    )
-    print(report.summary())
-    return 0

@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from .exceptions import CpgwalkError, InvalidParameterError, ModelError
 from .sim import Model, Simulation
 
 __all__ = [
@@ -57,7 +58,7 @@ INSTALL_HINT = 'MuJoCo is not installed: `pip install "cpgwalk[bench]"` (or `pip
 CONTACT_BITS = {"ground": 1, "leg_left": 2, "leg_right": 4}
 
 
-class MujocoMissingError(ImportError):
+class MujocoMissingError(CpgwalkError, ImportError):
     """MuJoCo (the ``bench`` extra) is not installed."""
 
 
@@ -78,13 +79,13 @@ def urdf_text(model: Model | None = None) -> str:
     """The URDF text of a cpgwalk model: the built-in model's from the extension, else the file it came from.
 
     Raises:
-        ValueError: a model made with :meth:`Model.from_string` (pass its text to :func:`build` instead).
+        InvalidParameterError: a model made with :meth:`Model.from_string` (pass its text to :func:`build` instead).
     """
     source = "builtin:hsr9" if model is None else model.source
     if source.startswith("builtin:"):
         return _core.builtin_model_urdf(source.removeprefix("builtin:"))
     if source == "<string>":
-        raise ValueError("the model was made from URDF text: pass that text as `urdf`")
+        raise InvalidParameterError("the model was made from URDF text: pass that text as `urdf`")
     return Path(source).read_text(encoding="utf-8")
 
 
@@ -198,13 +199,13 @@ def build(
         dt: Physics time step, s.
         friction: Ground (and robot geom) friction coefficient.
         gravity: m/s^2, pointing -z.
-        stand_height: Hip-centre-to-ankle height of the starting posture, cm, as ``Simulation`` takes it
-            (default: cpgwalk's, 20 cm; an episode starts at its gait's Zc).
+        stand_height: Hip-centre-to-ankle height of the starting posture, m, as ``Simulation`` takes it
+            (default: cpgwalk's, 0.20 m; an episode starts at its gait's Zc, ``WalkParams.zc_m``).
         urdf: The URDF text, for a model made from a string (default: read from the model's source).
 
     Raises:
         MujocoMissingError: MuJoCo is not installed.
-        ValueError: a servo with a speed-dependent torque model (MuJoCo's actuator force range is constant),
+        ModelError: a servo with a speed-dependent torque model (MuJoCo's actuator force range is constant),
             or a sole sensor that is not a sphere geom in MuJoCo's import.
     """
     mj = import_mujoco()
@@ -213,7 +214,7 @@ def build(
     sim = Simulation(model, gravity=gravity, friction=friction, stand_height=stand_height)
     servo = sim.servo_params
     if any(t != "constant" for t in servo["torque_model"]):
-        raise ValueError("MuJoCo's actuators have a constant force range: the servo torque_model must be 'constant'")
+        raise ModelError("MuJoCo's actuators have a constant force range: the servo torque_model must be 'constant'")
     joint_names = list(sim.joint_names)
     sensor_names = _core.Model().sensor_names if model is None else model.sensor_names
     text = urdf if urdf is not None else urdf_text(model)
@@ -282,7 +283,7 @@ def build(
     )
     for n, g in zip((n for foot in sensor_names for n in foot), sensor_geoms.ravel(), strict=True):
         if g < 0 or m.geom_type[g] != mj.mjtGeom.mjGEOM_SPHERE:
-            raise ValueError(f"sole sensor `{n}` is not a sphere geom in MuJoCo's import of the URDF")
+            raise ModelError(f"sole sensor `{n}` is not a sphere geom in MuJoCo's import of the URDF")
 
     obs = sim.observe()
     posture = sim.stand_posture()

@@ -12,9 +12,12 @@
 //! PCOHY: lateral distance from the hip centre to the centre between both ankles.
 //!
 //! # Units
-//! Metres here (`*_m` fields). The Python edge and the presets take AX, AY, AZ and Zc in centimetres
-//! ([`PatternParams::from_cm`]): the paper's amplitudes multiply differences of raw oscillator outputs,
-//! which swing by about +-0.4 with u0 = 1, so AX = 2 cm gives a sagittal ankle swing of about +-0.8 cm.
+//! AX, AY, AZ and Zc are in the paper's centimetres, and [`PatternParams`] is the one place in cpgwalk that
+//! holds a length in anything but metres: every layer above (walking parameters, the optimizer's search
+//! space, the Python API, JSON files) passes these four numbers through unchanged, and [`pattern`] and
+//! [`PatternParams::zc_m`] are the only conversions. The trajectories are metres. The paper's amplitudes
+//! multiply differences of raw oscillator outputs, which swing by about +-0.4 with u0 = 1, so AX = 2 cm
+//! gives a sagittal ankle swing of about +-0.8 cm.
 //!
 //! # Sign of PCOHY
 //! Positive PCOHY shifts the hip centre toward the right foot (-y relative to the feet): the ankles sit at
@@ -25,53 +28,64 @@
 use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::oscillator::{FeedSchedule, MatsuokaNetwork, MatsuokaParams, PAPER_NEURONS, WeightVariant};
 
-/// Centimetres to metres.
-const CM: f64 = 0.01;
+/// Metres per centimetre: the paper's unit of AX, AY, AZ, Zc.
+const M_PER_CM: f64 = 0.01;
 
-/// Amplitudes and offset of eqs. (4)-(8), metres.
+/// Largest |AX|, |AY|, |AZ| accepted, cm: beyond it the ankle targets leave any leg of this size.
+pub const MAX_AMPLITUDE_CM: f64 = 50.0;
+
+/// Amplitudes and offset of eqs. (4)-(8), in the paper's centimetres.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PatternParams {
-    /// AX, sagittal amplitude scale, m per unit of `o1 - o2` (finite; a negative value mirrors the swing).
-    pub ax_m: f64,
-    /// AY, lateral hip amplitude scale, m per unit of `o5 - o6` (finite; negative reverses the hip sway).
-    pub ay_m: f64,
-    /// AZ, vertical amplitude scale, m per unit of `o3 - o4` (finite).
-    pub az_m: f64,
-    /// Zc, nominal vertical hip-centre-to-ankle distance, m (> 0).
-    pub zc_m: f64,
+    /// AX, sagittal amplitude scale, cm per unit of `o1 - o2` (a negative value mirrors the swing).
+    pub ax_cm: f64,
+    /// AY, lateral hip amplitude scale, cm per unit of `o5 - o6` (negative reverses the hip sway).
+    pub ay_cm: f64,
+    /// AZ, vertical amplitude scale, cm per unit of `o3 - o4`.
+    pub az_cm: f64,
+    /// Zc, nominal vertical hip-centre-to-ankle distance, cm (> 0).
+    pub zc_cm: f64,
     /// Whether eq. (8) is on; off gives PCOHY = 0 (the "without lateral trajectory" runs of section 3.1).
     pub lateral: bool,
 }
 
 impl PatternParams {
-    /// From centimetres (the paper's amplitude unit at the Python edge), validated.
+    /// Validated parameters (cm).
     ///
     /// ```
-    /// let p = cpg_core::generator::PatternParams::from_cm(2.0, 3.0, 1.0, 20.0, true).unwrap();
-    /// assert!((p.zc_m - 0.2).abs() < 1e-15);
+    /// let p = cpg_core::generator::PatternParams::new(2.0, 3.0, 1.0, 20.0, true).unwrap();
+    /// assert!((p.zc_m() - 0.2).abs() < 1e-15);
     /// ```
-    pub fn from_cm(ax_cm: f64, ay_cm: f64, az_cm: f64, zc_cm: f64, lateral: bool) -> Result<Self> {
+    pub fn new(ax_cm: f64, ay_cm: f64, az_cm: f64, zc_cm: f64, lateral: bool) -> Result<Self> {
         let p = PatternParams {
-            ax_m: ax_cm * CM,
-            ay_m: ay_cm * CM,
-            az_m: az_cm * CM,
-            zc_m: zc_cm * CM,
+            ax_cm,
+            ay_cm,
+            az_cm,
+            zc_cm,
             lateral,
         };
-        // Report errors in the unit the caller used.
-        ensure_finite("ax", ax_cm)?;
-        ensure_finite("ay", ay_cm)?;
-        ensure_finite("az", az_cm)?;
-        ensure_positive("zc", zc_cm)?;
+        p.validate()?;
         Ok(p)
     }
 
-    /// Checks the ranges documented on the fields.
+    /// Zc in metres.
+    pub fn zc_m(&self) -> f64 {
+        self.zc_cm * M_PER_CM
+    }
+
+    /// Checks the ranges documented on the fields; the error names the field (`ax`, ...) in cm.
     pub fn validate(&self) -> Result<()> {
-        ensure_finite("ax_m", self.ax_m)?;
-        ensure_finite("ay_m", self.ay_m)?;
-        ensure_finite("az_m", self.az_m)?;
-        ensure_positive("zc_m", self.zc_m)?;
+        for (name, v) in [("ax", self.ax_cm), ("ay", self.ay_cm), ("az", self.az_cm)] {
+            ensure_finite(name, v)?;
+            if v.abs() > MAX_AMPLITUDE_CM {
+                return Err(Error::invalid(
+                    name,
+                    v,
+                    format!("|{name}| must be <= {MAX_AMPLITUDE_CM} cm"),
+                ));
+            }
+        }
+        ensure_positive("zc", self.zc_cm)?;
         Ok(())
     }
 }
@@ -122,15 +136,16 @@ pub fn pattern(o: &[f64], p: &PatternParams) -> Result<GaitCommand> {
     if o.len() < PAPER_NEURONS {
         return Err(Error::shape("o", "(6,)", format!("({},)", o.len())));
     }
-    let x = o[0] - o[1];
-    let z = o[2] - o[3];
-    let y = o[4] - o[5];
+    let x = (o[0] - o[1]) * M_PER_CM;
+    let z = (o[2] - o[3]) * M_PER_CM;
+    let y = (o[4] - o[5]) * M_PER_CM;
+    let zc = p.zc_m();
     Ok(GaitCommand {
-        plx: -p.ax_m * x,
-        prx: p.ax_m * x,
-        plz: p.zc_m - p.az_m * z,
-        prz: p.zc_m + p.az_m * z,
-        pcohy: if p.lateral { p.ay_m * y } else { 0.0 },
+        plx: -p.ax_cm * x,
+        prx: p.ax_cm * x,
+        plz: zc - p.az_cm * z,
+        prz: zc + p.az_cm * z,
+        pcohy: if p.lateral { p.ay_cm * y } else { 0.0 },
     })
 }
 
@@ -141,29 +156,29 @@ pub struct GaitPreset {
     pub name: &'static str,
     /// Where the numbers come from and what was assumed.
     pub description: &'static str,
-    /// AX, AY, AZ, Zc (metres) and the lateral switch.
+    /// AX, AY, AZ, Zc (cm) and the lateral switch.
     pub pattern: PatternParams,
     /// A_tau (tau = 0.105 A_tau s, tau' = 0.132 A_tau s).
     pub a_tau: f64,
 }
 
-/// Zc of every preset: the paper gives none. 20 cm is 91% of the 0.22 m leg (thigh 0.110 m + shank
+/// Zc of every preset, cm: the paper gives none. 20 cm is 91% of the 0.22 m leg (thigh 0.110 m + shank
 /// 0.110 m), a slightly bent knee that leaves room for the AZ lift.
-pub const PRESET_ZC_M: f64 = 0.20;
-/// AY of the presets whose section gives none: the only AY the paper prints (section 3.4).
-pub const PRESET_AY_M: f64 = 0.03;
+pub const PRESET_ZC_CM: f64 = 20.0;
+/// AY of the presets whose section gives none, cm: the only AY the paper prints (section 3.4).
+pub const PRESET_AY_CM: f64 = 3.0;
 
 /// The paper's parameter sets (sections 3.1, 3.2, 3.4); AY and Zc where the paper gives none are
-/// [`PRESET_AY_M`] and [`PRESET_ZC_M`].
+/// [`PRESET_AY_CM`] and [`PRESET_ZC_CM`].
 pub const PRESETS: [GaitPreset; 3] = [
     GaitPreset {
         name: "sec3.1",
         description: "section 3.1 (lateral trajectory): AX 2.0, AZ 1.0, A_tau 1.5; AY 3.0 and Zc 20 cm assumed",
         pattern: PatternParams {
-            ax_m: 0.020,
-            ay_m: PRESET_AY_M,
-            az_m: 0.010,
-            zc_m: PRESET_ZC_M,
+            ax_cm: 2.0,
+            ay_cm: PRESET_AY_CM,
+            az_cm: 1.0,
+            zc_cm: PRESET_ZC_CM,
             lateral: true,
         },
         a_tau: 1.5,
@@ -172,10 +187,10 @@ pub const PRESETS: [GaitPreset; 3] = [
         name: "sec3.2",
         description: "section 3.2 (sensory feedback, faster): AX 3.0, AZ 1.2, A_tau 1.5; AY 3.0 and Zc 20 cm assumed",
         pattern: PatternParams {
-            ax_m: 0.030,
-            ay_m: PRESET_AY_M,
-            az_m: 0.012,
-            zc_m: PRESET_ZC_M,
+            ax_cm: 3.0,
+            ay_cm: PRESET_AY_CM,
+            az_cm: 1.2,
+            zc_cm: PRESET_ZC_CM,
             lateral: true,
         },
         a_tau: 1.5,
@@ -184,10 +199,10 @@ pub const PRESETS: [GaitPreset; 3] = [
         name: "sec3.4",
         description: "section 3.4 (HSR-IX experiment): AX 2.0, AY 3.0, AZ 0.5, A_tau 4; Zc 20 cm assumed",
         pattern: PatternParams {
-            ax_m: 0.020,
-            ay_m: 0.030,
-            az_m: 0.005,
-            zc_m: PRESET_ZC_M,
+            ax_cm: 2.0,
+            ay_cm: 3.0,
+            az_cm: 0.5,
+            zc_cm: PRESET_ZC_CM,
             lateral: true,
         },
         a_tau: 4.0,
@@ -358,7 +373,7 @@ mod tests {
 
     #[test]
     fn pattern_on_hand_values() {
-        let p = PatternParams::from_cm(2.0, 3.0, 1.0, 20.0, true).unwrap();
+        let p = PatternParams::new(2.0, 3.0, 1.0, 20.0, true).unwrap();
         let c = pattern(&[0.5, 0.1, 0.3, 0.0, 0.2, 0.6], &p).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() < 1e-15;
         assert!(close(c.plx, -0.008) && close(c.prx, 0.008), "{c:?}");

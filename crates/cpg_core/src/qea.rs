@@ -43,10 +43,11 @@ pub mod migration;
 mod optimizer;
 mod options;
 pub mod qbit;
+pub mod serde_float;
 
-pub use checkpoint::float;
 pub use driver::{QeaResult, StopReason, minimize, thread_pool};
 pub use encoding::Encoding;
 pub use migration::Solution;
 pub use optimizer::{Best, GenerationRecord, Qea};
 pub use options::{MinimizeOptions, QeaOptions, Termination};
+pub use serde_float as float;

@@ -5,7 +5,7 @@ use cpg_core::generator::{PRESETS, PatternGenerator, PatternParams, pattern, pre
 use cpg_core::oscillator::{MatsuokaNetwork, MatsuokaParams, WeightVariant};
 
 fn generator(lateral: bool) -> (PatternGenerator, PatternParams) {
-    let p = PatternParams::from_cm(3.0, 4.0, 1.2, 19.0, lateral).unwrap();
+    let p = PatternParams::new(3.0, 4.0, 1.2, 19.0, lateral).unwrap();
     let net = MatsuokaNetwork::paper(WeightVariant::Printed, MatsuokaParams::from_a_tau(1.5).unwrap()).unwrap();
     (PatternGenerator::new(net, p).unwrap(), p)
 }
@@ -19,22 +19,21 @@ fn run_is_eqs_4_to_8_of_the_outputs() {
     for k in 0..run.len() {
         let o = &run.outputs[k * 6..(k + 1) * 6];
         let eps = 1e-15;
-        assert!((run.plx[k] - -p.ax_m * (o[0] - o[1])).abs() < eps);
-        assert!((run.prx[k] - p.ax_m * (o[0] - o[1])).abs() < eps);
-        assert!((run.plz[k] - (p.zc_m - p.az_m * (o[2] - o[3]))).abs() < eps);
-        assert!((run.prz[k] - (p.zc_m + p.az_m * (o[2] - o[3]))).abs() < eps);
-        assert!((run.pcohy[k] - p.ay_m * (o[4] - o[5])).abs() < eps);
+        // The parameters are cm, the trajectories m.
+        let (ax, ay, az, zc) = (p.ax_cm / 100.0, p.ay_cm / 100.0, p.az_cm / 100.0, p.zc_cm / 100.0);
+        assert!((run.plx[k] - -ax * (o[0] - o[1])).abs() < eps);
+        assert!((run.prx[k] - ax * (o[0] - o[1])).abs() < eps);
+        assert!((run.plz[k] - (zc - az * (o[2] - o[3]))).abs() < eps);
+        assert!((run.prz[k] - (zc + az * (o[2] - o[3]))).abs() < eps);
+        assert!((run.pcohy[k] - ay * (o[4] - o[5])).abs() < eps);
         assert_eq!(run.plx[k], -run.prx[k], "PLX = -PRX");
-        assert!(
-            (run.plz[k] + run.prz[k] - 2.0 * p.zc_m).abs() < 1e-15,
-            "PLZ + PRZ = 2 Zc"
-        );
+        assert!((run.plz[k] + run.prz[k] - 2.0 * zc).abs() < 1e-15, "PLZ + PRZ = 2 Zc");
         assert!((run.time[k] - (k + 1) as f64 * 1e-3).abs() < 1e-12);
     }
     // The trajectories move: amplitudes of the order of AX * 0.4.
     let ptp =
         |x: &[f64]| x.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v)) - x.iter().fold(f64::INFINITY, |m, &v| m.min(v));
-    assert!(ptp(&run.plx[1000..]) > 0.5 * p.ax_m && ptp(&run.plz[1000..]) > 0.5 * p.az_m);
+    assert!(ptp(&run.plx[1000..]) > 0.005 * p.ax_cm && ptp(&run.plz[1000..]) > 0.005 * p.az_cm);
     assert_eq!(g.time(), 3.0);
 }
 
@@ -66,7 +65,7 @@ fn step_and_run_agree() {
 fn ankle_positions_follow_the_pcohy_sign_convention() {
     // Left foot lifted (o3 > o4) with in-phase COHY: PCOHY > 0, both ankles shift +y relative to the
     // hip, i.e. the hip moves toward the right (stance) foot.
-    let p = PatternParams::from_cm(2.0, 3.0, 1.0, 20.0, true).unwrap();
+    let p = PatternParams::new(2.0, 3.0, 1.0, 20.0, true).unwrap();
     let c = pattern(&[0.2, 0.1, 0.4, 0.0, 0.4, 0.0], &p).unwrap();
     assert!(c.plz < c.prz && c.pcohy > 0.0);
     let (l, r) = c.ankle_positions(0.035);
@@ -81,13 +80,13 @@ fn ankle_positions_follow_the_pcohy_sign_convention() {
 #[test]
 fn presets_hold_the_paper_values() {
     let s31 = preset("sec3.1").unwrap();
-    assert_eq!((s31.pattern.ax_m, s31.pattern.az_m, s31.a_tau), (0.02, 0.01, 1.5));
+    assert_eq!((s31.pattern.ax_cm, s31.pattern.az_cm, s31.a_tau), (2.0, 1.0, 1.5));
     let s32 = preset("sec3.2").unwrap();
-    assert_eq!((s32.pattern.ax_m, s32.pattern.az_m, s32.a_tau), (0.03, 0.012, 1.5));
+    assert_eq!((s32.pattern.ax_cm, s32.pattern.az_cm, s32.a_tau), (3.0, 1.2, 1.5));
     let s34 = preset("sec3.4").unwrap();
     assert_eq!(
-        (s34.pattern.ax_m, s34.pattern.ay_m, s34.pattern.az_m, s34.a_tau),
-        (0.02, 0.03, 0.005, 4.0)
+        (s34.pattern.ax_cm, s34.pattern.ay_cm, s34.pattern.az_cm, s34.a_tau),
+        (2.0, 3.0, 0.5, 4.0)
     );
     for p in &PRESETS {
         let mut g = PatternGenerator::from_preset(p, WeightVariant::Printed).unwrap();
@@ -100,12 +99,12 @@ fn presets_hold_the_paper_values() {
 fn bad_inputs_are_named() {
     let name = |e: Error| e.to_string();
     for bad in [f64::NAN, f64::INFINITY] {
-        assert!(name(PatternParams::from_cm(bad, 1.0, 1.0, 20.0, true).unwrap_err()).contains("`ax`"));
-        assert!(name(PatternParams::from_cm(1.0, bad, 1.0, 20.0, true).unwrap_err()).contains("`ay`"));
-        assert!(name(PatternParams::from_cm(1.0, 1.0, bad, 20.0, true).unwrap_err()).contains("`az`"));
+        assert!(name(PatternParams::new(bad, 1.0, 1.0, 20.0, true).unwrap_err()).contains("`ax`"));
+        assert!(name(PatternParams::new(1.0, bad, 1.0, 20.0, true).unwrap_err()).contains("`ay`"));
+        assert!(name(PatternParams::new(1.0, 1.0, bad, 20.0, true).unwrap_err()).contains("`az`"));
     }
     for bad in [0.0, -20.0, f64::NAN] {
-        assert!(name(PatternParams::from_cm(1.0, 1.0, 1.0, bad, true).unwrap_err()).contains("`zc`"));
+        assert!(name(PatternParams::new(1.0, 1.0, 1.0, bad, true).unwrap_err()).contains("`zc`"));
     }
     let (mut g, _) = generator(true);
     assert!(name(g.run(0.0, 1e-3).unwrap_err()).contains("`duration`"));
@@ -124,9 +123,9 @@ fn bad_inputs_are_named() {
         Err(Error::Shape { .. })
     ));
     let bad = PatternParams {
-        zc_m: -0.1,
+        zc_cm: -10.0,
         ..PatternParams::default()
     };
     let net = MatsuokaNetwork::paper(WeightVariant::Printed, MatsuokaParams::default()).unwrap();
-    assert!(name(PatternGenerator::new(net, bad).unwrap_err()).contains("`zc_m`"));
+    assert!(name(PatternGenerator::new(net, bad).unwrap_err()).contains("`zc`"));
 }

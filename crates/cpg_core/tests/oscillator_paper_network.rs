@@ -112,7 +112,7 @@ fn lag_does_not_depend_on_a_tau() {
 #[test]
 fn the_lifted_foot_swings_forward() {
     for variant in WeightVariant::ALL {
-        let params = PatternParams::from_cm(2.0, 3.0, 1.0, 20.0, true).unwrap();
+        let params = PatternParams::new(2.0, 3.0, 1.0, 20.0, true).unwrap();
         let network = MatsuokaNetwork::paper(variant, MatsuokaParams::from_a_tau(1.5).unwrap()).unwrap();
         let mut generator = PatternGenerator::new(network, params).unwrap();
         let run = generator.run(12.0, DT).unwrap();
@@ -121,12 +121,12 @@ fn the_lifted_foot_swings_forward() {
         let (mut right_lifted, mut right_forward) = (0usize, 0usize);
         for k in start..run.len() - 1 {
             let (dplx, dprx) = (run.plx[k + 1] - run.plx[k], run.prx[k + 1] - run.prx[k]);
-            if run.plz[k] < params.zc_m {
+            if run.plz[k] < params.zc_m() {
                 lifted += 1;
                 forward += usize::from(dplx > 0.0);
                 net_left += dplx;
             }
-            if run.prz[k] < params.zc_m {
+            if run.prz[k] < params.zc_m() {
                 right_lifted += 1;
                 right_forward += usize::from(dprx > 0.0);
                 net_right += dprx;

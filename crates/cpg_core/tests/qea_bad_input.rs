@@ -44,8 +44,11 @@ fn bad_run_settings_are_errors() {
         generations: Some(3),
         ..Default::default()
     };
-    let e = minimize(&f, &bounds, &opts(gens, Some(0))).unwrap_err().to_string();
-    assert!(e.contains("`threads` = 0"), "{e}");
+    // `threads` = 0 is one worker per core, like `None`.
+    assert_eq!(
+        minimize(&f, &bounds, &opts(gens, Some(0))).unwrap().best,
+        minimize(&f, &bounds, &opts(gens, None)).unwrap().best
+    );
     let e = minimize(&f, &bounds, &opts(Termination::default(), None))
         .unwrap_err()
         .to_string();

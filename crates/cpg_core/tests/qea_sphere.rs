@@ -1,6 +1,6 @@
 //! The 8-D sphere on [-5, 5]^8 with 16 bits and population 10: the default QEA reaches f <= 1e-3 within
 //! 10,000 evaluations in at least 9 of 10 seeds. Run with `--nocapture` to see the evaluations per seed;
-//! `--ignored` also prints the Gray-code and H-epsilon variants for comparison.
+//! `cargo run --release -p cpg_core --example qea_variants` compares the Gray-code and H-epsilon variants.
 
 use cpg_core::qea::{MinimizeOptions, QeaOptions, StopReason, Termination, minimize};
 
@@ -11,14 +11,14 @@ fn sphere(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum()
 }
 
-/// Evaluations needed to reach the target per seed 0..10 (`None`: not within `budget`).
-fn evaluations_to_target(qea: &QeaOptions, budget: u64) -> Vec<Option<u64>> {
+/// Evaluations needed to reach the target per seed 0..10 (`None`: not within the budget).
+fn evaluations_to_target(qea: &QeaOptions) -> Vec<Option<u64>> {
     (0..10u64)
         .map(|seed| {
             let opts = MinimizeOptions {
                 qea: QeaOptions { seed, ..qea.clone() },
                 termination: Termination {
-                    max_evaluations: Some(budget),
+                    max_evaluations: Some(BUDGET),
                     target: Some(TARGET),
                     ..Default::default()
                 },
@@ -31,14 +31,15 @@ fn evaluations_to_target(qea: &QeaOptions, budget: u64) -> Vec<Option<u64>> {
         .collect()
 }
 
-fn summary(name: &str, evals: &[Option<u64>]) -> usize {
+/// Prints the evaluations per seed and returns how many seeds reached the target.
+fn summary(evals: &[Option<u64>]) -> usize {
     let reached: Vec<u64> = evals.iter().flatten().copied().collect();
     let mut sorted = reached.clone();
     sorted.sort_unstable();
     let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0);
     let shown: Vec<String> = evals.iter().map(|e| e.map_or("-".into(), |v| v.to_string())).collect();
     println!(
-        "{name:<22} reached {}/10, median {median:>6}, per seed: {}",
+        "reached {}/10, median {median:>6}, per seed: {}",
         reached.len(),
         shown.join(" ")
     );
@@ -47,64 +48,10 @@ fn summary(name: &str, evals: &[Option<u64>]) -> usize {
 
 #[test]
 fn default_qea_reaches_1e_3_on_the_8d_sphere_in_9_of_10_seeds() {
-    let evals = evaluations_to_target(&QeaOptions::default(), BUDGET);
-    let reached = summary("defaults", &evals);
+    let evals = evaluations_to_target(&QeaOptions::default());
+    let reached = summary(&evals);
     assert!(
         reached >= 9,
         "reached {TARGET} within {BUDGET} evaluations in only {reached}/10 seeds: {evals:?}"
     );
-}
-
-#[test]
-#[ignore = "comparison table, run with --ignored --nocapture"]
-fn variants_on_the_8d_sphere() {
-    let variants = [
-        ("defaults", QeaOptions::default()),
-        (
-            "gray",
-            QeaOptions {
-                gray: true,
-                ..Default::default()
-            },
-        ),
-        (
-            "h_epsilon=1e-3",
-            QeaOptions {
-                h_epsilon: Some(1e-3),
-                ..Default::default()
-            },
-        ),
-        (
-            "h_epsilon=1e-2",
-            QeaOptions {
-                h_epsilon: Some(1e-2),
-                ..Default::default()
-            },
-        ),
-        (
-            "gray+h_epsilon=1e-2",
-            QeaOptions {
-                gray: true,
-                h_epsilon: Some(1e-2),
-                ..Default::default()
-            },
-        ),
-        (
-            "delta=0.02pi",
-            QeaOptions {
-                delta: 0.02 * std::f64::consts::PI,
-                ..Default::default()
-            },
-        ),
-        (
-            "delta=0.005pi",
-            QeaOptions {
-                delta: 0.005 * std::f64::consts::PI,
-                ..Default::default()
-            },
-        ),
-    ];
-    for (name, o) in variants {
-        summary(name, &evaluations_to_target(&o, 20_000));
-    }
 }

@@ -22,10 +22,10 @@ fn main() {
     let mut cands = Vec::new();
     for _ in 0..n {
         let mut p = WalkParams::preset("walk").unwrap();
-        p.pattern.ax_m = u(0.015, 0.045);
-        p.pattern.ay_m = u(0.02, 0.08);
-        p.pattern.az_m = u(0.008, 0.018);
-        p.pattern.zc_m = u(0.19, 0.21);
+        p.pattern.ax_cm = u(1.5, 4.5);
+        p.pattern.ay_cm = u(2.0, 8.0);
+        p.pattern.az_cm = u(0.8, 1.8);
+        p.pattern.zc_cm = u(19.0, 21.0);
         p.a_tau = u(1.1, 1.8);
         p.gains.k1 = u(-0.5, 0.1);
         p.gains.k2 = u(-0.3, 0.3);
@@ -71,10 +71,10 @@ fn main() {
             "8 seeds: {}/8 full, min speed {:.4} | AX {:.2} AY {:.2} AZ {:.2} Zc {:.2} A_tau {:.3} k1 {:.3} k2 {:.3} k3 {:.3} | cmd {:.4}",
             s.0,
             s.1,
-            p.pattern.ax_m * 100.0,
-            p.pattern.ay_m * 100.0,
-            p.pattern.az_m * 100.0,
-            p.pattern.zc_m * 100.0,
+            p.pattern.ax_cm,
+            p.pattern.ay_cm,
+            p.pattern.az_cm,
+            p.pattern.zc_cm,
             p.a_tau,
             p.gains.k1,
             p.gains.k2,

@@ -148,8 +148,8 @@ impl CpgController {
         GaitCommand {
             plx: 0.0,
             prx: 0.0,
-            plz: self.params.pattern.zc_m,
-            prz: self.params.pattern.zc_m,
+            plz: self.params.pattern.zc_m(),
+            prz: self.params.pattern.zc_m(),
             pcohy: 0.0,
         }
     }
@@ -168,7 +168,7 @@ impl CpgController {
         }
         self.time += dt;
         let raw = pattern(self.network.outputs(), &self.params.pattern)?;
-        let zc = self.params.pattern.zc_m;
+        let zc = self.params.pattern.zc_m();
         let command = if self.time > self.startup.stand_time {
             GaitCommand {
                 plx: SAGITTAL_SIGN * raw.plx * ramp,
@@ -237,7 +237,7 @@ mod tests {
             if k >= 5000 {
                 let c = pattern(net.outputs(), &p.pattern).unwrap();
                 x.push(SAGITTAL_SIGN * c.plx);
-                z.push(p.pattern.zc_m - c.plz);
+                z.push(p.pattern.zc_m() - c.plz);
             }
         }
         let lift_times_advance: f64 = (1..x.len()).map(|k| z[k].max(0.0) * (x[k] - x[k - 1])).sum();

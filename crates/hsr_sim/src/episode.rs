@@ -94,6 +94,9 @@ impl EarlyStop {
     }
 }
 
+/// Largest step target of an episode.
+pub const MAX_STEPS: u32 = 100_000;
+
 /// How an episode runs and ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeOptions {
@@ -122,6 +125,75 @@ pub struct EpisodeOptions {
     pub record_links: bool,
     /// End hopeless episodes early (`None`: run every episode to its end).
     pub early_stop: Option<EarlyStop>,
+}
+
+impl EpisodeOptions {
+    /// Every setting under the flat names of the Python `EpisodeOptions` (`dt`, `friction`, `steps`,
+    /// `touchdown_on`, ...), resolved: the record of a run in its JSON files, which the Python
+    /// `EpisodeOptions(**settings)` turns back into these options. `physics` names the profile whose
+    /// physics settings these are (`null` if none).
+    pub fn settings(&self) -> serde_json::Map<String, serde_json::Value> {
+        let w = &self.sim.world;
+        let early = self.early_stop;
+        let stop = early.unwrap_or_default();
+        let pushes: Vec<serde_json::Value> = self
+            .pushes
+            .iter()
+            .map(|p| serde_json::json!([p.time, p.duration, p.force]))
+            .collect();
+        let same = |p: &crate::world::WorldParams| {
+            (
+                p.dt,
+                p.solver_iterations,
+                p.stabilization_iterations,
+                p.servo_solver,
+                p.collisions,
+            ) == (
+                w.dt,
+                w.solver_iterations,
+                w.stabilization_iterations,
+                w.servo_solver,
+                w.collisions,
+            )
+        };
+        let profile = crate::profile::PhysicsProfile::ALL
+            .into_iter()
+            .find(|p| same(&p.world(*w)))
+            .map(|p| p.name());
+        let v = serde_json::json!({
+            "physics": profile,
+            "dt": w.dt,
+            "solver_iterations": w.solver_iterations,
+            "stabilization_iterations": w.stabilization_iterations,
+            "servo_solver": w.servo_solver.as_str(),
+            "collisions": w.collisions.as_str(),
+            "control_period": self.sim.control_period,
+            "friction": w.ground_friction,
+            "gravity": w.gravity,
+            "sensor_noise": self.sim.sensor_noise,
+            "friction_jitter": self.sim.friction_jitter,
+            "init_perturbation": self.init_perturbation,
+            "stand_time": self.startup.stand_time,
+            "ramp_time": self.startup.ramp_time,
+            "steps": self.max_steps,
+            "max_time": self.max_time,
+            "fall_height": self.fall_height,
+            "fall_tilt": self.fall_tilt,
+            "max_speed": self.max_speed,
+            "touchdown_on": self.touchdown.on,
+            "touchdown_off": self.touchdown.off,
+            "min_swing": self.touchdown.min_swing,
+            "record_links": self.record_links,
+            "pushes": pushes,
+            "early_stop": early.is_some(),
+            "no_step_time": stop.no_step_time,
+            "falling_tilt": stop.falling_tilt,
+        });
+        match v {
+            serde_json::Value::Object(m) => m,
+            _ => unreachable!("a JSON object literal"),
+        }
+    }
 }
 
 impl Default for EpisodeOptions {
@@ -153,8 +225,12 @@ impl EpisodeOptions {
     pub fn validate(&self) -> Result<()> {
         self.sim.validate()?;
         self.startup.validate()?;
-        if self.max_steps == 0 {
-            return Err(Error::invalid("steps", 0, "must be >= 1"));
+        if !(1..=MAX_STEPS).contains(&self.max_steps) {
+            return Err(Error::invalid(
+                "steps",
+                self.max_steps,
+                format!("must be in 1..={MAX_STEPS}"),
+            ));
         }
         ensure_positive("max_time", self.max_time)?;
         if !(self.fall_height > 0.0 && self.fall_height < 1.0) {
@@ -223,7 +299,9 @@ pub fn run_episode(
     params.validate()?;
     options.validate()?;
     let mut sp = options.sim;
-    sp.stand_height = params.pattern.zc_m;
+    // The episode stands at Zc: a Zc beyond the leg's reach is named as such, not as a standing height.
+    model.legs.crouch(params.pattern.zc_m(), "zc_m")?;
+    sp.stand_height = params.pattern.zc_m();
     let mut sim = Simulation::new(model.clone(), sp)?;
     sim.reset(seed)?;
     let dt = sp.control_period;

@@ -36,6 +36,28 @@ pub struct WalkParams {
     pub u0: f64,
 }
 
+impl WalkParams {
+    /// The fields under their Python names (`ax`, `ay`, `az`, `zc` in cm, `a_tau`, `k1`..`k3`, `lateral`,
+    /// `feedback`, `variant`, `beta`, `u0`): the `params` of every JSON file a run writes.
+    pub fn settings(&self) -> serde_json::Value {
+        serde_json::json!({
+            "ax": self.pattern.ax_cm,
+            "ay": self.pattern.ay_cm,
+            "az": self.pattern.az_cm,
+            "zc": self.pattern.zc_cm,
+            "a_tau": self.a_tau,
+            "k1": self.gains.k1,
+            "k2": self.gains.k2,
+            "k3": self.gains.k3,
+            "lateral": self.pattern.lateral,
+            "feedback": self.feedback,
+            "variant": self.variant.name(),
+            "beta": self.beta,
+            "u0": self.u0,
+        })
+    }
+}
+
 impl Default for WalkParams {
     fn default() -> Self {
         WalkParams::preset("walk").expect("the walk preset exists")
@@ -68,10 +90,10 @@ impl WalkParams {
         Ok(match name {
             "walk" => base(
                 PatternParams {
-                    ax_m: 0.040,
-                    ay_m: 0.050,
-                    az_m: 0.009,
-                    zc_m: 0.198,
+                    ax_cm: 4.0,
+                    ay_cm: 5.0,
+                    az_cm: 0.9,
+                    zc_cm: 19.8,
                     lateral: true,
                 },
                 1.4,
@@ -97,20 +119,11 @@ impl WalkParams {
 
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<()> {
-        let p = &self.pattern;
-        ensure_finite("ax", p.ax_m)?;
-        ensure_finite("ay", p.ay_m)?;
-        ensure_finite("az", p.az_m)?;
-        ensure_positive("zc", p.zc_m)?;
+        self.pattern.validate()?;
         ensure_positive("a_tau", self.a_tau)?;
         self.gains.validate()?;
         ensure_non_negative("beta", self.beta)?;
         ensure_finite("u0", self.u0)?;
-        for (name, v, max) in [("ax", p.ax_m, 0.5), ("ay", p.ay_m, 0.5), ("az", p.az_m, 0.5)] {
-            if v.abs() > max {
-                return Err(Error::invalid(name, v, format!("|{name}| must be <= {max} m")));
-            }
-        }
         if self.a_tau > 100.0 {
             return Err(Error::invalid("a_tau", self.a_tau, "must be <= 100"));
         }
@@ -183,7 +196,7 @@ mod tests {
         };
         assert!(p.validate().unwrap_err().to_string().contains("a_tau"));
         let mut p = WalkParams::default();
-        p.pattern.ax_m = 3.0;
+        p.pattern.ax_cm = 300.0;
         assert!(p.validate().unwrap_err().to_string().contains("ax"));
     }
 

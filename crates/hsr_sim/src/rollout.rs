@@ -1,5 +1,5 @@
 //! The record of one episode: arrays over control ticks (row k = the state after tick k), the detected
-//! steps, the end reason and the metrics. Mirrors `python/cpgwalk/rollout.py`.
+//! steps, the end reason and the metrics. The Python `Rollout` and `Metrics` records are these (`py_cpg`).
 
 use cpg_core::fitness::EpisodeOutcome;
 
@@ -81,6 +81,62 @@ pub struct Metrics {
     /// ([`crate::world::World::torque_limited_steps`]). Where it is 0 the servos never saturated and
     /// the implicit servo solver of the `fast` profile solved every step as a spring.
     pub torque_limited_steps: u64,
+}
+
+impl Metrics {
+    /// The metric names, in the order of [`Metrics::values`]: the keys of the Python `Metrics` record and
+    /// of every JSON file that holds metrics.
+    pub const NAMES: [&'static str; 14] = [
+        "steps",
+        "T1",
+        "distance",
+        "T1_over_d",
+        "mean_speed",
+        "perr_sum",
+        "perr_max",
+        "heading_drift",
+        "commanded_speed",
+        "speed_ratio",
+        "duration",
+        "ik_reach_clamps",
+        "ik_limit_clamps",
+        "torque_limited_steps",
+    ];
+
+    /// The values in [`Metrics::NAMES`] order (counts as exact floats).
+    pub fn values(&self) -> [f64; 14] {
+        [
+            f64::from(self.steps),
+            self.t1,
+            self.distance,
+            self.t1_over_d,
+            self.mean_speed,
+            self.perr_sum,
+            self.perr_max,
+            self.heading_drift,
+            self.commanded_speed,
+            self.speed_ratio,
+            self.duration,
+            self.ik_reach_clamps as f64,
+            self.ik_limit_clamps as f64,
+            self.torque_limited_steps as f64,
+        ]
+    }
+
+    /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on
+    /// several episodes.
+    pub fn mean_values(metrics: &[Metrics]) -> Option<[f64; 14]> {
+        if metrics.is_empty() {
+            return None;
+        }
+        let mut sum = [0.0; 14];
+        for m in metrics {
+            for (s, v) in sum.iter_mut().zip(m.values()) {
+                *s += v;
+            }
+        }
+        Some(sum.map(|s| s / metrics.len() as f64))
+    }
 }
 
 /// One episode.

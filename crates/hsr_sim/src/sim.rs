@@ -132,7 +132,7 @@ impl Simulation {
     }
 
     fn build(model: &RobotModel, params: &SimParams, seed: u64) -> Result<World> {
-        let q0 = model.legs.crouch(params.stand_height)?;
+        let q0 = model.legs.crouch(params.stand_height, "stand_height")?;
         let lift = if params.world.fixed_base {
             params.fixed_base_lift
         } else {
@@ -257,7 +257,7 @@ impl Simulation {
     pub fn stand_posture(&self) -> [f64; 12] {
         self.model
             .legs
-            .crouch(self.params.stand_height)
+            .crouch(self.params.stand_height, "stand_height")
             .expect("validated at construction")
     }
 

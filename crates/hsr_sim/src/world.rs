@@ -15,7 +15,7 @@
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
-use crate::error::{Result, ensure_non_negative, ensure_positive};
+use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::{ContactClass, RobotModel, Shape, TorqueModel};
 
 /// How the servos' position loops are solved.
@@ -43,6 +43,22 @@ impl ServoSolver {
     }
 }
 
+impl std::str::FromStr for ServoSolver {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "motor" => Ok(ServoSolver::Motor),
+            "implicit" => Ok(ServoSolver::Implicit),
+            _ => Err(Error::invalid(
+                "servo_solver",
+                format!("{s:?}"),
+                "must be \"motor\" or \"implicit\"",
+            )),
+        }
+    }
+}
+
 /// Share of the torque limit below which [`ServoSolver::Implicit`] solves a servo as a spring: the torque
 /// can grow during a step (the spring pulls harder as the joint lags), so the limit is left some room.
 pub const IMPLICIT_TORQUE_MARGIN: f64 = 0.9;
@@ -65,6 +81,22 @@ impl Collisions {
         match self {
             Collisions::All => "all",
             Collisions::Feet => "feet",
+        }
+    }
+}
+
+impl std::str::FromStr for Collisions {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "all" => Ok(Collisions::All),
+            "feet" => Ok(Collisions::Feet),
+            _ => Err(Error::invalid(
+                "collisions",
+                format!("{s:?}"),
+                "must be \"all\" or \"feet\"",
+            )),
         }
     }
 }

@@ -78,7 +78,7 @@ fn bad_inputs_are_refused_naming_them() {
     let e = Simulation::new(m.clone(), sp).err().unwrap().to_string();
     assert!(e.contains("control_period") && e.contains("multiple"), "{e}");
     let mut p = WalkParams::preset("walk").unwrap();
-    p.pattern.ay_m = f64::NAN;
+    p.pattern.ay_cm = f64::NAN;
     let e = run_episode(&m, &p, &EpisodeOptions::default(), 0)
         .unwrap_err()
         .to_string();

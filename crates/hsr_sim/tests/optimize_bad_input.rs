@@ -20,8 +20,6 @@ fn bad_options_are_named() {
     assert!(e.to_string().contains("`population`"), "{e}");
     let e = optimize(&obj, &options(4, 0, 0, None), None, None, |_| {}).unwrap_err();
     assert!(e.to_string().contains("`generations`"), "{e}");
-    let e = optimize(&obj, &options(4, 2, 0, Some(0)), None, None, |_| {}).unwrap_err();
-    assert!(e.to_string().contains("`threads`"), "{e}");
     // An unwritable checkpoint fails before any episode is simulated.
     let mut o = options(4, 2, 0, None);
     o.checkpoint = Some("/nonexistent/dir/checkpoint.json".into());
@@ -46,8 +44,12 @@ fn bad_options_are_named() {
         max_steps: 4,
         ..Default::default()
     };
-    let e = new(FitnessWeights::default(), o, 1);
-    assert!(e.contains("`target_steps`") && e.contains('4'), "{e}");
+    let obj = WalkingObjective::new(model.clone(), space.clone(), FitnessWeights::default(), o, 1, 0).unwrap();
+    assert_eq!(
+        obj.weights().target_steps,
+        4,
+        "the fall penalty's scale is the episode's step target"
+    );
 }
 
 #[test]

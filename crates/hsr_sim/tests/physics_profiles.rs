@@ -16,7 +16,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 /// The robot held in the air at its standing posture, its servos solved by `solver`.
 fn held_in_air(model: &RobotModel, solver: ServoSolver) -> (World, [f64; 12]) {
-    let q0 = model.legs.crouch(0.20).unwrap();
+    let q0 = model.legs.crouch(0.20, "stand_height").unwrap();
     let root = Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.45), UnitQuaternion::identity());
     let params = WorldParams {
         fixed_base: true,

@@ -20,7 +20,7 @@ fn track(params: &WalkParams, kp_scale: f64) -> (f64, f64) {
     let m = Arc::new(model);
     let mut sp = SimParams::default();
     sp.world.fixed_base = true;
-    sp.stand_height = params.pattern.zc_m;
+    sp.stand_height = params.pattern.zc_m();
     let mut sim = Simulation::new(m.clone(), sp).unwrap();
     let mut ctl = CpgController::new(&m, params, StartUp::default(), None).unwrap();
     let l = m.legs;

@@ -15,14 +15,23 @@ fn maybe_detach<T: Send>(py: Python<'_>, n: usize, f: impl FnOnce() -> T + Send)
     if n >= DETACH_SAMPLES { py.detach(f) } else { f() }
 }
 
-/// Period (s) of `x` sampled every `dt` s, from its interpolated upward mean-crossings.
+/// Period of `x` (1-D, sampled every `dt` s), s: the mean spacing of its upward mean-crossings.
+///
+/// Raises:
+///     InvalidParameterError: dt <= 0, non-finite samples, fewer than 3 samples, or fewer than two whole
+///         periods.
 #[pyfunction]
 fn period(py: Python<'_>, x: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
     let x = conv::vector(x, "x", None)?;
     maybe_detach(py, x.len(), || analysis::period(&x, dt)).map_err(|e| core_err(rename(e, "signal", "x")))
 }
 
-/// Phase lag (rad, in (-pi, pi]) of `b` behind `a`, both sampled every `dt` s.
+/// Lag of `b` behind `a` (same length, sampled every `dt` s), rad in (-pi, pi]: the phase of the
+/// fundamental over the whole periods of `a`.
+///
+/// Raises:
+///     InvalidParameterError: as `period` for `a`; `b` of another length, non-finite, or without a
+///         component at `a`'s period.
 #[pyfunction]
 fn phase_lag(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
     let a = conv::vector(a, "a", None)?;
@@ -30,7 +39,8 @@ fn phase_lag(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, dt: f64
     maybe_detach(py, a.len(), || analysis::phase_lag(&a, &b, dt)).map_err(core_err)
 }
 
-/// Times (s) of the upward mean-crossings of `x` sampled every `dt` s.
+/// Times (s from the first sample) of the upward mean-crossings of `x` sampled every `dt` s; a crossing
+/// counts only after the signal dipped 5% of its peak-to-peak range below the mean.
 #[pyfunction]
 fn upward_crossings<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, dt: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let x = conv::vector(x, "x", None)?;

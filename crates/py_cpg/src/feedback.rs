@@ -17,7 +17,15 @@ fn soles(fsr_left: &Bound<'_, PyAny>, fsr_right: &Bound<'_, PyAny>) -> PyResult<
     Ok((left, right))
 }
 
-/// Feed1..Feed6 (6,) from the two soles and the gains k1, k2, k3.
+/// Feed1..Feed6 of eqs. (9)-(14), one per Matsuoka neuron, (6,).
+///
+/// Args:
+///     fsr_left: (4,) left-sole readings, corner order front_left, front_right, back_left, back_right.
+///     fsr_right: (4,) right-sole readings, same order.
+///     k1: gain of the sagittal pathway (eq. 9). k2: left-right load (eq. 11). k3: lateral (eq. 13).
+///
+/// Raises:
+///     InvalidParameterError: wrong shapes or non-finite values (named). ParameterTypeError: not numeric.
 #[pyfunction]
 fn feedback<'py>(
     py: Python<'py>,
@@ -36,7 +44,8 @@ fn feedback<'py>(
     ))
 }
 
-/// The forces the paper names, as a dict: FL, FR, FLf, FLb, FRf, FRb, FLl, FLr, FRl, FRr.
+/// The forces the paper names, as a dict: FL, FR (totals), FLf, FLb, FRf, FRb (front, back), FLl, FLr,
+/// FRl, FRr (left, right edge), in the unit of the (4,) readings.
 #[pyfunction]
 fn derived_forces<'py>(
     py: Python<'py>,

@@ -1,65 +1,231 @@
-//! Bindings of `cpg_core::generator`: the walking pattern generator of eqs. (4)-(8) and the paper's presets.
-//! AX, AY, AZ and Zc are in centimetres here (the Python edge); trajectories come back in metres.
+//! Bindings of `cpg_core::generator`: the walking pattern generator of eqs. (4)-(8), its trajectory record
+//! and the paper's parameter sets. AX, AY, AZ and Zc are the paper's centimetres of `cpg_core::generator`;
+//! trajectories are metres.
 
-use cpg_core::generator::{GaitRun, PRESETS, PatternGenerator, PatternParams};
-use cpg_core::oscillator::{DEFAULT_BETA, DEFAULT_U0, MatsuokaParams};
+use cpg_core::generator::{GaitPreset, GaitRun, PRESETS, PatternGenerator, PatternParams, preset};
+use cpg_core::oscillator::{DEFAULT_BETA, DEFAULT_U0, MatsuokaParams, WeightVariant};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::conv;
 use crate::errors::core_err;
 use crate::oscillator::build_network;
+use crate::records::frozen;
 
 /// Runs at least this long (steps) release the GIL.
 const DETACH_STEPS: usize = 256;
 
-/// Metres to centimetres.
-const PER_M_CM: f64 = 100.0;
+/// Step of `run` when none is given, s: fine enough that the RK4 error on the limit cycle is about 1e-6.
+const DEFAULT_DT: f64 = 1e-3;
 
-/// The paper's parameter sets: a list of dicts (name, description, ax, ay, az, zc in cm, a_tau, lateral).
-#[pyfunction]
-fn gait_presets(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
-    let list = PyList::empty(py);
-    for p in &PRESETS {
-        let d = PyDict::new(py);
-        d.set_item("name", p.name)?;
-        d.set_item("description", p.description)?;
-        d.set_item("ax", p.pattern.ax_m * PER_M_CM)?;
-        d.set_item("ay", p.pattern.ay_m * PER_M_CM)?;
-        d.set_item("az", p.pattern.az_m * PER_M_CM)?;
-        d.set_item("zc", p.pattern.zc_m * PER_M_CM)?;
-        d.set_item("a_tau", p.a_tau)?;
-        d.set_item("lateral", p.pattern.lateral)?;
-        list.append(d)?;
+/// The generator's defaults: section 3.1.
+const DEFAULT_GAIT: GaitPreset = PRESETS[0];
+
+/// Column names of `GaitTrajectory.commanded` and `Rollout.commanded`: the order of `GaitCommand::to_array`.
+pub const COMMANDED_COLUMNS: [&str; 5] = ["PLX", "PRX", "PLZ", "PRZ", "PCOHY"];
+
+/// A parameter set of the paper (sections 3.1, 3.2, 3.4); lengths in cm.
+///
+/// Attributes:
+///     name: e.g. `"sec3.1"`. description: where the numbers come from and what was assumed.
+///     ax, ay, az: AX, AY, AZ, cm. zc: Zc, cm. a_tau: A_tau (tau = 0.105 A_tau s). lateral: eq. (8) on.
+#[pyclass(name = "GaitPreset", module = "cpgwalk._core", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PyGaitPreset(GaitPreset);
+
+#[pymethods]
+impl PyGaitPreset {
+    /// e.g. `"sec3.1"`.
+    #[getter]
+    fn name(&self) -> &'static str {
+        self.0.name
     }
-    Ok(list)
+
+    /// Where the numbers come from and what was assumed.
+    #[getter]
+    fn description(&self) -> &'static str {
+        self.0.description
+    }
+
+    /// AX, cm.
+    #[getter]
+    fn ax(&self) -> f64 {
+        self.0.pattern.ax_cm
+    }
+
+    /// AY, cm.
+    #[getter]
+    fn ay(&self) -> f64 {
+        self.0.pattern.ay_cm
+    }
+
+    /// AZ, cm.
+    #[getter]
+    fn az(&self) -> f64 {
+        self.0.pattern.az_cm
+    }
+
+    /// Zc, cm.
+    #[getter]
+    fn zc(&self) -> f64 {
+        self.0.pattern.zc_cm
+    }
+
+    /// A_tau.
+    #[getter]
+    fn a_tau(&self) -> f64 {
+        self.0.a_tau
+    }
+
+    /// Whether eq. (8) is on.
+    #[getter]
+    fn lateral(&self) -> bool {
+        self.0.pattern.lateral
+    }
+
+    fn __repr__(&self) -> String {
+        let (p, q) = (&self.0, &self.0.pattern);
+        format!(
+            "GaitPreset(name={:?}, ax={:?}, ay={:?}, az={:?}, zc={:?}, a_tau={:?}, lateral={})",
+            p.name,
+            q.ax_cm,
+            q.ay_cm,
+            q.az_cm,
+            q.zc_cm,
+            p.a_tau,
+            if q.lateral { "True" } else { "False" }
+        )
+    }
 }
 
-/// The native pattern generator; the public class is `cpgwalk.PatternGenerator`.
+/// Output of `PatternGenerator.run`: T rows, the state after each step, as read-only arrays.
+///
+/// Attributes:
+///     time: (T,) s. dt: the step, s. oscillator: (T, 6) oscillator outputs o1..o6.
+///     plx, prx, plz, prz, pcohy: (T,) eqs. (4)-(8), m. commanded: (T, 5) the five as columns
+///     (`COMMANDED_COLUMNS`), as in `Rollout.commanded`.
+#[pyclass(name = "GaitTrajectory", module = "cpgwalk._core", frozen)]
+pub struct PyGaitTrajectory {
+    /// (T,) time after each step, s.
+    #[pyo3(get)]
+    time: Py<PyAny>,
+    /// The step, s.
+    #[pyo3(get)]
+    dt: f64,
+    /// (T, 6) oscillator outputs o1..o6.
+    #[pyo3(get)]
+    oscillator: Py<PyAny>,
+    /// (T,) PLX, m.
+    #[pyo3(get)]
+    plx: Py<PyAny>,
+    /// (T,) PRX, m.
+    #[pyo3(get)]
+    prx: Py<PyAny>,
+    /// (T,) PLZ, m.
+    #[pyo3(get)]
+    plz: Py<PyAny>,
+    /// (T,) PRZ, m.
+    #[pyo3(get)]
+    prz: Py<PyAny>,
+    /// (T,) PCOHY, m.
+    #[pyo3(get)]
+    pcohy: Py<PyAny>,
+    /// (T, 5) PLX, PRX, PLZ, PRZ, PCOHY, m (`COMMANDED_COLUMNS`).
+    #[pyo3(get)]
+    commanded: Py<PyAny>,
+    rows: usize,
+}
+
+impl PyGaitTrajectory {
+    fn new(py: Python<'_>, r: GaitRun, dt: f64) -> PyResult<Self> {
+        let t = r.len();
+        let commanded = (0..t)
+            .flat_map(|k| [r.plx[k], r.prx[k], r.plz[k], r.prz[k], r.pcohy[k]])
+            .collect();
+        Ok(PyGaitTrajectory {
+            time: frozen(conv::pyarray1(py, r.time))?,
+            dt,
+            oscillator: frozen(conv::pyarray2(py, r.outputs, t, 6)?)?,
+            plx: frozen(conv::pyarray1(py, r.plx))?,
+            prx: frozen(conv::pyarray1(py, r.prx))?,
+            plz: frozen(conv::pyarray1(py, r.plz))?,
+            prz: frozen(conv::pyarray1(py, r.prz))?,
+            pcohy: frozen(conv::pyarray1(py, r.pcohy))?,
+            commanded: frozen(conv::pyarray2(py, commanded, t, COMMANDED_COLUMNS.len())?)?,
+            rows: t,
+        })
+    }
+}
+
+#[pymethods]
+impl PyGaitTrajectory {
+    fn __len__(&self) -> usize {
+        self.rows
+    }
+
+    fn __repr__(&self) -> String {
+        format!("GaitTrajectory(rows={}, dt={:?})", self.rows, self.dt)
+    }
+}
+
+/// The paper's 6-neuron Matsuoka network driving eqs. (4)-(8). Defaults: the section-3.1 preset (AX 2,
+/// AY 3, AZ 1, Zc 20 cm, A_tau 1.5, lateral on).
+///
+/// Args:
+///     ax: AX, cm per unit of o1 - o2. ay: AY, cm per unit of o5 - o6. az: AZ, cm per unit of o3 - o4
+///         (finite, |.| <= 50). zc: Zc, nominal hip-to-ankle height, cm (> 0).
+///     a_tau: A_tau (> 0): tau = 0.105 a_tau s, tau' = 0.132 a_tau s.
+///     lateral: eq. (8) on; False gives PCOHY = 0.
+///     variant: weight reading, `"printed"` [default] or `"w15"`. weights: an explicit (6, 6) array instead.
+///     beta: self-inhibition weight [2.5]. u0: tonic input [1.0].
+///     u, v: initial oscillator state (6,) each [the network's default state].
+///     integrator: `"rk4"` [default] or `"euler"`.
+///
+/// Raises:
+///     InvalidParameterError: invalid values or shapes (the message names the argument).
+///     ParameterTypeError: wrong types.
 #[pyclass(name = "PatternGenerator", module = "cpgwalk._core")]
 pub struct PyPatternGenerator {
     inner: PatternGenerator,
     a_tau: f64,
+    variant: Option<WeightVariant>,
 }
 
-fn run_dict<'py>(py: Python<'py>, run: GaitRun) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let t = run.len();
-    d.set_item("outputs", conv::pyarray2(py, run.outputs, t, 6)?)?;
-    d.set_item("time", conv::pyarray1(py, run.time))?;
-    d.set_item("plx", conv::pyarray1(py, run.plx))?;
-    d.set_item("prx", conv::pyarray1(py, run.prx))?;
-    d.set_item("plz", conv::pyarray1(py, run.plz))?;
-    d.set_item("prz", conv::pyarray1(py, run.prz))?;
-    d.set_item("pcohy", conv::pyarray1(py, run.pcohy))?;
-    Ok(d)
+/// The network arguments shared by the constructor and `preset`.
+struct NetworkArgs<'a, 'py> {
+    variant: Option<&'a Bound<'py, PyAny>>,
+    weights: Option<&'a Bound<'py, PyAny>>,
+    beta: f64,
+    u0: f64,
+    u: Option<&'a Bound<'py, PyAny>>,
+    v: Option<&'a Bound<'py, PyAny>>,
+    integrator: Option<&'a Bound<'py, PyAny>>,
+}
+
+impl PyPatternGenerator {
+    fn build(pattern: PatternParams, a_tau: f64, n: NetworkArgs<'_, '_>) -> PyResult<Self> {
+        pattern.validate().map_err(core_err)?;
+        let params = MatsuokaParams {
+            beta: n.beta,
+            u0: n.u0,
+            ..MatsuokaParams::from_a_tau(a_tau).map_err(core_err)?
+        };
+        let (network, variant) = build_network(n.variant, n.weights, params, n.u, n.v, n.integrator)?;
+        if network.len() != 6 {
+            return Err(conv::shape_err("weights", "(6, 6)", &[network.len(), network.len()]));
+        }
+        let inner = PatternGenerator::new(network, pattern).map_err(core_err)?;
+        Ok(PyPatternGenerator { inner, a_tau, variant })
+    }
 }
 
 #[pymethods]
 impl PyPatternGenerator {
     #[new]
-    #[pyo3(signature = (ax, ay, az, zc, a_tau, *, lateral = true, weights = None, beta = DEFAULT_BETA,
+    #[pyo3(signature = (ax = DEFAULT_GAIT.pattern.ax_cm, ay = DEFAULT_GAIT.pattern.ay_cm,
+        az = DEFAULT_GAIT.pattern.az_cm, zc = DEFAULT_GAIT.pattern.zc_cm, a_tau = DEFAULT_GAIT.a_tau, *,
+        lateral = DEFAULT_GAIT.pattern.lateral, variant = None, weights = None, beta = DEFAULT_BETA,
         u0 = DEFAULT_U0, u = None, v = None, integrator = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -69,6 +235,7 @@ impl PyPatternGenerator {
         zc: f64,
         a_tau: f64,
         lateral: bool,
+        variant: Option<&Bound<'_, PyAny>>,
         weights: Option<&Bound<'_, PyAny>>,
         beta: f64,
         u0: f64,
@@ -76,23 +243,81 @@ impl PyPatternGenerator {
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let pattern = PatternParams::from_cm(ax, ay, az, zc, lateral).map_err(core_err)?;
-        let params = MatsuokaParams {
+        let pattern = PatternParams {
+            ax_cm: ax,
+            ay_cm: ay,
+            az_cm: az,
+            zc_cm: zc,
+            lateral,
+        };
+        let network = NetworkArgs {
+            variant,
+            weights,
             beta,
             u0,
-            ..MatsuokaParams::from_a_tau(a_tau).map_err(core_err)?
+            u,
+            v,
+            integrator,
         };
-        let network = build_network(weights, params, u, v, integrator)?;
-        if network.len() != 6 {
-            return Err(conv::shape_err("weights", "(6, 6)", &[network.len(), network.len()]));
-        }
-        let inner = PatternGenerator::new(network, pattern).map_err(core_err)?;
-        Ok(PyPatternGenerator { inner, a_tau })
+        Self::build(pattern, a_tau, network)
     }
 
-    /// Runs without feed for `duration` s in steps of `dt` s; a dict of arrays (time, outputs (T, 6),
-    /// plx, prx, plz, prz, pcohy in m).
-    fn run<'py>(&mut self, py: Python<'py>, duration: f64, dt: f64) -> PyResult<Bound<'py, PyDict>> {
+    /// A generator with the values of `GAIT_PRESETS[name]`; any keyword argument replaces the preset's
+    /// value or the constructor's default.
+    ///
+    /// Raises:
+    ///     InvalidParameterError: unknown preset name (or as the constructor).
+    #[staticmethod]
+    #[pyo3(signature = (name, *, ax = None, ay = None, az = None, zc = None, a_tau = None, lateral = None,
+        variant = None, weights = None, beta = DEFAULT_BETA, u0 = DEFAULT_U0, u = None, v = None, integrator = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn preset(
+        name: &str,
+        ax: Option<f64>,
+        ay: Option<f64>,
+        az: Option<f64>,
+        zc: Option<f64>,
+        a_tau: Option<f64>,
+        lateral: Option<bool>,
+        variant: Option<&Bound<'_, PyAny>>,
+        weights: Option<&Bound<'_, PyAny>>,
+        beta: f64,
+        u0: f64,
+        u: Option<&Bound<'_, PyAny>>,
+        v: Option<&Bound<'_, PyAny>>,
+        integrator: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let p = preset(name).map_err(core_err)?;
+        let pattern = PatternParams {
+            ax_cm: ax.unwrap_or(p.pattern.ax_cm),
+            ay_cm: ay.unwrap_or(p.pattern.ay_cm),
+            az_cm: az.unwrap_or(p.pattern.az_cm),
+            zc_cm: zc.unwrap_or(p.pattern.zc_cm),
+            lateral: lateral.unwrap_or(p.pattern.lateral),
+        };
+        let network = NetworkArgs {
+            variant,
+            weights,
+            beta,
+            u0,
+            u,
+            v,
+            integrator,
+        };
+        Self::build(pattern, a_tau.unwrap_or(p.a_tau), network)
+    }
+
+    /// Runs without feedback for `floor(duration / dt)` steps (GIL released); time continues from the
+    /// generator's current time.
+    ///
+    /// Args:
+    ///     duration: s (> 0, at least one step). dt: step, s (> 0) [0.001].
+    ///
+    /// Returns:
+    ///     A `GaitTrajectory`.
+    #[pyo3(signature = (duration, dt = None))]
+    fn run(&mut self, py: Python<'_>, duration: f64, dt: Option<f64>) -> PyResult<PyGaitTrajectory> {
+        let dt = dt.unwrap_or(DEFAULT_DT);
         let inner = &mut self.inner;
         let long = duration.is_finite() && dt.is_finite() && dt > 0.0 && duration / dt >= DETACH_STEPS as f64;
         let run = if long {
@@ -101,10 +326,10 @@ impl PyPatternGenerator {
             inner.run(duration, dt)
         }
         .map_err(core_err)?;
-        run_dict(py, run)
+        PyGaitTrajectory::new(py, run, dt)
     }
 
-    /// One step of `dt` s with an optional feed (6,); returns [PLX, PRX, PLZ, PRZ, PCOHY] in m.
+    /// One step of `dt` s with an optional feed (6,) (eqs. 9-14); returns (5,) PLX, PRX, PLZ, PRZ, PCOHY, m.
     #[pyo3(signature = (dt, feed = None))]
     fn step<'py>(
         &mut self,
@@ -117,101 +342,145 @@ impl PyPatternGenerator {
         Ok(conv::pyarray1(py, c.to_array().to_vec()))
     }
 
-    /// Replaces the oscillator state (each (6,)).
+    /// Replaces the oscillator state, (6,) each.
     fn set_state(&mut self, u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<()> {
         let (u, v) = (conv::vector(u, "u", Some(6))?, conv::vector(v, "v", Some(6))?);
         self.inner.network_mut().set_state(&u, &v).map_err(core_err)
     }
 
-    /// [PLX, PRX, PLZ, PRZ, PCOHY] of the current state, m.
+    /// (5,) PLX, PRX, PLZ, PRZ, PCOHY of the current state, m.
     #[getter]
     fn command<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.command().to_array().to_vec())
     }
 
+    /// (6,) oscillator outputs of the current state.
     #[getter]
-    fn outputs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+    fn oscillator<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.network().outputs().to_vec())
     }
 
+    /// (6,) inner states.
     #[getter]
     fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.network().u().to_vec())
     }
 
+    /// (6,) self-inhibition states.
     #[getter]
     fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.network().v().to_vec())
     }
 
+    /// (6, 6) weights.
     #[getter]
     fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         conv::pyarray2(py, self.inner.network().weights().to_vec(), 6, 6)
     }
 
+    /// The weight reading, `"printed"` or `"w15"`; `None` for explicit `weights`.
+    #[getter]
+    fn variant(&self) -> Option<&'static str> {
+        self.variant.map(WeightVariant::name)
+    }
+
+    /// Simulated time since construction, s.
     #[getter]
     fn time(&self) -> f64 {
         self.inner.time()
     }
 
+    /// AX, cm.
     #[getter]
     fn ax(&self) -> f64 {
-        self.inner.params().ax_m * PER_M_CM
+        self.inner.params().ax_cm
     }
 
+    /// AY, cm.
     #[getter]
     fn ay(&self) -> f64 {
-        self.inner.params().ay_m * PER_M_CM
+        self.inner.params().ay_cm
     }
 
+    /// AZ, cm.
     #[getter]
     fn az(&self) -> f64 {
-        self.inner.params().az_m * PER_M_CM
+        self.inner.params().az_cm
     }
 
+    /// Zc, cm.
     #[getter]
     fn zc(&self) -> f64 {
-        self.inner.params().zc_m * PER_M_CM
+        self.inner.params().zc_cm
     }
 
+    /// Whether eq. (8) is on.
     #[getter]
     fn lateral(&self) -> bool {
         self.inner.params().lateral
     }
 
+    /// A_tau.
     #[getter]
     fn a_tau(&self) -> f64 {
         self.a_tau
     }
 
+    /// tau, s.
     #[getter]
     fn tau(&self) -> f64 {
         self.inner.network().params().tau
     }
 
+    /// tau', s.
     #[getter]
     fn tau_prime(&self) -> f64 {
         self.inner.network().params().tau_prime
     }
 
+    /// Self-inhibition weight.
     #[getter]
     fn beta(&self) -> f64 {
         self.inner.network().params().beta
     }
 
+    /// Tonic input.
     #[getter]
     fn u0(&self) -> f64 {
         self.inner.network().params().u0
     }
 
+    /// `"rk4"` or `"euler"`.
     #[getter]
     fn integrator(&self) -> &'static str {
         self.inner.network().integrator().name()
     }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "PatternGenerator(ax={:?}, ay={:?}, az={:?}, zc={:?}, a_tau={:?}, lateral={}, variant={})",
+            p.ax_cm,
+            p.ay_cm,
+            p.az_cm,
+            p.zc_cm,
+            self.a_tau,
+            if p.lateral { "True" } else { "False" },
+            self.variant
+                .map_or_else(|| "None".to_string(), |v| format!("{:?}", v.name()))
+        )
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(gait_presets, m)?)?;
+    m.add_class::<PyGaitPreset>()?;
+    m.add_class::<PyGaitTrajectory>()?;
     m.add_class::<PyPatternGenerator>()?;
+    let presets = PyDict::new(m.py());
+    for p in PRESETS {
+        presets.set_item(p.name, PyGaitPreset(p))?;
+    }
+    m.add("GAIT_PRESETS", presets)?;
+    m.add("COMMANDED_COLUMNS", PyTuple::new(m.py(), COMMANDED_COLUMNS)?)?;
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use cpg_core::ik::{self, FootPoint, JOINT_NAMES, LegGeometry, LegLimits, Rotation3, Side, Vector3};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyTuple;
 
 use crate::conv;
 use crate::errors::core_err;
@@ -11,37 +11,80 @@ use crate::errors::core_err;
 /// Batches at least this long run with the GIL released; shorter ones finish in microseconds anyway.
 const DETACH_ROWS: usize = 64;
 
-/// The leg geometry from any object with the float attributes of `cpgwalk.LegGeometry` (metres), or the
-/// default leg for `None`; validated.
+/// Link lengths of one leg, metres (both legs are the same). Defaults: the HSR-IX-like (OP3) leg
+/// (hip_offset_y 0.035, thigh 0.110, shank 0.110, ankle_height 0.0305).
+///
+/// Validated on construction: lengths must be finite, `thigh` and `shank` > 0, the others >= 0.
+///
+/// Attributes:
+///     hip_offset_y: lateral distance of each hip joint centre from the pelvis origin, m.
+///     thigh: hip joint centre to knee axis, m.
+///     shank: knee axis to ankle joint centre, m.
+///     ankle_height: ankle joint centre to sole, m.
+#[pyclass(name = "LegGeometry", module = "cpgwalk._core", frozen, eq)]
+#[derive(PartialEq)]
+pub struct PyLegGeometry(LegGeometry);
+
+#[pymethods]
+impl PyLegGeometry {
+    #[new]
+    #[pyo3(signature = (hip_offset_y = LegGeometry::default().hip_offset_y, thigh = LegGeometry::default().thigh,
+        shank = LegGeometry::default().shank, ankle_height = LegGeometry::default().ankle_height))]
+    fn new(hip_offset_y: f64, thigh: f64, shank: f64, ankle_height: f64) -> PyResult<Self> {
+        let g = LegGeometry {
+            hip_offset_y,
+            thigh,
+            shank,
+            ankle_height,
+        };
+        g.validate().map_err(core_err)?;
+        Ok(PyLegGeometry(g))
+    }
+
+    /// Lateral distance of each hip joint centre from the pelvis origin, m.
+    #[getter]
+    fn hip_offset_y(&self) -> f64 {
+        self.0.hip_offset_y
+    }
+
+    /// Hip joint centre to knee axis, m.
+    #[getter]
+    fn thigh(&self) -> f64 {
+        self.0.thigh
+    }
+
+    /// Knee axis to ankle joint centre, m.
+    #[getter]
+    fn shank(&self) -> f64 {
+        self.0.shank
+    }
+
+    /// Ankle joint centre to sole, m.
+    #[getter]
+    fn ankle_height(&self) -> f64 {
+        self.0.ankle_height
+    }
+
+    fn __repr__(&self) -> String {
+        let g = &self.0;
+        format!(
+            "LegGeometry(hip_offset_y={:?}, thigh={:?}, shank={:?}, ankle_height={:?})",
+            g.hip_offset_y, g.thigh, g.shank, g.ankle_height
+        )
+    }
+}
+
+/// The leg of a `geometry` argument: a `LegGeometry` (validated when built), or the default leg for `None`.
 fn geometry(obj: Option<&Bound<'_, PyAny>>) -> PyResult<LegGeometry> {
-    let g = match obj {
-        None => LegGeometry::default(),
-        Some(obj) => {
-            let field = |name: &str| -> PyResult<f64> {
-                let value = obj.getattr(name).map_err(|_| {
-                    crate::errors::wrong_type(format!(
-                        "`geometry` must have float attributes hip_offset_y, thigh, shank, ankle_height \
-                         (a cpgwalk.LegGeometry), got {} without `{name}`",
-                        type_name(obj)
-                    ))
-                })?;
-                value.extract::<f64>().map_err(|_| {
-                    crate::errors::wrong_type(format!(
-                        "`geometry.{name}` must be a real number, got {}",
-                        type_name(&value)
-                    ))
-                })
-            };
-            LegGeometry {
-                hip_offset_y: field("hip_offset_y")?,
-                thigh: field("thigh")?,
-                shank: field("shank")?,
-                ankle_height: field("ankle_height")?,
-            }
-        }
-    };
-    g.validate().map_err(core_err)?;
-    Ok(g)
+    match obj {
+        None => Ok(LegGeometry::default()),
+        Some(obj) => obj.cast::<PyLegGeometry>().map(|g| g.get().0).map_err(|_| {
+            crate::errors::wrong_type(format!(
+                "`geometry` must be a cpgwalk.LegGeometry or None, got {}",
+                type_name(obj)
+            ))
+        }),
+    }
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
@@ -67,9 +110,28 @@ fn run<T: Send>(py: Python<'_>, rows: usize, f: impl FnOnce() -> T + Send) -> T 
     if rows >= DETACH_ROWS { py.detach(f) } else { f() }
 }
 
-/// Joint angles (rad) for ankle targets (m) and optional foot orientations, pelvis frame.
+/// Joint angles that place the ankle joint centre at `ankle_pos` with the foot at `foot_rotation`: the
+/// knee-forward solution, whatever the servo limits (compare with `leg_joint_limits()`); batches release
+/// the GIL.
+///
+/// Args:
+///     ankle_pos: (3,) or (n, 3) ankle joint centre in the pelvis frame, m.
+///     side: "left" or "right" ("l"/"r", any case).
+///     foot_rotation: foot (sole) orientation in the pelvis frame, (3, 3) for every target or (n, 3, 3) one
+///         per target; None = level, toes forward. Must be a rotation matrix within 1e-6; it is projected
+///         onto the nearest rotation.
+///     geometry: a `LegGeometry`; None = `LegGeometry()`.
+///
+/// Returns:
+///     (6,) or (n, 6) joint angles, rad, in `LEG_JOINT_NAMES` order.
+///
+/// Raises:
+///     UnreachableError: a target farther from the hip joint centre than thigh + shank or closer than
+///         |thigh - shank|; the message names the side and, for (n, 3) input, the row.
+///     InvalidParameterError: wrong shapes, NaN/inf, a non-rotation `foot_rotation`, an unknown `side`.
+///     ParameterTypeError: arguments that are not numeric arrays, strings or a `LegGeometry`.
 #[pyfunction]
-#[pyo3(signature = (ankle_pos, side, foot_rotation=None, geometry=None))]
+#[pyo3(signature = (ankle_pos, side, *, foot_rotation = None, geometry = None))]
 fn leg_ik<'py>(
     py: Python<'py>,
     ankle_pos: &Bound<'py, PyAny>,
@@ -117,9 +179,25 @@ fn leg_ik<'py>(
     Ok(conv::pyarray2(py, joints, n, 6)?.into_any())
 }
 
-/// Ankle (or sole) positions (m) and optionally foot orientations for joint angles (rad).
+/// Forward kinematics: where the ankle joint centre (or the sole point) is for the given joint angles.
+///
+/// Args:
+///     joints: (6,) or (n, 6) joint angles, rad, in `LEG_JOINT_NAMES` order.
+///     side: "left" or "right" ("l"/"r", any case).
+///     geometry: a `LegGeometry`; None = `LegGeometry()`.
+///     point: "ankle" [default] for the ankle joint centre (what `leg_ik` places), "sole" for the point
+///         `ankle_height` below it along the foot's -z axis.
+///     return_rotation: also return the foot orientation.
+///
+/// Returns:
+///     (3,) or (n, 3) positions in the pelvis frame, m; with `return_rotation` a tuple (positions,
+///     rotations) with rotations (3, 3) or (n, 3, 3), the foot frame's axes as columns.
+///
+/// Raises:
+///     InvalidParameterError: wrong shapes, NaN/inf, an unknown `side` or `point`.
+///     ParameterTypeError: arguments that are not numeric arrays, strings or a `LegGeometry`.
 #[pyfunction]
-#[pyo3(signature = (joints, side, geometry=None, point=None, return_rotation=false))]
+#[pyo3(signature = (joints, side, *, geometry = None, point = None, return_rotation = false))]
 fn leg_fk<'py>(
     py: Python<'py>,
     joints: &Bound<'py, PyAny>,
@@ -163,25 +241,11 @@ fn leg_fk<'py>(
     Ok(PyTuple::new(py, [pos, rot])?.into_any())
 }
 
-/// The default (HSR-IX-like) leg geometry as a dict of metres.
-#[pyfunction]
-fn default_leg_geometry(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let g = LegGeometry::default();
-    let d = PyDict::new(py);
-    d.set_item("hip_offset_y", g.hip_offset_y)?;
-    d.set_item("thigh", g.thigh)?;
-    d.set_item("shank", g.shank)?;
-    d.set_item("ankle_height", g.ankle_height)?;
-    Ok(d)
-}
-
-/// Raises `ValueError` if the geometry's lengths are invalid.
-#[pyfunction]
-fn validate_leg_geometry(geometry: &Bound<'_, PyAny>) -> PyResult<()> {
-    self::geometry(Some(geometry)).map(|_| ())
-}
-
-/// The OP3 joint limits, (6, 2) rad: lower and upper bound per joint.
+/// The ROBOTIS OP3 joint limits used for the HSR-IX-like model, the same for both legs: hip yaw ±81°,
+/// hip roll ±54°, hip pitch ±72°, knee 0..126°, ankle pitch ±81°, ankle roll ±81°.
+///
+/// Returns:
+///     (6, 2) lower and upper bound per joint, rad, in `LEG_JOINT_NAMES` order.
 #[pyfunction]
 fn leg_joint_limits(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     let l = LegLimits::default();
@@ -192,8 +256,7 @@ fn leg_joint_limits(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(leg_ik, m)?)?;
     m.add_function(wrap_pyfunction!(leg_fk, m)?)?;
-    m.add_function(wrap_pyfunction!(default_leg_geometry, m)?)?;
-    m.add_function(wrap_pyfunction!(validate_leg_geometry, m)?)?;
+    m.add_class::<PyLegGeometry>()?;
     m.add_function(wrap_pyfunction!(leg_joint_limits, m)?)?;
     m.add("LEG_JOINT_NAMES", PyTuple::new(m.py(), JOINT_NAMES)?)?;
     Ok(())

@@ -12,7 +12,10 @@ mod ik;
 mod model;
 mod optimize;
 mod oscillator;
+mod params;
 mod qea;
+mod records;
+mod rollout;
 mod sim;
 
 #[pymodule]
@@ -24,6 +27,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ik::register(m)?;
     analysis::register(m)?;
     qea::register(m)?;
+    params::register(m)?;
+    records::register(m)?;
+    rollout::register(m)?;
     model::register(m)?;
     sim::register(m)?;
     optimize::register(m)?;

@@ -3,26 +3,130 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use hsr_sim::model::{LEG_JOINT_NAMES, RobotModel, SENSOR_NAMES, ServoConfig};
+use hsr_sim::model::{LEG_JOINT_NAMES, RobotModel, SENSOR_NAMES, ServoConfig, Shape, SoleSensor, VisualGeometry};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 
 use crate::conv;
 use crate::errors::sim_err;
 
-/// A validated robot model.
+/// A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot.
+///
+/// `urdf`: a URDF path; `None` is the built-in model (`assets/hsr9/hsr9.urdf`). `servo`: a servo config,
+/// a path or a JSON string; `None` uses `servo.json` next to the URDF if there is one, else the built-in
+/// config. Raises `MissingFileError` for a missing file and `ModelError` for a model that cannot be
+/// simulated (missing joint or sensor, invalid numbers, parse error).
+///
+/// `joint_names`: the 12 leg joints, in the column order of every joint array; `link_names`: every URDF
+/// link, in the order of the link-pose arrays; `sensor_names`: `[foot][corner]` (left, right; FL, FR, BL,
+/// BR); `legs`: leg dimensions read from the model, m; `joint_limits`: (12, 2) lower and upper, rad;
+/// `total_mass`: kg; `source`: the URDF path, `builtin:hsr9` or `<string>`.
 #[pyclass(name = "Model", module = "cpgwalk._core", frozen)]
 pub struct PyModel {
     pub(crate) inner: Arc<RobotModel>,
 }
 
-fn servo_arg(servo: Option<&str>) -> PyResult<Option<ServoConfig>> {
+type Xyz = (f64, f64, f64);
+type Quat = (f64, f64, f64, f64);
+
+fn xyz([x, y, z]: [f64; 3]) -> Xyz {
+    (x, y, z)
+}
+
+/// `(qx, qy, qz, qw)` from nalgebra's quaternion coordinates, the order Rerun and the rollout arrays use.
+fn quat([x, y, z, w]: [f64; 4]) -> Quat {
+    (x, y, z, w)
+}
+
+/// One `<visual>` element of a link, as the model loader read it (SI units, link frame).
+#[pyclass(name = "Visual", module = "cpgwalk._core", frozen)]
+pub struct PyVisual {
+    #[pyo3(get)]
+    link: String,
+    #[pyo3(get)]
+    leg: Option<usize>,
+    #[pyo3(get)]
+    kind: &'static str,
+    size: Vec<f64>,
+    #[pyo3(get)]
+    xyz: Xyz,
+    #[pyo3(get)]
+    quat: Quat,
+    #[pyo3(get)]
+    rgba: Option<Quat>,
+    #[pyo3(get)]
+    mesh_filename: Option<String>,
+    #[pyo3(get)]
+    mesh_path: Option<String>,
+}
+
+#[pymethods]
+impl PyVisual {
+    /// Box: full edge lengths; cylinder, capsule: (radius, length); sphere: (radius,); mesh: its scale.
+    #[getter]
+    fn size<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(py, &self.size)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Visual(link={:?}, kind={:?}, size={:?}, xyz={:?})",
+            self.link, self.kind, self.size, self.xyz
+        )
+    }
+}
+
+/// One sole sensor sphere, in its foot link's frame (m).
+#[pyclass(name = "SoleSensor", module = "cpgwalk._core", frozen)]
+pub struct PySoleSensor {
+    #[pyo3(get)]
+    name: String,
+    #[pyo3(get)]
+    foot: usize,
+    #[pyo3(get)]
+    corner: usize,
+    #[pyo3(get)]
+    link: String,
+    #[pyo3(get)]
+    position: Xyz,
+    #[pyo3(get)]
+    radius: f64,
+    #[pyo3(get)]
+    contact_point: Xyz,
+}
+
+#[pymethods]
+impl PySoleSensor {
+    fn __repr__(&self) -> String {
+        format!(
+            "SoleSensor(name={:?}, link={:?}, position={:?}, radius={})",
+            self.name, self.link, self.position, self.radius
+        )
+    }
+}
+
+impl From<SoleSensor> for PySoleSensor {
+    fn from(s: SoleSensor) -> Self {
+        PySoleSensor {
+            contact_point: xyz(s.contact_point().into()),
+            name: s.name,
+            foot: s.foot,
+            corner: s.corner,
+            link: s.link,
+            position: xyz(s.position.into()),
+            radius: s.radius,
+        }
+    }
+}
+
+fn servo_arg(servo: Option<std::path::PathBuf>) -> PyResult<Option<ServoConfig>> {
     servo
-        .map(|s| {
+        .map(|p| {
+            let s = p.to_string_lossy();
             if s.trim_start().starts_with('{') {
-                ServoConfig::from_json(s, "<servo>")
+                ServoConfig::from_json(&s, "<servo>")
             } else {
-                ServoConfig::from_file(Path::new(s))
+                ServoConfig::from_file(Path::new(&p))
             }
         })
         .transpose()
@@ -33,7 +137,7 @@ fn servo_arg(servo: Option<&str>) -> PyResult<Option<ServoConfig>> {
 impl PyModel {
     #[new]
     #[pyo3(signature = (urdf = None, servo = None))]
-    fn new(urdf: Option<std::path::PathBuf>, servo: Option<&str>) -> PyResult<Self> {
+    fn new(urdf: Option<std::path::PathBuf>, servo: Option<std::path::PathBuf>) -> PyResult<Self> {
         let servo = servo_arg(servo)?;
         let inner = match urdf {
             None => match servo {
@@ -47,9 +151,10 @@ impl PyModel {
         Ok(PyModel { inner: Arc::new(inner) })
     }
 
+    /// A model from URDF text (`servo`: a JSON string or a path).
     #[staticmethod]
     #[pyo3(signature = (text, servo = None))]
-    fn from_string(text: &str, servo: Option<&str>) -> PyResult<Self> {
+    fn from_string(text: &str, servo: Option<std::path::PathBuf>) -> PyResult<Self> {
         let servo = servo_arg(servo)?;
         let inner = RobotModel::from_urdf_str(text, "<string>", servo.as_ref()).map_err(sim_err)?;
         Ok(PyModel { inner: Arc::new(inner) })
@@ -85,6 +190,52 @@ impl PyModel {
         self.inner.links.iter().map(|l| l.name.clone()).collect()
     }
 
+    /// Every link's visual elements, links in URDF order.
+    #[getter]
+    fn visuals(&self) -> Vec<PyVisual> {
+        let m = &self.inner;
+        let mut out = Vec::new();
+        for link in &m.links {
+            for v in &link.visuals {
+                let (kind, size, mesh_filename, mesh_path) = match &v.geometry {
+                    VisualGeometry::Primitive(s) => {
+                        let (kind, size) = match s {
+                            Shape::Cuboid { half_extents } => ("box", (half_extents * 2.0).iter().copied().collect()),
+                            Shape::Ball { radius } => ("sphere", vec![*radius]),
+                            Shape::Cylinder { radius, half_length } => ("cylinder", vec![*radius, 2.0 * half_length]),
+                            Shape::Capsule { radius, half_length } => ("capsule", vec![*radius, 2.0 * half_length]),
+                        };
+                        (kind, size, None, None)
+                    }
+                    VisualGeometry::Mesh { filename, path, scale } => (
+                        "mesh",
+                        scale.iter().copied().collect(),
+                        Some(filename.clone()),
+                        path.as_ref().map(|p| p.display().to_string()),
+                    ),
+                };
+                out.push(PyVisual {
+                    link: link.name.clone(),
+                    leg: m.body_leg(link.body),
+                    kind,
+                    size,
+                    xyz: xyz(v.origin.translation.vector.into()),
+                    quat: quat(v.origin.rotation.coords.into()),
+                    rgba: v.rgba.map(|[r, g, b, a]| (r, g, b, a)),
+                    mesh_filename,
+                    mesh_path,
+                });
+            }
+        }
+        out
+    }
+
+    /// The eight sole sensors, left FL, FR, BL, BR then right.
+    #[getter]
+    fn sole_sensors(&self) -> Vec<PySoleSensor> {
+        self.inner.sole_sensors().into_iter().map(PySoleSensor::from).collect()
+    }
+
     #[getter]
     fn legs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let l = &self.inner.legs;
@@ -118,5 +269,7 @@ pub(crate) fn model_arg(model: Option<&Bound<'_, PyModel>>) -> Arc<RobotModel> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyModel>()?;
+    m.add_class::<PyVisual>()?;
+    m.add_class::<PySoleSensor>()?;
     Ok(())
 }

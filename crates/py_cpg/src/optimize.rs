@@ -1,29 +1,31 @@
 //! Bindings of `hsr_sim::optimize`: the walking optimization (GIL released, a per-generation callback that
 //! re-acquires it briefly for Ctrl-C and progress) and the walking objective on a batch of vectors.
 //!
-//! Units: candidate vectors and bounds are those of `hsr_sim::optimize::space` (cm for AX, AY, AZ, Zc, as
-//! everywhere at the Python edge), passed through unchanged.
+//! Units: candidate vectors and bounds are those of `hsr_sim::optimize::space` (cm for AX, AY, AZ, Zc),
+//! passed through unchanged. An argument given as `None` takes the core's default.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use cpg_core::fitness::FitnessWeights;
-use cpg_core::qea::{Qea, QeaOptions, Termination, thread_pool};
+use cpg_core::qea::{QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
-    ALL_PARAMS, CandidateScore, Checkpoint, DEFAULT_PARAMS, END_REASONS, EpisodeScore, OptimizeOptions, ParamName,
-    Rescore, SearchSpace, WalkingObjective, optimize, resolve_bounds,
+    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, OptimizeOptions, ParamName, Rescore, SearchSpace, WalkingObjective,
+    optimize, resolve_bounds,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 use crate::conv;
 use crate::errors::core_err;
-use crate::sim::{PyModel, metrics_dict, model_arg, sim_err};
+use crate::params::PyWalkParams;
+use crate::records::{PyGenerationRecord, PyOptimizeResult};
+use crate::sim::{PyModel, model_arg, sim_err};
 
-// The same dict parsers of walking parameters and episode options as `walk`, so both bindings agree.
-use crate::sim::options::{Opts, options_from, params_from};
+// The same parser of episode options as `walk`, so both bindings agree.
+use crate::sim::options::{Opts, options_from};
 
 /// A non-negative integer argument, or a `ValueError` naming it.
 fn count(name: &str, value: i128) -> PyResult<u64> {
@@ -57,18 +59,18 @@ fn bounds_from(names: &[ParamName], overrides: Option<Vec<(String, (f64, f64))>>
 /// The objective every entry point builds the same way.
 #[allow(clippy::too_many_arguments)]
 fn objective_from(
-    params: &Bound<'_, PyDict>,
+    params: Option<&Bound<'_, PyWalkParams>>,
     options: &Bound<'_, PyDict>,
     names: Option<Vec<String>>,
     bounds: Option<Vec<(String, (f64, f64))>>,
-    kx: f64,
-    ky: f64,
+    kx: Option<f64>,
+    ky: Option<f64>,
     fall_penalty: Option<f64>,
-    episodes_per_candidate: i128,
+    episodes_per_candidate: Option<i128>,
     seed: i128,
     model: Option<&Bound<'_, PyModel>>,
 ) -> PyResult<WalkingObjective> {
-    let base = params_from(params)?;
+    let base = params.map_or_else(hsr_sim::params::WalkParams::default, |p| p.get().inner);
     let episode = options_from(options)?;
     let names = names_from(names)?;
     let bounds = bounds_from(&names, bounds)?;
@@ -76,46 +78,28 @@ fn objective_from(
     let space = SearchSpace::new(base, names, bounds, &model).map_err(sim_err)?;
     let defaults = FitnessWeights::default();
     let weights = FitnessWeights {
-        kx,
-        ky,
+        kx: kx.unwrap_or(defaults.kx),
+        ky: ky.unwrap_or(defaults.ky),
         fall_penalty: fall_penalty.unwrap_or(defaults.fall_penalty),
-        target_steps: episode.max_steps,
         ..defaults
     };
-    let k = count("episodes_per_candidate", episodes_per_candidate)? as usize;
+    let k = count("episodes_per_candidate", episodes_per_candidate.unwrap_or(1))? as usize;
     WalkingObjective::new(model, space, weights, episode, k, count("seed", seed)?).map_err(sim_err)
-}
-
-fn episode_dict<'py>(py: Python<'py>, e: &EpisodeScore) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("seed", e.seed)?;
-    d.set_item("fitness", e.fitness)?;
-    d.set_item("end_reason", e.end_reason.as_str())?;
-    d.set_item("metrics", metrics_dict(py, &e.metrics)?)?;
-    d.set_item("error", e.error.as_deref())?;
-    Ok(d)
-}
-
-fn history_dict<'py>(py: Python<'py>, q: &[cpg_core::qea::GenerationRecord]) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("generation", PyArray1::from_iter(py, q.iter().map(|r| r.generation)))?;
-    d.set_item("best", PyArray1::from_iter(py, q.iter().map(|r| r.best)))?;
-    d.set_item("mean", PyArray1::from_iter(py, q.iter().map(|r| r.mean)))?;
-    d.set_item("worst", PyArray1::from_iter(py, q.iter().map(|r| r.worst)))?;
-    d.set_item("evaluations", PyArray1::from_iter(py, q.iter().map(|r| r.evaluations)))?;
-    d.set_item("wall_time", PyArray1::from_iter(py, q.iter().map(|r| r.wall_time_s)))?;
-    Ok(d)
 }
 
 /// QEA options (population, bits, seed and the `qea_options` dict) and the termination.
 fn qea_from(
-    population: i128,
-    bits: i128,
+    population: Option<i128>,
+    bits: Option<i128>,
     seed: i128,
-    generations: i128,
+    generations: Option<i128>,
     extra: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<(QeaOptions, Termination)> {
-    let d = QeaOptions::default();
+    let run = OptimizeOptions::default();
+    let d = run.qea;
+    let population = population.unwrap_or(d.population as i128);
+    let bits = bits.unwrap_or(i128::from(d.bits));
+    let generations = generations.map_or(Ok(run.termination.generations), |g| count("generations", g).map(Some))?;
     let mut qea = QeaOptions {
         population: count("population", population)?.min(u32::MAX.into()) as usize,
         bits: count("bits", bits)?.min(u32::MAX.into()) as u32,
@@ -123,7 +107,7 @@ fn qea_from(
         ..d.clone()
     };
     let mut termination = Termination {
-        generations: Some(count("generations", generations)?),
+        generations,
         ..Default::default()
     };
     if let Some(extra) = extra {
@@ -146,39 +130,26 @@ fn qea_from(
     Ok((qea, termination))
 }
 
-/// The last history row as the dict the progress callback receives.
-fn record_dict<'py>(py: Python<'py>, q: &Qea) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    if let Some(r) = q.history().last() {
-        d.set_item("generation", r.generation)?;
-        d.set_item("best", r.best)?;
-        d.set_item("mean", r.mean)?;
-        d.set_item("worst", r.worst)?;
-        d.set_item("evaluations", r.evaluations)?;
-        d.set_item("wall_time", r.wall_time_s)?;
-    }
-    Ok(d)
-}
-
 /// The whole optimization; the GIL is released except in the per-generation callback.
 #[pyfunction]
-#[pyo3(signature = (params, options, *, names, bounds, kx, ky, fall_penalty, episodes_per_candidate, generations,
-    population, bits, seed, threads, qea_options, checkpoint, resume, progress, model, rescore_top = 0,
+#[pyo3(signature = (params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
+    episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
+    qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
     rescore_options = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
-    params: &Bound<'py, PyDict>,
+    params: Option<&Bound<'py, PyWalkParams>>,
     options: &Bound<'py, PyDict>,
     names: Option<Vec<String>>,
     bounds: Option<Vec<(String, (f64, f64))>>,
-    kx: f64,
-    ky: f64,
+    kx: Option<f64>,
+    ky: Option<f64>,
     fall_penalty: Option<f64>,
-    episodes_per_candidate: i128,
-    generations: i128,
-    population: i128,
-    bits: i128,
+    episodes_per_candidate: Option<i128>,
+    generations: Option<i128>,
+    population: Option<i128>,
+    bits: Option<i128>,
     seed: i128,
     threads: Option<i128>,
     qea_options: Option<&Bound<'py, PyDict>>,
@@ -188,7 +159,7 @@ fn optimize_walk<'py>(
     model: Option<&Bound<'py, PyModel>>,
     rescore_top: i128,
     rescore_options: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyOptimizeResult> {
     let objective = objective_from(
         params,
         options,
@@ -231,7 +202,10 @@ fn optimize_walk<'py>(
             optimize(&objective, &opts, resume, Some(&stop), |q| {
                 Python::attach(|py| {
                     let outcome = py.check_signals().and_then(|()| match &progress {
-                        Some(f) => f.call1(py, (record_dict(py, q)?,)).map(|_| ()),
+                        Some(f) => match q.history().last() {
+                            Some(r) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
+                            None => Ok(()),
+                        },
                         None => Ok(()),
                     });
                     if let Err(e) = outcome {
@@ -253,75 +227,25 @@ fn optimize_walk<'py>(
     {
         return Err(e);
     }
-    let space = objective.space();
-    let d = PyDict::new(py);
-    d.set_item("x", conv::pyarray1(py, result.x))?;
-    // The best candidate's search episodes simulated again: their mean is `fitness` bit for bit.
-    candidate_into(py, &d, &result.best)?;
-    d.set_item("fitness", result.fitness)?;
-    d.set_item("history", history_dict(py, &result.history)?)?;
-    let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
-    d.set_item("names", names)?;
-    d.set_item("bounds", space.bounds().to_vec())?;
-    d.set_item("resolution", conv::pyarray1(py, result.resolution))?;
-    d.set_item("stopped", result.reason.as_str())?;
-    d.set_item("generations", result.generations)?;
-    d.set_item("evaluations", result.evaluations)?;
-    d.set_item("episode_seeds", objective.seeds().to_vec())?;
-    let rescored: Vec<Bound<'py, PyDict>> = result
-        .rescored
-        .iter()
-        .map(|c| {
-            let r = PyDict::new(py);
-            r.set_item("x", conv::pyarray1(py, c.x.clone()))?;
-            r.set_item("search_fitness", c.search_fitness)?;
-            candidate_into(py, &r, &c.score)?;
-            Ok(r)
-        })
-        .collect::<PyResult<_>>()?;
-    d.set_item("rescored", PyList::new(py, rescored)?)?;
-    let st = &result.search_stats;
-    let sd = PyDict::new(py);
-    sd.set_item("episodes", st.episodes)?;
-    sd.set_item("simulated_s", st.simulated_s)?;
-    sd.set_item("full_length_s", st.full_length_s)?;
-    sd.set_item("saved_share", st.saved_share())?;
-    let ends = PyDict::new(py);
-    for (reason, n) in END_REASONS.iter().zip(st.ends) {
-        ends.set_item(reason.as_str(), n)?;
-    }
-    sd.set_item("ends", ends)?;
-    d.set_item("search_stats", sd)?;
-    Ok(d)
-}
-
-/// `fitness` and `episodes` of a candidate's score, into `d`.
-fn candidate_into<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, c: &CandidateScore) -> PyResult<()> {
-    d.set_item("fitness", c.fitness)?;
-    let episodes: Vec<Bound<'py, PyDict>> = c
-        .episodes
-        .iter()
-        .map(|e| episode_dict(py, e))
-        .collect::<PyResult<_>>()?;
-    d.set_item("episodes", PyList::new(py, episodes)?)
+    PyOptimizeResult::new(py, &result, &objective, &opts)
 }
 
 /// Eq. (15) of each row of `x` (n, D) in parallel, with the same code path as the optimization.
 #[pyfunction]
-#[pyo3(signature = (x, params, options, *, names, bounds, kx, ky, fall_penalty, episodes_per_candidate, seed,
-    threads, model))]
+#[pyo3(signature = (x, params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
+    episodes_per_candidate = None, seed = 0, threads = None, model = None))]
 #[allow(clippy::too_many_arguments)]
 fn walking_objective<'py>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
-    params: &Bound<'py, PyDict>,
+    params: Option<&Bound<'py, PyWalkParams>>,
     options: &Bound<'py, PyDict>,
     names: Option<Vec<String>>,
     bounds: Option<Vec<(String, (f64, f64))>>,
-    kx: f64,
-    ky: f64,
+    kx: Option<f64>,
+    ky: Option<f64>,
     fall_penalty: Option<f64>,
-    episodes_per_candidate: i128,
+    episodes_per_candidate: Option<i128>,
     seed: i128,
     threads: Option<i128>,
     model: Option<&Bound<'py, PyModel>>,

@@ -1,13 +1,14 @@
-//! Bindings of `cpg_core::qea`: the `Qea` ask/tell optimizer, its checkpoints, and a driver for Python
-//! objectives (evaluated sequentially with the GIL held; the parallel driver is for Rust objectives).
+//! Han & Kim's Quantum-inspired Evolutionary Algorithm (`cpg_core::qea`) for Python: the `QEA` ask/tell
+//! optimizer, its checkpoints, and `qea_minimize` for Python objectives (evaluated sequentially with the
+//! GIL held; the parallel driver is for Rust objectives). Defaults are `QeaOptions::default()`.
 
-use cpg_core::qea::{Qea, QeaOptions, Termination};
+use cpg_core::qea::{Qea, QeaOptions, StopReason, Termination};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods};
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::errors::core_err;
+use crate::records::{PyHistory, PyQeaResult};
 
 /// `value` as an unsigned integer, or a `ValueError` naming `name`.
 fn unsigned(name: &str, value: i128, max: u64) -> PyResult<u64> {
@@ -40,8 +41,15 @@ fn bounds_from(bounds: &PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<Ve
     Ok(a.rows().into_iter().map(|r| (r[0], r[1])).collect())
 }
 
-/// The QEA optimizer (ask/tell). Wrapped by `cpgwalk.QEA`.
-#[pyclass(name = "Qea", module = "cpgwalk._core")]
+/// The QEA with an ask/tell interface: minimises a function of real parameters within box bounds.
+///
+/// Each parameter is encoded with `bits` observed bits, decoded as `x = lo + (hi - lo) k / (2**bits - 1)`,
+/// so no result is finer than `resolution`. Every random draw is a pure function of (seed, generation,
+/// individual): runs are reproducible, and `state_json()` resumes a run exactly. Lower fitness is better;
+/// NaN is scored +inf and counted in `nan_evaluations`. Defaults follow Han & Kim (IEEE TEC 2002; the
+/// H-epsilon gate from TEC 2004): population 10, rotation angle 0.01 pi, local migration in groups of 2
+/// every generation, global migration every 100 generations, plain rotation gate and binary code, 16 bits.
+#[pyclass(name = "QEA", module = "cpgwalk._core")]
 pub struct PyQea {
     inner: Qea,
 }
@@ -49,29 +57,30 @@ pub struct PyQea {
 #[pymethods]
 impl PyQea {
     #[new]
-    #[pyo3(signature = (bounds, *, bits=16, population=10, seed=0, delta=None, local_group=2, local_period=Some(1),
-        global_period=Some(100), h_epsilon=None, gray=false),
-        text_signature = "(bounds, *, bits=16, population=10, seed=0, delta=None, local_group=2, local_period=1, \
-        global_period=100, h_epsilon=None, gray=False)")]
+    #[pyo3(signature = (bounds, *, bits = QeaOptions::default().bits.into(), population = QeaOptions::default().population as i128,
+        seed = 0, delta = QeaOptions::default().delta, local_group = QeaOptions::default().local_group as i128,
+        local_period = QeaOptions::default().local_period.map(i128::from),
+        global_period = QeaOptions::default().global_period.map(i128::from), h_epsilon = None, gray = false),
+        text_signature = "(bounds, *, bits=16, population=10, seed=0, delta=0.031415926535897934, local_group=2, \
+        local_period=1, global_period=100, h_epsilon=None, gray=False)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         bounds: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
         bits: i128,
         population: i128,
         seed: i128,
-        delta: Option<f64>,
+        delta: f64,
         local_group: i128,
         local_period: Option<i128>,
         global_period: Option<i128>,
         h_epsilon: Option<f64>,
         gray: bool,
     ) -> PyResult<Self> {
-        let defaults = QeaOptions::default();
         let period = |name, p: Option<i128>| p.map(|v| unsigned(name, v, u64::MAX)).transpose();
         let options = QeaOptions {
             population: unsigned("population", population, u32::MAX.into())? as usize,
             bits: unsigned("bits", bits, u32::MAX.into())? as u32,
-            delta: delta.unwrap_or(defaults.delta),
+            delta,
             local_group: unsigned("local_group", local_group, u32::MAX.into())? as usize,
             local_period: period("local_period", local_period)?,
             global_period: period("global_period", global_period)?,
@@ -100,22 +109,35 @@ impl PyQea {
         self.inner.tell(&f).map_err(core_err)
     }
 
-    /// `(x, f)` of the best solution so far, or `None` before the first `tell`.
+    /// `(x, fun)` of the best solution so far, or `None` before the first `tell`.
+    #[getter]
     fn best<'py>(&self, py: Python<'py>) -> Option<(Bound<'py, PyArray1<f64>>, f64)> {
         self.inner.best().map(|b| (PyArray1::from_vec(py, b.x), b.fitness))
     }
 
-    /// The history as a dict of 1-D arrays.
-    fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let h = self.inner.history();
-        let d = PyDict::new(py);
-        d.set_item("generation", PyArray1::from_iter(py, h.iter().map(|r| r.generation)))?;
-        d.set_item("best", PyArray1::from_iter(py, h.iter().map(|r| r.best)))?;
-        d.set_item("mean", PyArray1::from_iter(py, h.iter().map(|r| r.mean)))?;
-        d.set_item("worst", PyArray1::from_iter(py, h.iter().map(|r| r.worst)))?;
-        d.set_item("evaluations", PyArray1::from_iter(py, h.iter().map(|r| r.evaluations)))?;
-        d.set_item("wall_time_s", PyArray1::from_iter(py, h.iter().map(|r| r.wall_time_s)))?;
-        Ok(d)
+    /// The per-generation history.
+    #[getter]
+    fn history(&self, py: Python<'_>) -> PyResult<PyHistory> {
+        PyHistory::of(py, self.inner.history())
+    }
+
+    /// The best solution and history so far; `stop_reason` names why the run ended.
+    ///
+    /// Raises `InvalidParameterError` before the first `tell` (there is no result yet).
+    #[pyo3(signature = (stop_reason = "stopped"))]
+    fn result(&self, py: Python<'_>, stop_reason: &str) -> PyResult<PyQeaResult> {
+        let reason = match stop_reason {
+            "target" => StopReason::Target,
+            "generations" => StopReason::Generations,
+            "evaluations" => StopReason::Evaluations,
+            "stopped" => StopReason::Stopped,
+            _ => {
+                return Err(crate::errors::invalid(format!(
+                    "invalid parameter `stop_reason` = {stop_reason:?}: must be \"target\", \"generations\", \"evaluations\" or \"stopped\""
+                )));
+            }
+        };
+        qea_result(py, &self.inner, reason)
     }
 
     /// Runs generations, calling `f` on each (D,) row, until a criterion holds; returns the stop reason.
@@ -174,7 +196,7 @@ impl PyQea {
 
     /// Objective evaluations told so far.
     #[getter]
-    fn evaluations(&self) -> u64 {
+    fn nfev(&self) -> u64 {
         self.inner.evaluations()
     }
 
@@ -238,7 +260,7 @@ impl PyQea {
     fn __repr__(&self) -> String {
         let o = self.inner.options();
         format!(
-            "Qea(dimension={}, population={}, bits={}, generation={}, evaluations={})",
+            "QEA(dimension={}, population={}, bits={}, generation={}, nfev={})",
             self.inner.dimension(),
             o.population,
             o.bits,
@@ -248,7 +270,82 @@ impl PyQea {
     }
 }
 
+fn qea_result(py: Python<'_>, q: &Qea, reason: StopReason) -> PyResult<PyQeaResult> {
+    if q.generation() == 0 {
+        return Err(crate::errors::invalid(
+            "no generation has been evaluated yet: there is no result",
+        ));
+    }
+    let r = q.result(reason).map_err(core_err)?;
+    PyQeaResult::new(
+        py,
+        r.best.x,
+        r.best.fitness,
+        r.generations,
+        r.evaluations,
+        r.nan_evaluations,
+        r.reason.as_str(),
+        &r.history,
+        r.resolution,
+    )
+}
+
+/// Minimises `f` over `bounds` with the QEA.
+///
+/// `f` is called from Python, sequentially, with one (D,) float array per candidate and must return a
+/// float (NaN is scored +inf and counted). The run stops at the first of `generations` (counting the
+/// initial one; `generations * population` evaluations), `max_evaluations` (a generation runs only if it
+/// fits) and `target` (best fitness <= target). The options are those of `QEA`. Whatever `f` raises
+/// propagates unchanged (`ParameterTypeError` if it returns a non-number).
+#[pyfunction]
+#[pyo3(signature = (f, bounds, *, generations = Some(100), max_evaluations = None, target = None,
+    bits = QeaOptions::default().bits.into(), population = QeaOptions::default().population as i128, seed = 0,
+    delta = QeaOptions::default().delta, local_group = QeaOptions::default().local_group as i128,
+    local_period = QeaOptions::default().local_period.map(i128::from),
+    global_period = QeaOptions::default().global_period.map(i128::from), h_epsilon = None, gray = false),
+    text_signature = "(f, bounds, *, generations=100, max_evaluations=None, target=None, bits=16, population=10, \
+    seed=0, delta=0.031415926535897934, local_group=2, local_period=1, global_period=100, h_epsilon=None, gray=False)")]
+#[allow(clippy::too_many_arguments)]
+fn qea_minimize(
+    py: Python<'_>,
+    f: Bound<'_, PyAny>,
+    bounds: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+    generations: Option<i128>,
+    max_evaluations: Option<i128>,
+    target: Option<f64>,
+    bits: i128,
+    population: i128,
+    seed: i128,
+    delta: f64,
+    local_group: i128,
+    local_period: Option<i128>,
+    global_period: Option<i128>,
+    h_epsilon: Option<f64>,
+    gray: bool,
+) -> PyResult<PyQeaResult> {
+    let mut q = PyQea::new(
+        bounds,
+        bits,
+        population,
+        seed,
+        delta,
+        local_group,
+        local_period,
+        global_period,
+        h_epsilon,
+        gray,
+    )?;
+    let reason = q.run(py, f, generations, max_evaluations, target)?;
+    let reason = match reason {
+        "target" => StopReason::Target,
+        "evaluations" => StopReason::Evaluations,
+        _ => StopReason::Generations,
+    };
+    qea_result(py, &q.inner, reason)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyQea>()?;
+    m.add_function(wrap_pyfunction!(qea_minimize, m)?)?;
     Ok(())
 }

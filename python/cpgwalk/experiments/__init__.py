@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import Any
 
+from ..exceptions import InvalidParameterError
 from . import fig3, fig4, fig5, sec34
 from .common import Log, Perturbations, Result
 
@@ -48,9 +49,9 @@ def get(name: str) -> Experiment:
     """The experiment called ``name``.
 
     Raises:
-        ValueError: no such experiment (the message lists them).
+        InvalidParameterError: no such experiment (the message lists them).
     """
     try:
         return EXPERIMENTS[name]
     except KeyError:
-        raise ValueError(f"unknown experiment {name!r}: one of {', '.join(EXPERIMENTS)}") from None
+        raise InvalidParameterError(f"unknown experiment {name!r}: one of {', '.join(EXPERIMENTS)}") from None

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from ..exceptions import InvalidParameterError
 from ..sim import EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
@@ -35,8 +36,9 @@ SUMMARY_MD = "summary.md"
 CONFIG_JSON = "config.json"
 #: Walking-parameter fields written with each trial.
 PARAM_COLUMNS = ("ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "feedback")
-#: Derived per-trial columns, in display units: the paper's total steps, speed and per-tick lateral error.
-DERIVED_COLUMNS = ("total_steps", "fell", "speed_cm_s", "perr_mean_cm", "heading_drift_deg")
+#: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
+#: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
+DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg")
 
 
 @dataclass(frozen=True)
@@ -77,9 +79,9 @@ class Condition:
 
 
 def check_count(name: str, value: int, minimum: int) -> None:
-    """Raises ValueError naming ``name`` unless ``value`` is an int >= ``minimum``."""
+    """Raises InvalidParameterError naming ``name`` unless ``value`` is an int >= ``minimum``."""
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+        raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
 
 
 def trial_seeds(seed: int, trials: int) -> list[int]:
@@ -98,14 +100,18 @@ def run_trials(
     max_time: float,
     perturbations: Perturbations,
     log: Log | None = None,
+    model: str | None = None,
+    physics: str | None = None,
+    dt: float | None = None,
 ) -> list[dict[str, Any]]:
     """Simulates ``trials`` episodes of every condition in one parallel batch; one row per episode.
 
     Rows hold the experiment, group, condition, trial, seed, end reason, every metric of the rollout (SI
     units, as :attr:`~cpgwalk.rollout.Rollout.metrics`), the derived columns (``total_steps`` = the
-    paper's min(n, 15), ``fell``, ``speed_cm_s``, ``perr_mean_cm`` = mean |Perr| per control tick after
-    the standing phase, cm, ``heading_drift_deg`` = |heading change| over the episode, degrees), the walking
-    parameters and the perturbations. ``log`` receives one line when the batch is done.
+    paper's min(n, 15), ``fell``, ``perr_mean_m`` = mean |Perr| per control tick after the standing
+    phase, m, ``heading_drift_deg`` = |heading change| over the episode, degrees), the walking
+    parameters, the perturbations and the simulation set-up (``model``, ``physics``, ``dt``; empty for the
+    core's defaults). ``log`` receives one line when the batch is done.
     """
     check_count("trials", trials, 2)
     seeds = trial_seeds(seed, trials)
@@ -117,7 +123,8 @@ def run_trials(
         steps=steps,
         max_time=max_time,
         threads=threads or 0,
-        options=perturbations.options(),
+        model=model,
+        options=dataclasses.replace(perturbations.options(), physics=physics, dt=dt),
     )
     if log is not None:
         log(
@@ -132,13 +139,13 @@ def run_trials(
         row |= {
             "total_steps": int(m["steps"]),
             "fell": int(r.end_reason == "fall"),
-            "speed_cm_s": 100.0 * float(m["mean_speed"]),
-            "perr_mean_cm": 100.0 * perr_mean(r.time, r.perr, m),
+            "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
         }
         row |= m
         row |= {k: getattr(c.params, k) for k in PARAM_COLUMNS}
         row |= dataclasses.asdict(perturbations) | {"max_steps": steps, "max_time": max_time}
+        row |= {"model": model or "", "physics": physics or "", "dt": "" if dt is None else dt}
         rows.append(row)
     return rows
 
@@ -261,7 +268,7 @@ class Verdict:
         return (
             f"{c.text}: {what}. {c.metric_label}: {_label(c.high)} {fmt_ci(d.a)} vs {_label(c.low)} "
             f"{fmt_ci(d.b)} (means ± 95 % CI over n = {d.a.n} and {d.b.n} {unit}); difference "
-            f"{d.diff:.3f}, 95 % interval ({kind}) [{d.lo:.3f}, {d.hi:.3f}]."
+            f"{fmt_num(d.diff)}, 95 % interval ({kind}) [{fmt_num(d.lo)}, {fmt_num(d.hi)}]."
         )
 
 
@@ -324,13 +331,32 @@ def flag_if(flag: str, value: float, default: float) -> str:
     return "" if value == default else f" {flag} {value:g}"
 
 
+def setup_flags(row: Mapping[str, str]) -> str:
+    """`` --model M --physics P --dt S`` for a reproduce command line: the simulation set-up a trial row records
+    where it is not the core's default (``""`` for a CSV written before these columns)."""
+    return "".join(f" --{k} {row[k]}" for k in ("model", "physics", "dt") if row.get(k))
+
+
+def decimals(*values: float) -> int:
+    """Decimals that show 4 significant digits of the largest finite |value|, between 3 and 6: SI lengths
+    and speeds of a few millimetres keep their digits."""
+    top = max((abs(v) for v in values if math.isfinite(v)), default=0.0)
+    return 3 if top == 0.0 else min(6, max(3, 3 - math.floor(math.log10(top))))
+
+
+def fmt_num(x: float) -> str:
+    """``x`` in fixed point with :func:`decimals` digits."""
+    return f"{x:.{decimals(x)}f}"
+
+
 def fmt_ci(ci: MeanCI) -> str:
-    """``mean ± half-width`` with three decimals (``± n/a`` for fewer than two samples)."""
+    """``mean ± half-width`` with the same :func:`decimals` (``± n/a`` for fewer than two samples)."""
     if ci.n == 0:
         return "n/a"
     if ci.n < 2:
-        return f"{ci.mean:.3f} ± n/a"
-    return f"{ci.mean:.3f} ± {ci.half_width:.3f}"
+        return f"{fmt_num(ci.mean)} ± n/a"
+    d = decimals(ci.mean, ci.half_width)
+    return f"{ci.mean:.{d}f} ± {ci.half_width:.{d}f}"
 
 
 def group_stats(

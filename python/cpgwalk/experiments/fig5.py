@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..exceptions import InvalidParameterError
 from ..optimize import DEFAULT_NAMES
 from ..sim import WalkParams
 from . import optruns, render
@@ -37,6 +38,7 @@ from .common import (
     read_csv,
     run_trials,
     select,
+    setup_flags,
     unique,
     write_config,
     write_csv,
@@ -53,8 +55,8 @@ PAPER = (
 )
 #: Summary columns: (CSV column, heading).
 TABLE = (
-    ("speed_cm_s", "speed (cm/s)"),
-    ("perr_mean_cm", "lateral error per tick (cm)"),
+    ("mean_speed", "speed (m/s)"),
+    ("perr_mean_m", "lateral error per tick (m)"),
     ("perr_sum", "lateral error sum (m)"),
     ("heading_drift_deg", "heading drift (deg)"),
     ("total_steps", "total steps"),
@@ -62,7 +64,7 @@ TABLE = (
 )
 #: Columns of the per-run table.
 RUN_TABLE = (*TABLE[:3], ("total_steps", "total steps"))
-PANELS = (("speed_cm_s", "velocity (cm/s)"), ("perr_mean_cm", "lateral position error, mean per tick (cm)"))
+PANELS = (("mean_speed", "velocity (m/s)"), ("perr_mean_m", "lateral position error, mean per tick (m)"))
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,10 @@ class Config:
         threads: Simulation threads (``None``: all cores); results do not depend on it.
         perturbations: What a re-evaluation trial's seed perturbs (the optimizer's episodes are unperturbed
             apart from the default initial-state perturbation).
+        model: URDF of the robot of every episode (``None``: the built-in one).
+        physics: Physics profile of the re-evaluation trials, and of the re-scoring of each run's best
+            candidates (the search runs on the optimizer's own profile); ``None``: the core's default.
+        dt: Physics time step of the re-evaluation trials, s (``None``: the profile's).
         out: Output directory.
     """
 
@@ -107,6 +113,9 @@ class Config:
     seed: int = 0
     threads: int | None = None
     perturbations: Perturbations = field(default_factory=Perturbations)
+    model: str | None = None
+    physics: str | None = None
+    dt: float | None = None
     out: Path = Path("out/experiments/fig5")
 
 
@@ -121,7 +130,7 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
     check_count("runs", c.runs, 2)
     check_count("trials", c.trials, 2)
     if list(c.kys) != sorted(set(c.kys)) or len(c.kys) < 2:
-        raise ValueError(f"kys must be at least two distinct values in increasing order, got {c.kys}")
+        raise InvalidParameterError(f"kys must be at least two distinct values in increasing order, got {c.kys}")
     names = c.names or DEFAULT_NAMES
     bounds = None if c.search_box is None else optruns.local_box(WalkParams.preset(c.base), names, c.search_box)
     outcomes = []
@@ -144,6 +153,7 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
                     episodes_per_candidate=c.episodes_per_candidate,
                     steps=c.steps,
                     max_time=c.max_time,
+                    **optruns.setup_kwargs(c.model, c.physics),
                 )
             )
     kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
@@ -152,7 +162,7 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
             o.group,
             f"run {o.run}",
             o.result.params,
-            {"kx": c.kx, "ky": kys[o.group], "run": o.run, "opt_seed": o.seed, "opt_fitness": o.result.fitness},
+            {"kx": c.kx, "ky": kys[o.group], "run": o.run, "opt_seed": o.seed, "opt_fitness": o.result.fun},
         )
         for o in outcomes
     ]
@@ -166,6 +176,9 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
         max_time=c.max_time,
         perturbations=c.perturbations,
         log=log,
+        model=c.model,
+        physics=c.physics,
+        dt=c.dt,
     )
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
@@ -196,11 +209,11 @@ def claims(groups: list[str]) -> list[Claim]:
         a, b = {"group": lo_ky}, {"group": hi_ky}
         pair = f"{hi_ky.split(': ')[0]} vs {lo_ky.split(': ')[0]}"
         out += [
-            Claim(f"{pair}: with the larger ky the walk is slower", "speed_cm_s", "velocity (cm/s)", a, b, "run", True),
+            Claim(f"{pair}: with the larger ky the walk is slower", "mean_speed", "velocity (m/s)", a, b, "run", True),
             Claim(
                 f"{pair}: with the larger ky the lateral position error is smaller (mean per tick)",
-                "perr_mean_cm",
-                "lateral error per tick (cm)",
+                "perr_mean_m",
+                "lateral error per tick (m)",
                 a,
                 b,
                 "run",
@@ -300,6 +313,7 @@ def report_from_csv(out: Path) -> Result:
             f"cpgwalk experiment fig5 --runs {n_runs} --generations {int(float(r0['generations']))} "
             f"--population {_population(runs)} --trials {trials} --seed {min(int(r['opt_seed']) for r in runs)}"
             + flag_if("--max-time", float(rows[0]["max_time"]), Config.max_time)
+            + setup_flags(rows[0])
             + flag_if("--kx", float(r0["kx"]), Config.kx)
             + _ky_flag(runs)
             + _box_flag(r0)

@@ -2,7 +2,7 @@
 
 For each gait (a :meth:`~cpgwalk.sim.WalkParams.preset`), the preset with the switch on and with it off;
 every other parameter as the preset has it. Per trial: total steps (min(n, 15)) and the lateral position
-error, summed over control ticks (m, the quantity of eq. 15) and per tick (cm).
+error, summed over control ticks (m, the quantity of eq. 15) and per tick (m).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from .common import (
     read_csv,
     run_trials,
     select,
+    setup_flags,
     steps_ylim,
     unique,
     write_config,
@@ -39,14 +40,14 @@ from .common import (
 #: Columns of the summary table: (CSV column, heading).
 TABLE = (
     ("total_steps", "total steps"),
-    ("speed_cm_s", "speed (cm/s)"),
-    ("perr_mean_cm", "lateral error per tick (cm)"),
+    ("mean_speed", "speed (m/s)"),
+    ("perr_mean_m", "lateral error per tick (m)"),
     ("perr_sum", "lateral error sum (m)"),
     ("heading_drift_deg", "heading drift (deg)"),
     ("fell", "fall rate"),
 )
 #: The figure's panels: (CSV column, axis label).
-PANELS = (("total_steps", "total number of steps"), ("perr_mean_cm", "lateral position error, mean per tick (cm)"))
+PANELS = (("total_steps", "total number of steps"), ("perr_mean_m", "lateral position error, mean per tick (m)"))
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,9 @@ class OnOffConfig:
         steps: Episodes end after this many steps (the paper's 15).
         max_time: Episode time limit, s.
         perturbations: What the seed perturbs.
+        model: URDF of the robot (``None``: the built-in one).
+        physics: Physics profile of the trials (``None``: the core's default, ``accurate``).
+        dt: Physics time step of the trials, s (``None``: the profile's).
         out: Output directory.
     """
 
@@ -71,6 +75,9 @@ class OnOffConfig:
     steps: int = 15
     max_time: float = 20.0
     perturbations: Perturbations = field(default_factory=Perturbations)
+    model: str | None = None
+    physics: str | None = None
+    dt: float | None = None
     out: Path = Path("out/experiments")
 
 
@@ -110,6 +117,9 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None) -> Result:
         max_time=config.max_time,
         perturbations=config.perturbations,
         log=log,
+        model=config.model,
+        physics=config.physics,
+        dt=config.dt,
     )
     out = Path(config.out)
     write_csv(out / TRIALS_CSV, rows)
@@ -127,8 +137,8 @@ def claims(spec: OnOffSpec, gait: str) -> list[Claim]:
         ),
         Claim(
             f"{gait}: with {spec.subject} the lateral position error decreases (mean per tick)",
-            "perr_mean_cm",
-            "lateral error per tick (cm)",
+            "perr_mean_m",
+            "lateral error per tick (m)",
             off,
             on,
         ),
@@ -176,7 +186,8 @@ def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
         verdicts=verdicts,
         notes=render.marking_time_notes(stats),
         reproduce=f"cpgwalk experiment {spec.name} --trials {trials} --seed {seed}"
-        + flag_if("--max-time", float(rows[0]["max_time"]), OnOffConfig.max_time),
+        + flag_if("--max-time", float(rows[0]["max_time"]), OnOffConfig.max_time)
+        + setup_flags(rows[0]),
         files=[TRIALS_CSV, FIGURE_PNG, SUMMARY_MD, CONFIG_JSON],
     )
     summary = out / SUMMARY_MD

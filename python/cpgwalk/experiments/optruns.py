@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ..exceptions import InvalidParameterError
 from ..sim import WalkParams
 from . import render
 from .common import CONFIG_JSON, FIGURE_PNG, PARAM_COLUMNS, SUMMARY_MD, TRIALS_CSV, Log, column, select, unique
@@ -47,10 +48,16 @@ def optimize_run(group: str, run: int, seed: int, log: Log | None = None, **kwar
     o = RunOutcome(group, run, seed, result, time.perf_counter() - t0)
     if log is not None:
         log(
-            f"{group}, run {run} (seed {seed}): best fitness {result.fitness:.1f} after {result.evaluations} "
+            f"{group}, run {run} (seed {seed}): best fitness {result.fun:.1f} after {result.nfev} "
             f"candidates in {o.wall_s:.1f} s"
         )
     return o
+
+
+def setup_kwargs(model: str | None, physics: str | None) -> dict[str, Any]:
+    """The :func:`cpgwalk.optimize` arguments of an experiment's simulation set-up: the robot, and the
+    re-scoring on the profile the trials run on (so that the best gait is chosen where it is measured)."""
+    return {"model": model} | ({} if physics is None else {"rescore_physics": physics})
 
 
 def local_box(base: WalkParams, names: Sequence[str], fraction: float) -> dict[str, tuple[float, float]]:
@@ -63,11 +70,11 @@ def local_box(base: WalkParams, names: Sequence[str], fraction: float) -> dict[s
     from ..optimize import DEFAULT_BOUNDS
 
     if not 0.0 < fraction < 1.0:
-        raise ValueError(f"search_box must be in (0, 1), got {fraction}")
+        raise InvalidParameterError(f"search_box must be in (0, 1), got {fraction}")
     out = {}
     for n in names:
         if n not in DEFAULT_BOUNDS:
-            raise ValueError(f"names: {n!r} is not optimizable (one of {', '.join(DEFAULT_BOUNDS)})")
+            raise InvalidParameterError(f"names: {n!r} is not optimizable (one of {', '.join(DEFAULT_BOUNDS)})")
         v = float(getattr(base, n))
         lo, hi = sorted((v * (1.0 - fraction), v * (1.0 + fraction)))
         dlo, dhi = DEFAULT_BOUNDS[n]
@@ -76,27 +83,28 @@ def local_box(base: WalkParams, names: Sequence[str], fraction: float) -> dict[s
 
 
 def run_row(o: RunOutcome, **extra: Any) -> dict[str, Any]:
-    """The runs.csv row of a run: group, run, seed, ``extra``, found fitness and parameters, the optimizer's
-    own metrics of its best candidate (prefixed ``opt_``), generations, evaluations, wall time."""
+    """The runs.csv row of a run: group, run, seed, ``extra``, found fitness (the result's ``fun``), why it
+    stopped, the parameters, the optimizer's own metrics of its best candidate (prefixed ``opt_``),
+    generations (``nit``), objective evaluations (``nfev``), wall time."""
     r = o.result
     p: WalkParams = r.params
-    hist = r.history
     row: dict[str, Any] = {"group": o.group, "run": o.run, "opt_seed": o.seed, **extra}
-    row |= {"fitness": float(r.fitness), "stopped": r.stopped, "optimized": " ".join(r.names)}
+    row |= {"fitness": float(r.fun), "stop_reason": r.stop_reason, "optimized": " ".join(r.names)}
     row |= {"bounds": "; ".join(f"{n} {lo:.4g}..{hi:.4g}" for n, (lo, hi) in r.bounds.items())}
     row |= {k: getattr(p, k) for k in PARAM_COLUMNS}
     row |= {f"opt_{k}": v for k, v in dict(r.metrics).items()}
-    row |= {"generations": len(hist["generation"]), "evaluations": int(np.asarray(hist["evaluations"])[-1])}
+    row |= {"generations": int(r.nit), "nfev": int(r.nfev)}
     row |= {"wall_s": o.wall_s}
     return row
 
 
 def history_rows(o: RunOutcome) -> list[dict[str, Any]]:
-    """One row per generation of a run: group, run, generation, best, mean, worst fitness, evaluations."""
+    """One row per generation of a run: group, run, generation, best, mean, worst fitness, evaluations so
+    far (``nfev``)."""
     h = o.result.history
-    cols = [c for c in ("generation", "best", "mean", "worst", "evaluations") if c in h]
-    n = len(h["generation"])
-    return [{"group": o.group, "run": o.run, **{c: np.asarray(h[c])[i].item() for c in cols}} for i in range(n)]
+    cols = {c: np.asarray(getattr(h, c)) for c in ("generation", "best", "mean", "worst", "nfev")}
+    n = len(cols["generation"])
+    return [{"group": o.group, "run": o.run, **{c: a[i].item() for c, a in cols.items()}} for i in range(n)]
 
 
 def convergence_figure(path: Path, history: Sequence[Mapping[str, str]], title: str) -> Path:

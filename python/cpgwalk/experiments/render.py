@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import Verdict, column, fmt_ci, select, unique
+from .common import Verdict, column, fmt_ci, fmt_num, select, unique
 from .stats import MeanCI
 
 #: Bar colours, one per condition label in first-seen order (colour-blind safe, Okabe-Ito).
@@ -125,16 +125,16 @@ def summary_markdown(
 
 
 def marking_time_notes(
-    stats: Sequence[tuple[Mapping[str, str], int, Mapping[str, MeanCI]]], threshold_cm_s: float = 1.0
+    stats: Sequence[tuple[Mapping[str, str], int, Mapping[str, MeanCI]]], threshold_m_s: float = 0.01
 ) -> list[str]:
-    """A note for each condition whose mean forward speed is below ``threshold_cm_s``: its steps, if any, are
+    """A note for each condition whose mean forward speed is below ``threshold_m_s``: its steps, if any, are
     taken in place (the step count counts touchdowns, not progress)."""
     notes = []
     for where, _, ci in stats:
-        speed, steps = ci["speed_cm_s"].mean, ci["total_steps"].mean
-        if speed < threshold_cm_s:
+        speed, steps = ci["mean_speed"].mean, ci["total_steps"].mean
+        if speed < threshold_m_s:
             notes.append(
-                f"{' / '.join(where.values())}: mean forward speed {speed:.3f} cm/s with {steps:.3f} steps: the "
+                f"{' / '.join(where.values())}: mean forward speed {fmt_num(speed)} m/s with {steps:.3f} steps: the "
                 "robot does not walk forward (a step counts a touchdown of the swing foot, in place or not)."
             )
     return notes
@@ -176,8 +176,8 @@ def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> li
     )
     lines.append(
         "Lateral position error Perr: the hip centre's lateral offset from the walking line; `perr_sum` sums "
-        "|Perr| over the control ticks (8 ms) after the standing phase (m), `perr_mean_cm` is its mean per "
-        "tick (cm), comparable between episodes of different lengths."
+        "|Perr| over the control ticks (8 ms) after the standing phase (m), `perr_mean_m` is its mean per "
+        "tick (m), comparable between episodes of different lengths."
     )
     return lines
 

@@ -28,11 +28,13 @@ from .common import (
     end_reasons,
     flag_if,
     fmt_ci,
+    fmt_num,
     group_stats,
     judge,
     read_csv,
     run_trials,
     select,
+    setup_flags,
     steps_ylim,
     unique,
     write_config,
@@ -52,13 +54,13 @@ PRESET = "sec3.4"
 ZERO, PRESET_GAINS, OPTIMIZED = "zero gains", "preset gains", "optimized"
 TABLE = (
     ("total_steps", "total steps"),
-    ("speed_cm_s", "speed (cm/s)"),
-    ("perr_mean_cm", "lateral error per tick (cm)"),
+    ("mean_speed", "speed (m/s)"),
+    ("perr_mean_m", "lateral error per tick (m)"),
     ("perr_sum", "lateral error sum (m)"),
     ("heading_drift_deg", "heading drift (deg)"),
     ("fell", "fall rate"),
 )
-PANELS = (("total_steps", "total number of steps"), ("perr_mean_cm", "lateral position error, mean per tick (cm)"))
+PANELS = (("total_steps", "total number of steps"), ("perr_mean_m", "lateral position error, mean per tick (m)"))
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,10 @@ class Config:
         seed: First optimization seed; re-evaluation seeds start at ``EVAL_SEED_OFFSET + seed``.
         threads: Simulation threads (``None``: all cores); results do not depend on it.
         perturbations: What a re-evaluation trial's seed perturbs.
+        model: URDF of the robot of every episode (``None``: the built-in one).
+        physics: Physics profile of the re-evaluation trials, and of the re-scoring of each run's best
+            candidates (the search runs on the optimizer's own profile); ``None``: the core's default.
+        dt: Physics time step of the re-evaluation trials, s (``None``: the profile's).
         out: Output directory.
     """
 
@@ -93,6 +99,9 @@ class Config:
     seed: int = 0
     threads: int | None = None
     perturbations: Perturbations = field(default_factory=Perturbations)
+    model: str | None = None
+    physics: str | None = None
+    dt: float | None = None
     out: Path = Path("out/experiments/sec34")
 
 
@@ -117,6 +126,7 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
             bounds=c.bounds,
             steps=c.steps,
             max_time=c.max_time,
+            **optruns.setup_kwargs(c.model, c.physics),
         )
         for r in range(c.runs)
     ]
@@ -138,6 +148,9 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
         max_time=c.max_time,
         perturbations=c.perturbations,
         log=log,
+        model=c.model,
+        physics=c.physics,
+        dt=c.dt,
     )
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
@@ -174,6 +187,7 @@ def _baseline_fitness(c: Config, seed: int, gains: dict[str, tuple[float, float,
                     max_time=c.max_time,
                     seed=seed,
                     threads=c.threads,
+                    model=c.model,
                 )[0]
             )
         except ValueError:
@@ -189,8 +203,8 @@ def claims() -> list[Claim]:
         Claim("the optimized gains walk more steps than the preset gains", "total_steps", "total steps", opt, pre),
         Claim(
             "the optimized gains walk with a smaller lateral error than zero gains (mean per tick)",
-            "perr_mean_cm",
-            "lateral error per tick (cm)",
+            "perr_mean_m",
+            "lateral error per tick (m)",
             zero,
             opt,
         ),
@@ -202,12 +216,12 @@ def stable_walk_sentence(rows: list) -> str:
     forward without falling."""
     opt = select(rows, condition=OPTIMIZED)
     max_steps = int(float(opt[0]["max_steps"]))
-    ok = [r for r in opt if int(r["total_steps"]) >= max_steps and r["fell"] == "0" and float(r["speed_cm_s"]) > 0]
+    ok = [r for r in opt if int(r["total_steps"]) >= max_steps and r["fell"] == "0" and float(r["mean_speed"]) > 0]
     holds = "**holds here**" if len(ok) == len(opt) else "**does not hold here**"
     return (
         f"with the optimized gains the set-up walks stably (all {max_steps} steps, forward, no fall): {holds}: "
         f"{len(ok)} of {len(opt)} optimized trials; steps {column(opt, 'total_steps').mean():.3f}, speed "
-        f"{column(opt, 'speed_cm_s').mean():.3f} cm/s, falls {int(column(opt, 'fell').sum())} (trial means)."
+        f"{fmt_num(column(opt, 'mean_speed').mean())} m/s, falls {int(column(opt, 'fell').sum())} (trial means)."
     )
 
 
@@ -276,6 +290,7 @@ def report_from_csv(out: Path) -> Result:
             f"--population {int(float(r0['population']))} --trials {trials} "
             f"--seed {min(int(r['opt_seed']) for r in runs)}"
             + flag_if("--max-time", float(rows[0]["max_time"]), Config.max_time)
+            + setup_flags(rows[0])
             + flag_if("--kx", float(r0["kx"]), Config.kx)
             + flag_if("--ky", float(r0["ky"]), Config.ky)
         ),

@@ -60,8 +60,8 @@ def make_optimization_blueprint() -> Any:
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.TimeSeriesView(origin=f"{OPTIMIZATION}/fitness", name="fitness (eq. 15, lower is better)"),
-                rrb.TimeSeriesView(origin=f"{OPTIMIZATION}/evaluations", name="evaluations"),
-                rrb.TimeSeriesView(origin=f"{OPTIMIZATION}/wall_time", name="wall time (s)"),
+                rrb.TimeSeriesView(origin=f"{OPTIMIZATION}/nfev", name="objective evaluations"),
+                rrb.TimeSeriesView(origin=f"{OPTIMIZATION}/wall_time_s", name="wall time (s)"),
             ),
             rrb.Spatial3DView(origin=WORLD, name="best gait", eye_controls=rrb.EyeControls3D(tracking_entity=TORSO)),
         ),

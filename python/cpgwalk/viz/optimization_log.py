@@ -1,8 +1,8 @@
 """Log an optimization's history (fitness per generation) to Rerun on the ``generation`` timeline.
 
-Entities: ``/optimization/fitness/{best,mean,worst}`` (eq. 15, lower is better), ``/optimization/evaluations``
-(cumulative episodes simulated), ``/optimization/wall_time`` (s). One ``send_columns`` per entity, so the whole
-history or, during a live run, the latest generations (a history of a few rows) go out the same way.
+Entities: ``/optimization/fitness/{best,mean,worst}`` (eq. 15, lower is better), ``/optimization/nfev``
+(cumulative objective evaluations), ``/optimization/wall_time_s`` (s). One ``send_columns`` per entity, so the
+whole history or, during a live run, the latest generations (a history of a few rows) go out the same way.
 """
 
 from __future__ import annotations
@@ -12,14 +12,13 @@ from typing import Any
 
 import numpy as np
 
+from .._core import HISTORY_COLUMNS
+from ..exceptions import InvalidParameterError
 from ._rerun import import_rerun, resolve_recording
 
 #: The optimization timeline: generation number (a sequence).
 GENERATION_TIMELINE = "generation"
 OPTIMIZATION = "/optimization"
-#: Fields of a history, each an array over generations; ``generation`` is required, the others are logged
-#: when present.
-HISTORY_FIELDS = ("generation", "best", "mean", "worst", "evaluations", "wall_time")
 _FITNESS = {"best": (46, 160, 67), "mean": (66, 133, 244), "worst": (219, 68, 55)}
 
 
@@ -27,24 +26,27 @@ def log_optimization(history: Mapping[str, Any] | Any, rec: Any = None) -> None:
     """Log fitness curves (best/mean/worst), evaluations and wall time over generations.
 
     Args:
-        history: per-generation arrays, as a mapping or an object with attributes named as ``HISTORY_FIELDS``
-            (``generation`` required; any of the others may be missing).
+        history: per-generation arrays named as ``HISTORY_COLUMNS`` (``generation``, ``best``, ``mean``,
+            ``worst``, ``nfev``, ``wall_time_s``): a :class:`~cpgwalk.History`, a mapping or any object with those
+            attributes (``generation`` required; any of the others may be missing).
         rec: the ``rerun.RecordingStream``; None logs to the active recording.
 
     Raises:
-        ValueError: ``generation`` is missing, or a field's length differs from it.
+        InvalidParameterError: ``generation`` is missing, or a column's length differs from it.
         ImportError: rerun-sdk is not installed.
     """
     rr = import_rerun()
     rec = resolve_recording(rec)
-    fields = {name: _get(history, name) for name in HISTORY_FIELDS}
+    fields = {name: _get(history, name) for name in HISTORY_COLUMNS}
     gen = fields.pop("generation")
     if gen is None:
-        raise ValueError("optimization history has no 'generation' array")
+        raise InvalidParameterError("optimization history has no 'generation' array")
     gen = np.asarray(gen, dtype=np.int64).reshape(-1)
     for name, values in fields.items():
         if values is not None and np.shape(values) != gen.shape:
-            raise ValueError(f"optimization history: {name!r} has shape {np.shape(values)}, 'generation' {gen.shape}")
+            raise InvalidParameterError(
+                f"optimization history: {name!r} has shape {np.shape(values)}, 'generation' {gen.shape}"
+            )
     index = [rr.TimeColumn(GENERATION_TIMELINE, sequence=gen)]
     for name, values in fields.items():
         if values is None:

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..exceptions import InvalidParameterError
 from ..rollout import COMMANDED_COLUMNS, FEET, SENSOR_CORNERS, Rollout
 from ._columns import arrow_columns, pose_columns, scalar_columns
 from ._rerun import import_rerun, resolve_recording
@@ -63,8 +64,8 @@ def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelS
             None reads ``rollout.model_path``.
 
     Raises:
-        ValueError: the rollout's arrays disagree in length or shape, or no recording is active.
-        OSError: the model file cannot be read.
+        InvalidParameterError: the rollout's arrays disagree in length or shape, or no recording is active.
+        MissingFileError: the model file does not exist. ModelError: it is not a model the simulation can load.
         ImportError: rerun-sdk is not installed.
     """
     rr = import_rerun()
@@ -103,11 +104,11 @@ def _check_shapes(r: Rollout) -> None:
     for name, shape in expected.items():
         got = np.shape(getattr(r, name))
         if got != shape:
-            raise ValueError(f"rollout.{name} has shape {got}, expected {shape} (T = {t} ticks)")
+            raise InvalidParameterError(f"rollout.{name} has shape {got}, expected {shape} (T = {t} ticks)")
 
     s = len(r.step_times)
     if len(r.step_feet) != s or np.shape(r.step_positions) != (s, 3):
-        raise ValueError(
+        raise InvalidParameterError(
             f"rollout step events disagree: {s} step_times, {len(r.step_feet)} step_feet, "
             f"step_positions of shape {np.shape(r.step_positions)}"
         )
@@ -220,10 +221,10 @@ def sole_force_arrows(r: Rollout, shapes: ModelShapes) -> tuple[NDArray[np.float
     """World-frame arrows of the eight sole forces: origins and vectors, each (T, 2, 4, 3), m.
 
     Origins are the sensors' contact points carried by the foot links' poses; vectors point along the sole
-    normal (the foot link's z axis), ``FORCE_ARROW_M_PER_N`` metres per newton. None when the model names no
-    sole sensors or the rollout lacks the foot links.
+    normal (the foot link's z axis), ``FORCE_ARROW_M_PER_N`` metres per newton. None when the rollout lacks the
+    foot links.
     """
-    if shapes.soles is None or not _has_link_poses(r):
+    if not _has_link_poses(r):
         return None
     index = {name: i for i, name in enumerate(r.link_names)}
     if any(s.link not in index for s in shapes.soles):
@@ -319,7 +320,7 @@ def metrics_markdown(r: Rollout) -> str:
     if r.params is not None:
         lines.append(f"- params: `{r.params!r}`")
     lines += ["", "| metric | value |", "|---|---|"]
-    for key, value in r.metrics.items():
+    for key, value in r.metrics.to_dict().items():
         lines.append(f"| {key} | {_fmt(value)} |")
     return "\n".join(lines) + "\n"
 

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 from typing import Any, TextIO
 
+from ..exceptions import MissingFileError, ViewerConnectionError
 from ._rerun import import_rerun
 
 #: Where ``--connect`` without a URL streams to: a viewer on this machine (Rerun's default port).
@@ -79,7 +80,7 @@ def open_sink(args: argparse.Namespace, app_id: str, *, blueprint: Any = None, r
         The ``rerun.RecordingStream``, or None when no sink was asked for and there is no default.
 
     Raises:
-        OSError: the file to save to is in a directory that does not exist.
+        MissingFileError: the file to save to is in a directory that does not exist.
         ImportError: rerun-sdk is not installed.
     """
     check_sink_args(args)
@@ -106,13 +107,13 @@ def check_sink_args(args: argparse.Namespace) -> None:
     """Fail early (before a long simulation) on a sink that cannot work: a file in a missing directory.
 
     Raises:
-        FileNotFoundError: the directory of the file to save to does not exist.
+        MissingFileError: the directory of the file to save to does not exist.
     """
     if args.spawn or args.connect or args.serve:
         return
     path = _save_path(args)
     if path is not None and not path.parent.is_dir():
-        raise FileNotFoundError(f"cannot save the recording to {path}: directory {path.parent} does not exist")
+        raise MissingFileError(f"cannot save the recording to {path}: directory {path.parent} does not exist")
 
 
 def close_sink(rec: Any, args: argparse.Namespace, *, out: TextIO = sys.stderr) -> None:
@@ -121,7 +122,7 @@ def close_sink(rec: Any, args: argparse.Namespace, *, out: TextIO = sys.stderr) 
     A saved file is complete (footer and chunk manifest written) when this returns.
 
     Raises:
-        ConnectionError: a viewer (``--spawn``/``--connect``) could not be reached.
+        ViewerConnectionError: a viewer (``--spawn``/``--connect``) could not be reached.
     """
     if rec is None:
         return
@@ -129,7 +130,7 @@ def close_sink(rec: Any, args: argparse.Namespace, *, out: TextIO = sys.stderr) 
         rec.flush(timeout_sec=FLUSH_TIMEOUT_S)
     except RuntimeError as exc:  # rerun raises RuntimeError when a viewer cannot be reached
         rec.disconnect()
-        raise ConnectionError(f"the recording did not reach the viewer: {exc}") from None
+        raise ViewerConnectionError(f"the recording did not reach the viewer: {exc}") from None
     if args.serve:
         url = getattr(args, "serve_url", "?")
         print(f"serving {url} with the web viewer at http://localhost:{WEB_VIEWER_PORT}; Ctrl-C stops", file=out)

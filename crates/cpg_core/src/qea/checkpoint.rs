@@ -5,11 +5,11 @@
 //! B(t) and the history. No random-generator state is stored: every draw is a pure function of
 //! (seed, generation, individual), so a restored optimizer continues exactly where the original would
 //! have. f64 values survive JSON bit for bit (serde_json's `float_roundtrip`); fitness values may be
-//! infinite and are written as the strings `"inf"` / `"-inf"`, which JSON numbers cannot express.
+//! infinite and are written as the strings `"inf"` / `"-inf"` (`super::serde_float`).
 
 use std::time::Instant;
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::{Error, Result};
 
@@ -22,51 +22,10 @@ use super::qbit::p_one;
 /// Format tag of the serialized state; bumped when the layout changes.
 const FORMAT: &str = "cpgwalk.qea/1";
 
-/// Serde adapter for an f64 that may be infinite or NaN: finite values as numbers, the others as
-/// `"inf"`, `"-inf"`, `"nan"`.
-pub mod float {
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    /// Writes `v` as a number, or as a string when it is not finite.
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_finite() {
-            s.serialize_f64(*v)
-        } else if v.is_nan() {
-            s.serialize_str("nan")
-        } else if *v > 0.0 {
-            s.serialize_str("inf")
-        } else {
-            s.serialize_str("-inf")
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Repr {
-        Number(f64),
-        Text(String),
-    }
-
-    /// Reads what [`serialize`] writes.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        match Repr::deserialize(d)? {
-            Repr::Number(v) => Ok(v),
-            Repr::Text(t) => match t.as_str() {
-                "inf" => Ok(f64::INFINITY),
-                "-inf" => Ok(f64::NEG_INFINITY),
-                "nan" => Ok(f64::NAN),
-                other => Err(D::Error::custom(format!(
-                    "expected a number, \"inf\", \"-inf\" or \"nan\", got {other:?}"
-                ))),
-            },
-        }
-    }
-}
-
-/// The serialized form of a [`Qea`].
+/// The serialized form of a [`Qea`]; `Qea`'s own `Serialize` and `Deserialize` go through it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct QeaState {
+struct QeaState {
     format: String,
     bounds: Vec<(f64, f64)>,
     options: QeaOptions,
@@ -158,6 +117,18 @@ impl TryFrom<QeaState> for Qea {
             clock_start: Instant::now(),
             clock_offset_s: offset,
         })
+    }
+}
+
+impl Serialize for Qea {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        QeaState::from(self.clone()).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Qea {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        Qea::try_from(QeaState::deserialize(d)?).map_err(serde::de::Error::custom)
     }
 }
 

@@ -57,11 +57,8 @@ pub struct QeaResult {
     pub resolution: Vec<f64>,
 }
 
-/// A rayon pool with `threads` workers (`None` = one per core).
+/// A rayon pool with `threads` workers (`None` or `Some(0)` = one per core).
 pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    if threads == Some(0) {
-        return Err(Error::invalid("threads", 0, "must be >= 1 (or None for all cores)"));
-    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

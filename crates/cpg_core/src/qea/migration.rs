@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::float;
+use super::serde_float as float;
 
 /// An observed binary solution (one word per parameter) and its fitness (lower is better; NaN never
 /// appears: it is replaced by `+inf` on entry).

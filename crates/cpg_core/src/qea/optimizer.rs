@@ -7,11 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-use super::checkpoint::{QeaState, float};
 use super::encoding::Encoding;
 use super::migration::{Solution, best_index, global_migration, local_migration};
 use super::options::QeaOptions;
 use super::qbit::{THETA_INIT, angle_range, individual_rng, observe, p_one, rotate_toward};
+use super::serde_float as float;
 
 /// One row of the per-generation history.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,7 +28,8 @@ pub struct GenerationRecord {
     /// Worst fitness of P(t).
     #[serde(with = "float")]
     pub worst: f64,
-    /// Evaluations so far, this generation included.
+    /// Evaluations so far, this generation included (`nfev` in files and in Python).
+    #[serde(rename = "nfev", alias = "evaluations")]
     pub evaluations: u64,
     /// Wall time since the optimizer was created when this generation was told, s (summed over resumed
     /// runs; the time a checkpoint spends on disk is not counted). Not part of the reproducible result.
@@ -63,8 +64,10 @@ pub struct Best {
 /// }
 /// assert!(qea.best().unwrap().fitness < 1.0);
 /// ```
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(try_from = "QeaState", into = "QeaState")]
+///
+/// `Serialize` and `Deserialize` (implemented in the `checkpoint` module) write and validate the complete
+/// state, see [`Qea::to_json`].
+#[derive(Debug, Clone)]
 pub struct Qea {
     pub(super) options: QeaOptions,
     pub(super) encoding: Encoding,

@@ -1,6 +1,6 @@
 //! The robot as the simulation needs it: rigid bodies (URDF links merged across fixed joints), the 12
 //! actuated leg joints with their servo parameters, the colliders with their contact class, and the
-//! eight sole sensors.
+//! eight sole sensors; and, for viewers, each link's visual elements.
 //!
 //! [`RobotModel::hsr9`] is the built-in HSR-IX-like humanoid (`assets/hsr9/hsr9.urdf` with
 //! `assets/hsr9/servo.json`, embedded in the binary); [`RobotModel::from_urdf_file`] loads a user's URDF
@@ -8,6 +8,8 @@
 
 pub mod servo;
 pub mod urdf;
+
+use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix3, Unit, UnitQuaternion, Vector3};
 
@@ -156,6 +158,64 @@ pub struct LinkSpec {
     pub body: usize,
     /// The link frame in the body frame.
     pub offset: Isometry3<f64>,
+    /// Its `<visual>` elements, in URDF order.
+    pub visuals: Vec<VisualSpec>,
+}
+
+/// A `<visual>` element: not simulated, kept so a viewer draws what the simulation loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VisualSpec {
+    /// The element's name, if it has one.
+    pub name: Option<String>,
+    /// The geometry, in the visual's own frame.
+    pub geometry: VisualGeometry,
+    /// The visual's frame in the link frame.
+    pub origin: Isometry3<f64>,
+    /// Colour, RGBA in [0, 1] as written: the element's material colour, else that of the top-level
+    /// material it names; `None` if neither gives one.
+    pub rgba: Option<[f64; 4]>,
+}
+
+/// A visual's geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisualGeometry {
+    /// A box, sphere, cylinder or capsule.
+    Primitive(Shape),
+    /// A mesh file.
+    Mesh {
+        /// The `filename` attribute as written.
+        filename: String,
+        /// The file it names, absolute, if it is a plain or `file://` path that exists (relative paths
+        /// are relative to the URDF's folder); `None` for `package://` URLs and missing files.
+        path: Option<PathBuf>,
+        /// The `scale` attribute (1 1 1 if absent).
+        scale: Vector3<f64>,
+    },
+}
+
+/// A sole sensor as a viewer draws it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SoleSensor {
+    /// Its collision element's name (see [`SENSOR_NAMES`]).
+    pub name: String,
+    /// 0 left, 1 right.
+    pub foot: usize,
+    /// 0 FL, 1 FR, 2 BL, 3 BR.
+    pub corner: usize,
+    /// The foot link (the link whose frame is the foot body's).
+    pub link: String,
+    /// The sphere's centre in the foot link frame, m.
+    pub position: Vector3<f64>,
+    /// The sphere's radius, m.
+    pub radius: f64,
+}
+
+impl SoleSensor {
+    /// Where the sphere touches level ground with the sole flat: its centre minus the radius along the
+    /// foot link's z, in the foot link frame, m.
+    pub fn contact_point(&self) -> Vector3<f64> {
+        self.position - Vector3::z() * self.radius
+    }
 }
 
 /// The leg dimensions the IK needs, read from the model.
@@ -174,11 +234,12 @@ pub struct LegDims {
 impl LegDims {
     /// Joint angles (rad, [`LEG_JOINT_NAMES`] order) of the symmetric crouch with each ankle straight
     /// below its hip at depth `zc` (m) and the feet level: the nominal standing posture.
-    pub fn crouch(&self, zc: f64) -> crate::Result<[f64; 12]> {
+    /// `name` is the caller's name of the height, for the error.
+    pub fn crouch(&self, zc: f64, name: &str) -> crate::Result<[f64; 12]> {
         let (t, s) = (self.thigh, self.shank);
         if !(zc.is_finite() && zc > (t - s).abs() && zc <= t + s) {
             return Err(crate::Error::invalid(
-                "zc",
+                name,
                 zc,
                 format!("must be in ({:.4}, {:.4}] m (the leg's reach)", (t - s).abs(), t + s),
             ));
@@ -216,7 +277,7 @@ impl RobotModel {
     pub fn hsr9() -> Self {
         // The embedded model is checked by the tests; failing here would be a build defect.
         let servo = ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json").expect("built-in servo.json is valid");
-        urdf::from_urdf_str(HSR9_URDF, "builtin:hsr9", &servo).expect("built-in hsr9.urdf is valid")
+        urdf::from_urdf_str(HSR9_URDF, "builtin:hsr9", None, &servo).expect("built-in hsr9.urdf is valid")
     }
 
     /// Loads a URDF file. The servo config is `servo` if given, else a `servo.json` next to the URDF
@@ -234,20 +295,56 @@ impl RobotModel {
                 }
             }
         };
-        urdf::from_urdf_str(&text, &path.display().to_string(), &config)
+        urdf::from_urdf_str(&text, &path.display().to_string(), path.parent(), &config)
     }
 
     /// Parses URDF text; `source` names it in errors. The servo config is `servo` if given, else the
-    /// built-in model's.
+    /// built-in model's. Relative mesh paths are not looked up (there is no folder to look in).
     pub fn from_urdf_str(text: &str, source: &str, servo: Option<&ServoConfig>) -> crate::Result<Self> {
         match servo {
-            Some(s) => urdf::from_urdf_str(text, source, s),
+            Some(s) => urdf::from_urdf_str(text, source, None, s),
             None => urdf::from_urdf_str(
                 text,
                 source,
+                None,
                 &ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json")?,
             ),
         }
+    }
+
+    /// The leg a body belongs to (0 left, 1 right: the bodies below a hip yaw joint); `None` for the
+    /// torso's.
+    pub fn body_leg(&self, body: usize) -> Option<usize> {
+        let mut b = body;
+        loop {
+            match (self.bodies[b].parent, self.bodies[b].joint) {
+                (Some(_), Some(j)) if j % 6 == 0 => return Some(j / 6),
+                (Some(p), _) => b = p,
+                _ => return None,
+            }
+        }
+    }
+
+    /// The eight sole sensors, `[foot][corner]` order flattened (left FL, FR, BL, BR, then right).
+    pub fn sole_sensors(&self) -> Vec<SoleSensor> {
+        (0..2)
+            .flat_map(|foot| (0..4).map(move |corner| (foot, corner)))
+            .map(|(foot, corner)| {
+                let (b, c) = self.sensors[foot][corner];
+                let col = &self.bodies[b].colliders[c];
+                SoleSensor {
+                    name: col.name.clone(),
+                    foot,
+                    corner,
+                    link: self.bodies[b].name.clone(),
+                    position: col.pose.translation.vector,
+                    radius: match col.shape {
+                        Shape::Ball { radius } => radius,
+                        _ => 0.0,
+                    },
+                }
+            })
+            .collect()
     }
 
     /// Total mass, kg.

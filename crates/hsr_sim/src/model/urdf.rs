@@ -14,16 +14,18 @@
 //!   inequality, and every moving body with a positive mass and a positive-definite inertia.
 //!
 //! Every other joint (fixed or not) is held rigid at its zero position: its child link is merged into
-//! its parent's body. Mesh collision geometry is refused (primitives only).
+//! its parent's body. Mesh collision geometry is refused (primitives only). Visual elements are kept for
+//! viewers and checked like the rest: primitive sizes finite and > 0, mesh scales and colours finite.
 
 use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::{Geometry, JointType, Robot};
 
 use super::{
     BodySpec, ColliderSpec, ContactClass, JointSpec, LEG_JOINT_NAMES, LegDims, LinkSpec, RobotModel, SENSOR_NAMES,
-    ServoConfig, Shape,
+    ServoConfig, Shape, VisualGeometry, VisualSpec,
 };
 use crate::error::{Error, Result};
 
@@ -33,13 +35,14 @@ type LinkMass = (f64, Vector3<f64>, Matrix3<f64>);
 /// Geometric tolerance of the chain checks, m or rad.
 const TOL: f64 = 1e-6;
 
-/// Parses and validates URDF text; `source` names it in errors and in [`RobotModel::source`].
-pub fn from_urdf_str(text: &str, source: &str, servo: &ServoConfig) -> Result<RobotModel> {
+/// Parses and validates URDF text; `source` names it in errors and in [`RobotModel::source`]. Relative
+/// mesh paths are looked up in `mesh_dir` (the URDF's folder), not at all if it is `None`.
+pub fn from_urdf_str(text: &str, source: &str, mesh_dir: Option<&Path>, servo: &ServoConfig) -> Result<RobotModel> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Read {
         path: source.to_string(),
         reason: e.to_string(),
     })?;
-    from_robot(&robot, source, servo)
+    from_robot(&robot, source, mesh_dir, servo)
 }
 
 fn pose(p: &urdf_rs::Pose, what: &str) -> Result<Isometry3<f64>> {
@@ -113,7 +116,64 @@ fn shape(g: &Geometry, what: &str) -> Result<Shape> {
     }
 }
 
-fn from_robot(robot: &Robot, source: &str, servo: &ServoConfig) -> Result<RobotModel> {
+fn visual(
+    v: &urdf_rs::Visual,
+    index: usize,
+    link: &str,
+    materials: &[urdf_rs::Material],
+    mesh_dir: Option<&Path>,
+) -> Result<VisualSpec> {
+    let what = match &v.name {
+        Some(n) => format!("visual `{n}` of link `{link}`"),
+        None => format!("visual {index} of link `{link}`"),
+    };
+    let geometry = match &v.geometry {
+        Geometry::Mesh { filename, scale } => {
+            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
+            if !scale.iter().all(|x| x.is_finite()) {
+                return Err(Error::model(what, "mesh scale has a non-finite value"));
+            }
+            VisualGeometry::Mesh {
+                filename: filename.clone(),
+                path: find_mesh(filename, mesh_dir),
+                scale: Vector3::from(scale),
+            }
+        }
+        g => VisualGeometry::Primitive(shape(g, &what)?),
+    };
+    let color = v.material.as_ref().and_then(|m| {
+        m.color.as_ref().or_else(|| {
+            materials
+                .iter()
+                .find(|g| g.name == m.name)
+                .and_then(|g| g.color.as_ref())
+        })
+    });
+    let rgba = color.map(|c| c.rgba.0);
+    if rgba.is_some_and(|c| !c.iter().all(|x| x.is_finite())) {
+        return Err(Error::model(what, "material colour has a non-finite value"));
+    }
+    Ok(VisualSpec {
+        name: v.name.clone(),
+        origin: pose(&v.origin, &what)?,
+        geometry,
+        rgba,
+    })
+}
+
+/// The existing file a mesh `filename` names, absolute: a plain or `file://` path, relative ones in `dir`.
+/// `package://` and other URLs are not looked up (that needs a ROS package path).
+fn find_mesh(filename: &str, dir: Option<&Path>) -> Option<PathBuf> {
+    let f = filename.strip_prefix("file://").unwrap_or(filename);
+    if f.is_empty() || f.contains("://") {
+        return None;
+    }
+    let p = Path::new(f);
+    let p = if p.is_absolute() { p.to_path_buf() } else { dir?.join(p) };
+    if p.is_file() { p.canonicalize().ok() } else { None }
+}
+
+fn from_robot(robot: &Robot, source: &str, mesh_dir: Option<&Path>, servo: &ServoConfig) -> Result<RobotModel> {
     // Links and the tree.
     let mut link_id: HashMap<&str, usize> = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {
@@ -251,10 +311,14 @@ fn from_robot(robot: &Robot, source: &str, servo: &ServoConfig) -> Result<RobotM
                 }
             }
         };
+        let visuals = (link.visual.iter().enumerate())
+            .map(|(vi, v)| visual(v, vi, &link.name, &robot.materials, mesh_dir))
+            .collect::<Result<Vec<_>>>()?;
         links[li] = Some(LinkSpec {
             name: link.name.clone(),
             body,
             offset,
+            visuals,
         });
         // Mass properties of the link, in its body's frame.
         let what = format!("link `{}`", link.name);
@@ -368,15 +432,7 @@ fn combine_mass(b: &mut BodySpec, parts: &[LinkMass]) -> Result<()> {
 /// Finds the sensors and feet, sets contact classes, checks the leg chains against the IK and reads
 /// the leg dimensions.
 fn classify_and_check(model: &mut RobotModel) -> Result<()> {
-    // Leg membership: every body below a hip yaw joint.
-    let mut side_of: Vec<Option<usize>> = vec![None; model.bodies.len()];
-    for i in 0..model.bodies.len() {
-        side_of[i] = match (model.bodies[i].parent, model.bodies[i].joint) {
-            (Some(p), Some(j)) if j % 6 == 0 => side_of[p].or(Some(j / 6)),
-            (Some(p), _) => side_of[p],
-            _ => None,
-        };
-    }
+    let side_of: Vec<Option<usize>> = (0..model.bodies.len()).map(|b| model.body_leg(b)).collect();
     model.feet = [model.joints[5].child, model.joints[11].child];
     for (b, body) in model.bodies.iter_mut().enumerate() {
         for (c, col) in body.colliders.iter_mut().enumerate() {

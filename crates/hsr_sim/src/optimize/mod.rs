@@ -9,6 +9,7 @@
 //! - [`driver`]: [`optimize`] runs the QEA with the population's episodes in parallel (one world per
 //!   episode), a checkpoint every generation, a stop flag, and exact resume; optionally on a cheap
 //!   physics profile with early ends, its best candidates re-scored on an exact one ([`Rescore`]).
+//! - [`report`]: the run as JSON (`best.json`), under the names of the Python result record.
 //!
 //! # Determinism
 //! Every episode is a pure function of its parameters and seed (rapier's enhanced determinism), every
@@ -35,6 +36,7 @@
 
 pub mod driver;
 pub mod objective;
+pub mod report;
 pub mod space;
 
 pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, Rescore, RescoredCandidate, optimize};

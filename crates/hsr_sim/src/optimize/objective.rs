@@ -126,9 +126,10 @@ impl WalkingObjective {
     /// `episodes_per_candidate` of them per candidate with seeds derived from `run_seed`, scored with
     /// `weights`.
     ///
-    /// Errors: invalid `weights` or `episode` options, `episodes_per_candidate` = 0, or
-    /// `weights.target_steps` different from `episode.max_steps` (the fall penalty scales with the steps
-    /// missing from a complete episode, so both must mean the same episode).
+    /// The fall penalty scales with the steps missing from a complete episode, so `weights.target_steps`
+    /// is replaced by the episode's `max_steps`.
+    ///
+    /// Errors: invalid `weights` or `episode` options, or `episodes_per_candidate` = 0.
     pub fn new(
         model: Arc<RobotModel>,
         space: SearchSpace,
@@ -137,17 +138,14 @@ impl WalkingObjective {
         episodes_per_candidate: usize,
         run_seed: u64,
     ) -> Result<Self> {
-        weights.validate()?;
         episode.validate()?;
+        let weights = FitnessWeights {
+            target_steps: episode.max_steps,
+            ..weights
+        };
+        weights.validate()?;
         if episodes_per_candidate == 0 {
             return Err(Error::invalid("episodes_per_candidate", 0, "must be >= 1"));
-        }
-        if weights.target_steps != episode.max_steps {
-            return Err(Error::invalid(
-                "target_steps",
-                weights.target_steps,
-                format!("must equal the episode's steps ({})", episode.max_steps),
-            ));
         }
         episode.record_links = false;
         let seeds = (0..episodes_per_candidate).map(|e| episode_seed(run_seed, e)).collect();

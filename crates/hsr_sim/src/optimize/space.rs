@@ -1,11 +1,9 @@
 //! The search space of the walking optimization: which [`WalkParams`] fields are optimized, within which
 //! bounds, on top of a base parameter set that supplies every other field.
 //!
-//! # Units of a candidate vector: the paper's
-//! AX, AY, AZ, Zc in **centimetres** (the paper's amplitudes, and the unit of the Python edge), the others
-//! as in [`WalkParams`]. [`ParamName::set`] stores `v * 0.01` m, the very product the Python edge uses to
-//! convert a `WalkParams` dict: a saved best vector (or `best.json`) therefore rebuilds bit-identical
-//! parameters and replays the optimized episode exactly (a metre vector shown in cm would not round-trip).
+//! # Units of a candidate vector
+//! Those of [`WalkParams`]: AX, AY, AZ, Zc in the paper's centimetres (`cpg_core::generator`), the others
+//! dimensionless. A vector component is stored as is, so a saved best vector rebuilds the same parameters.
 //!
 //! # Parameters and default bounds
 //! The defaults bracket what walks this robot:
@@ -32,9 +30,6 @@ use std::str::FromStr;
 use crate::error::{Error, Result};
 use crate::model::RobotModel;
 use crate::params::WalkParams;
-
-/// Metres per centimetre: the conversion of the lengths, as at the Python edge.
-const CM: f64 = 0.01;
 
 /// A numeric field of [`WalkParams`] that can be optimized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -133,10 +128,10 @@ impl ParamName {
     /// The field's value in `p`, in the vector's unit (cm for the lengths).
     pub fn get(self, p: &WalkParams) -> f64 {
         match self {
-            ParamName::Ax => p.pattern.ax_m / CM,
-            ParamName::Ay => p.pattern.ay_m / CM,
-            ParamName::Az => p.pattern.az_m / CM,
-            ParamName::Zc => p.pattern.zc_m / CM,
+            ParamName::Ax => p.pattern.ax_cm,
+            ParamName::Ay => p.pattern.ay_cm,
+            ParamName::Az => p.pattern.az_cm,
+            ParamName::Zc => p.pattern.zc_cm,
             ParamName::ATau => p.a_tau,
             ParamName::K1 => p.gains.k1,
             ParamName::K2 => p.gains.k2,
@@ -146,14 +141,13 @@ impl ParamName {
         }
     }
 
-    /// Sets the field in `p` to `value`, given in the vector's unit (a length `v` cm becomes `v * 0.01` m).
+    /// Sets the field in `p` to `value`, given in the vector's unit (cm for the lengths).
     pub fn set(self, p: &mut WalkParams, value: f64) {
-        let value = if self.is_length() { value * CM } else { value };
         let field = match self {
-            ParamName::Ax => &mut p.pattern.ax_m,
-            ParamName::Ay => &mut p.pattern.ay_m,
-            ParamName::Az => &mut p.pattern.az_m,
-            ParamName::Zc => &mut p.pattern.zc_m,
+            ParamName::Ax => &mut p.pattern.ax_cm,
+            ParamName::Ay => &mut p.pattern.ay_cm,
+            ParamName::Az => &mut p.pattern.az_cm,
+            ParamName::Zc => &mut p.pattern.zc_cm,
             ParamName::ATau => &mut p.a_tau,
             ParamName::K1 => &mut p.gains.k1,
             ParamName::K2 => &mut p.gains.k2,
@@ -255,7 +249,7 @@ impl SearchSpace {
                 let mut p = base;
                 n.set(&mut p, v);
                 let reach = if n == ParamName::Zc {
-                    model.legs.crouch(p.pattern.zc_m).map(|_| ())
+                    model.legs.crouch(p.pattern.zc_m(), "zc_m").map(|_| ())
                 } else {
                     Ok(())
                 };
@@ -371,8 +365,8 @@ mod tests {
         x[0] = 2.5;
         let p = s.params(&x);
         // The exact product the Python edge uses for a length in cm.
-        assert_eq!(p.pattern.ax_m, 2.5 * 0.01);
-        assert_eq!(p.pattern.ay_m, base.pattern.ay_m);
+        assert_eq!(p.pattern.ax_cm, 2.5);
+        assert_eq!(p.pattern.ay_cm, base.pattern.ay_cm);
     }
 
     #[test]

@@ -1,15 +1,13 @@
 //! Walking parameters and episode / simulation options from Python `dict`s: typed access by key, unknown
-//! keys refused, Python (centimetre) names in errors; the values are validated in `hsr_sim`.
+//! keys refused; the values are validated in `hsr_sim`.
 
 use hsr_sim::episode::{EarlyStop, EpisodeOptions, Push};
-use hsr_sim::params::WalkParams;
 use hsr_sim::profile::PhysicsProfile;
 use hsr_sim::sim::SimParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::sim_err;
-use crate::errors::core_err;
 
 /// Typed access to a dict of keyword options; every key must be consumed ([`Opts::finish`]).
 pub struct Opts<'a, 'py> {
@@ -50,80 +48,6 @@ impl<'a, 'py> Opts<'a, 'py> {
     }
 }
 
-pub fn params_from(d: &Bound<'_, PyDict>) -> PyResult<WalkParams> {
-    let mut o = Opts::new(d, "walking parameter");
-    let base = WalkParams::default();
-    let cm = 0.01;
-    let variant: String = o.get("variant", base.variant.name().to_string())?;
-    let p = WalkParams {
-        pattern: cpg_core::generator::PatternParams {
-            ax_m: o.get("ax", base.pattern.ax_m / cm)? * cm,
-            ay_m: o.get("ay", base.pattern.ay_m / cm)? * cm,
-            az_m: o.get("az", base.pattern.az_m / cm)? * cm,
-            zc_m: o.get("zc", base.pattern.zc_m / cm)? * cm,
-            lateral: o.get("lateral", base.pattern.lateral)?,
-        },
-        a_tau: o.get("a_tau", base.a_tau)?,
-        gains: cpg_core::feedback::FeedbackGains {
-            k1: o.get("k1", base.gains.k1)?,
-            k2: o.get("k2", base.gains.k2)?,
-            k3: o.get("k3", base.gains.k3)?,
-        },
-        feedback: o.get("feedback", base.feedback)?,
-        variant: variant.parse().map_err(core_err)?,
-        beta: o.get("beta", base.beta)?,
-        u0: o.get("u0", base.u0)?,
-    };
-    o.finish()?;
-    // Report the Python (centimetre) names and values.
-    for (name, v) in [
-        ("ax", p.pattern.ax_m),
-        ("ay", p.pattern.ay_m),
-        ("az", p.pattern.az_m),
-        ("zc", p.pattern.zc_m),
-    ] {
-        if !v.is_finite() {
-            return Err(core_err(cpg_core::Error::invalid(name, v / cm, "must be finite")));
-        }
-    }
-    if p.pattern.zc_m <= 0.0 {
-        return Err(core_err(cpg_core::Error::invalid(
-            "zc",
-            p.pattern.zc_m / cm,
-            "must be > 0 cm",
-        )));
-    }
-    for (name, v) in [("ax", p.pattern.ax_m), ("ay", p.pattern.ay_m), ("az", p.pattern.az_m)] {
-        if v.abs() > 0.5 {
-            return Err(core_err(cpg_core::Error::invalid(
-                name,
-                v / cm,
-                "|value| must be <= 50 cm",
-            )));
-        }
-    }
-    p.validate().map_err(sim_err)?;
-    Ok(p)
-}
-
-pub fn params_to<'py>(py: Python<'py>, p: &WalkParams) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("ax", p.pattern.ax_m * 100.0)?;
-    d.set_item("ay", p.pattern.ay_m * 100.0)?;
-    d.set_item("az", p.pattern.az_m * 100.0)?;
-    d.set_item("zc", p.pattern.zc_m * 100.0)?;
-    d.set_item("a_tau", p.a_tau)?;
-    d.set_item("k1", p.gains.k1)?;
-    d.set_item("k2", p.gains.k2)?;
-    d.set_item("k3", p.gains.k3)?;
-    d.set_item("lateral", p.pattern.lateral)?;
-    d.set_item("feedback", p.feedback)?;
-    d.set_item("variant", p.variant.name())?;
-    d.set_item("beta", p.beta)?;
-    d.set_item("u0", p.u0)?;
-    Ok(d)
-}
-
 /// Simulation settings: the `physics` profile (default `accurate`), then `dt` and `solver_iterations`
 /// override the profile's values if given.
 pub fn sim_params_from(o: &mut Opts<'_, '_>) -> PyResult<SimParams> {
@@ -134,6 +58,11 @@ pub fn sim_params_from(o: &mut Opts<'_, '_>) -> PyResult<SimParams> {
     s.world = profile.world(d.world);
     s.world.dt = o.get("dt", s.world.dt)?;
     s.world.solver_iterations = o.get("solver_iterations", s.world.solver_iterations)?;
+    s.world.stabilization_iterations = o.get("stabilization_iterations", s.world.stabilization_iterations)?;
+    let servo: String = o.get("servo_solver", s.world.servo_solver.as_str().to_string())?;
+    s.world.servo_solver = servo.parse().map_err(sim_err)?;
+    let collisions: String = o.get("collisions", s.world.collisions.as_str().to_string())?;
+    s.world.collisions = collisions.parse().map_err(sim_err)?;
     s.world.ground_friction = o.get("friction", d.world.ground_friction)?;
     s.world.gravity = o.get("gravity", d.world.gravity)?;
     s.control_period = o.get("control_period", d.control_period)?;
@@ -147,13 +76,6 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
     let e = EpisodeOptions::default();
     let sim = sim_params_from(&mut o)?;
     let steps: i64 = o.get("steps", i64::from(e.max_steps))?;
-    if !(1..=100_000).contains(&steps) {
-        return Err(core_err(cpg_core::Error::invalid(
-            "steps",
-            steps,
-            "must be in 1..=100000",
-        )));
-    }
     let pushes: Vec<(f64, f64, [f64; 3])> = o.get("pushes", Vec::new())?;
     let opts = EpisodeOptions {
         sim,
@@ -161,7 +83,7 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
             stand_time: o.get("stand_time", e.startup.stand_time)?,
             ramp_time: o.get("ramp_time", e.startup.ramp_time)?,
         },
-        max_steps: steps as u32,
+        max_steps: u32::try_from(steps).unwrap_or(if steps < 0 { 0 } else { u32::MAX }),
         max_time: o.get("max_time", e.max_time)?,
         fall_height: o.get("fall_height", e.fall_height)?,
         fall_tilt: o.get("fall_tilt", e.fall_tilt)?,

@@ -11,26 +11,50 @@ use pyo3::types::PyDict;
 use super::options::{Opts, sim_params_from};
 use super::{PyModel, model_arg, sim_err};
 use crate::conv;
+use crate::records::frozen;
 
-/// The control-rate simulation.
+/// The robot on flat ground, stepped one control period at a time (the low-level interface).
+///
+/// Starts standing on the nominal posture (ankles below the hips at `stand_height`). Keyword options, each
+/// defaulting to the core's value: `physics` (a profile name, default "accurate"), `dt` s,
+/// `control_period` s (a multiple of `dt`), `solver_iterations`, `stabilization_iterations`,
+/// `servo_solver`, `collisions`, `friction`, `gravity` m/s^2, `sensor_noise` N, `friction_jitter`,
+/// `stand_height` m (hip-centre-to-ankle height of the starting posture, 0.20), `fixed_base` (hold the
+/// torso in the air: a test mode), `fixed_base_lift` m. Unknown options raise `ParameterTypeError`,
+/// values out of range `InvalidParameterError`.
 #[pyclass(name = "Simulation", module = "cpgwalk._core", unsendable)]
 pub struct PySimulation {
     inner: Simulation,
 }
 
-fn observation<'py>(py: Python<'py>, o: &hsr_sim::sim::Observation) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("time", o.time)?;
-    d.set_item("joint_angles", conv::pyarray1(py, o.joint_angles.to_vec()))?;
-    d.set_item("joint_velocities", conv::pyarray1(py, o.joint_velocities.to_vec()))?;
-    d.set_item(
-        "sole_forces",
-        conv::pyarray2(py, o.sole_forces.iter().flatten().copied().collect(), 2, 4)?,
-    )?;
-    d.set_item("torso_pose", conv::pyarray1(py, pose7(&o.torso_pose).to_vec()))?;
+/// What the robot senses after a control period: `time` s, `joint_angles` (12,) rad, `joint_velocities`
+/// (12,) rad/s, `sole_forces` (2, 4) mean normal force of each sole sensor over the period, N (feet x
+/// corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s.
+#[pyclass(name = "Observation", module = "cpgwalk._core", frozen, get_all)]
+pub struct PyObservation {
+    time: f64,
+    joint_angles: Py<PyAny>,
+    joint_velocities: Py<PyAny>,
+    sole_forces: Py<PyAny>,
+    torso_pose: Py<PyAny>,
+    torso_velocity: Py<PyAny>,
+}
+
+fn observation(py: Python<'_>, o: &hsr_sim::sim::Observation) -> PyResult<PyObservation> {
     let v = o.torso_velocity;
-    d.set_item("torso_velocity", conv::pyarray1(py, vec![v.x, v.y, v.z]))?;
-    Ok(d)
+    Ok(PyObservation {
+        time: o.time,
+        joint_angles: frozen(conv::pyarray1(py, o.joint_angles.to_vec()))?,
+        joint_velocities: frozen(conv::pyarray1(py, o.joint_velocities.to_vec()))?,
+        sole_forces: frozen(conv::pyarray2(
+            py,
+            o.sole_forces.iter().flatten().copied().collect(),
+            2,
+            4,
+        )?)?,
+        torso_pose: frozen(conv::pyarray1(py, pose7(&o.torso_pose).to_vec()))?,
+        torso_velocity: frozen(conv::pyarray1(py, vec![v.x, v.y, v.z]))?,
+    })
 }
 
 /// What [`PySimulation::replay`] recorded: one row per control tick actually simulated.
@@ -89,7 +113,7 @@ impl PySimulation {
         let d = options.unwrap_or(&empty);
         let mut o = Opts::new(d, "simulation");
         let mut p = sim_params_from(&mut o)?;
-        p.stand_height = o.get::<f64>("stand_height", p.stand_height * 100.0)? * 0.01;
+        p.stand_height = o.get("stand_height", p.stand_height)?;
         p.world.fixed_base = o.get("fixed_base", p.world.fixed_base)?;
         p.fixed_base_lift = o.get("fixed_base_lift", p.fixed_base_lift)?;
         o.finish()?;
@@ -97,12 +121,15 @@ impl PySimulation {
         Ok(PySimulation { inner })
     }
 
+    /// Back to the standing posture at t = 0; `seed` drives the sensor noise and friction jitter.
     #[pyo3(signature = (seed = 0))]
     fn reset(&mut self, seed: u64) -> PyResult<()> {
         self.inner.reset(seed).map_err(sim_err)
     }
 
-    fn step<'py>(&mut self, py: Python<'py>, joint_targets: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    /// Holds the (12,) servo targets (rad, clamped into the joint limits) for one control period.
+    /// Raises `SimulationError` if the physics state stops being finite.
+    fn step(&mut self, py: Python<'_>, joint_targets: &Bound<'_, PyAny>) -> PyResult<PyObservation> {
         let q: [f64; 12] = conv::fixed(joint_targets, "joint_targets")?;
         let o = self.inner.step(&q).map_err(sim_err)?;
         observation(py, &o)
@@ -154,37 +181,45 @@ impl PySimulation {
         Ok(d)
     }
 
-    fn observe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// The observation now, without stepping.
+    fn observe(&self, py: Python<'_>) -> PyResult<PyObservation> {
         observation(py, &self.inner.observe())
     }
 
+    /// (2, 4) sole sensor forces of the last control period, N.
     fn sole_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         conv::pyarray2(py, self.inner.sole_forces().iter().flatten().copied().collect(), 2, 4)
     }
 
+    /// (12,) measured joint angles, rad.
     fn joint_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.joint_angles().to_vec())
     }
 
+    /// (L, 7) every link's pose `[x, y, z, qx, qy, qz, qw]` in the world frame (order: `link_names`).
     fn link_poses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let poses = self.inner.link_poses();
         let n = poses.len();
         conv::pyarray2(py, poses.iter().flat_map(pose7).collect(), n, 7)
     }
 
+    /// (2, 3) measured ankle centres in the pelvis frame, m (left, right).
     fn ankle_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let a = self.inner.ankle_positions();
         conv::pyarray2(py, a.iter().flat_map(|v| [v.x, v.y, v.z]).collect(), 2, 3)
     }
 
+    /// (12,) joint angles of the starting posture, rad.
     fn stand_posture<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.stand_posture().to_vec())
     }
 
+    /// (12,) torques the servo loops ask for now, clamp(kp (q* - q) - kd qdot, +-limit), N m.
     fn servo_torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         conv::pyarray1(py, self.inner.world().servo_torques().to_vec())
     }
 
+    /// Pushes the torso with a (3,) world-frame force, N, until `clear_forces`.
     fn apply_force(&mut self, force: &Bound<'_, PyAny>) -> PyResult<()> {
         let f: [f64; 3] = conv::fixed(force, "force")?;
         conv::finite("force", &f)?;
@@ -194,6 +229,7 @@ impl PySimulation {
         Ok(())
     }
 
+    /// Removes the external force.
     fn clear_forces(&mut self) {
         self.inner.world_mut().clear_forces();
     }
@@ -226,31 +262,37 @@ impl PySimulation {
         Ok(d)
     }
 
+    /// Simulated time, s.
     #[getter]
     fn time(&self) -> f64 {
         self.inner.time()
     }
 
+    /// Total mass of the robot, kg.
     #[getter]
     fn total_mass(&self) -> f64 {
         self.inner.total_mass()
     }
 
+    /// Physics time step, s.
     #[getter]
     fn dt(&self) -> f64 {
         self.inner.params().world.dt
     }
 
+    /// Control period, s.
     #[getter]
     fn control_period(&self) -> f64 {
         self.inner.params().control_period
     }
 
+    /// Every link (row order of `link_poses`).
     #[getter]
     fn link_names(&self) -> Vec<String> {
         self.inner.model().links.iter().map(|l| l.name.clone()).collect()
     }
 
+    /// The 12 leg joints (column order of the joint arrays).
     #[getter]
     fn joint_names(&self) -> Vec<&'static str> {
         LEG_JOINT_NAMES.to_vec()

@@ -6,19 +6,18 @@ import argparse
 import dataclasses
 import sys
 import time
-from pathlib import Path
 from typing import Any
 
-from .cli import CliError
+from . import _common
 
 DESCRIPTION = (
     "Rerun one of the paper's experiments: every trial into trials.csv, the figure in the paper's layout "
     "(figure.png, bars with 95 % confidence intervals) and summary.md, which states whether each of the "
     "paper's claims holds here, with the numbers."
 )
-EPILOG = """examples:
+EPILOG = f"""examples:
   cpgwalk experiment --list
-  cpgwalk experiment fig3                         # default size, into out/experiments/fig3
+  cpgwalk experiment fig3                         # default size, into {_common.default_out("experiment-fig3")}
   cpgwalk experiment fig4 --trials 50 --out results/fig4
   cpgwalk experiment fig5 --runs 5 --generations 20 --population 12
   cpgwalk experiment sec34 --runs 3 --generations 10
@@ -31,11 +30,13 @@ _OPTIMIZATION_FLAGS = (
     ("--kx", "kx", float, "weight kx of the inverse speed in eq. (15)"),
 )
 _METAVARS = {"runs": "R", "generations": "G", "population": "P", "kx": "KX"}
+#: Flags copied into the Config field of the same name when given.
+_CONFIG_FLAGS = ("trials", "out", "threads", "seed", "max_time", "physics", "dt")
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argparse.ArgumentParser:
     """Register ``experiment`` (one sub-command per experiment) on the ``cpgwalk`` subcommand parsers."""
-    from .experiments import EXPERIMENTS
+    from ..experiments import EXPERIMENTS
 
     p = sub.add_parser(
         "experiment",
@@ -55,7 +56,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
             description=(e.module.__doc__ or e.summary).replace("``", ""),
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
-        _common_flags(q, defaults)
+        _common_flags(q, name, defaults)
         fields = {f.name for f in dataclasses.fields(defaults)}
         for flag, field, kind, text in _OPTIMIZATION_FLAGS:
             if field in fields:
@@ -91,13 +92,12 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     return p
 
 
-def _common_flags(q: argparse.ArgumentParser, defaults: Any) -> None:
-    what = "re-evaluation episodes of each gait found" if hasattr(defaults, "runs") else "episodes per condition"
+def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:
+    optimizes = hasattr(defaults, "runs")
+    what = "re-evaluation episodes of each gait found" if optimizes else "episodes per condition"
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"{what} (default: {defaults.trials})")
-    q.add_argument("--out", type=Path, default=None, metavar="DIR", help=f"output directory (default: {defaults.out})")
-    q.add_argument(
-        "--threads", type=int, default=None, metavar="T", help="simulation threads (default: all cores; same results)"
-    )
+    _common.add_out(q, f"experiment-{name}")
+    _common.add_threads(q, what="simulation threads (the results do not depend on it)")
     q.add_argument("--seed", type=int, default=None, metavar="S", help=f"first seed (default: {defaults.seed})")
     q.add_argument(
         "--max-time",
@@ -106,33 +106,26 @@ def _common_flags(q: argparse.ArgumentParser, defaults: Any) -> None:
         metavar="S",
         help=f"episode time limit, s (default: {defaults.max_time})",
     )
+    _common.add_model(q)
+    rescored = " and of the re-scoring of each optimization's best (the search runs on fast)" if optimizes else ""
+    _common.add_physics(q, default=None, what=f"the trials{rescored}", dt_what="the trials")
 
 
 def list_text() -> str:
     """The experiments, one per line."""
-    from .experiments import EXPERIMENTS
+    from ..experiments import EXPERIMENTS
 
     width = max(len(n) for n in EXPERIMENTS)
     return "\n".join(f"{n:<{width}}  {e.summary}" for n, e in EXPERIMENTS.items())
 
 
 def config_from(args: argparse.Namespace) -> Any:
-    """The experiment's Config: its defaults with the given flags applied.
+    """The experiment's Config: its defaults with the given flags applied (the experiment checks the values)."""
+    from ..experiments import get
 
-    Raises:
-        CliError: ``--threads`` below 1 or a negative ``--search-box``.
-    """
-    from .experiments import get
-
-    e = get(args.experiment)
-    if args.threads is not None and args.threads < 1:
-        raise CliError(f"--threads must be at least 1, got {args.threads}")
-    changes: dict[str, Any] = {}
-    for flag, field in [("trials", "trials"), ("out", "out"), ("threads", "threads"), ("seed", "seed")]:
-        if getattr(args, flag) is not None:
-            changes[field] = getattr(args, flag)
-    if args.max_time is not None:
-        changes["max_time"] = args.max_time
+    changes: dict[str, Any] = {k: getattr(args, k) for k in _CONFIG_FLAGS if getattr(args, k) is not None}
+    if args.model is not None:
+        changes["model"] = str(args.model)
     for flag, field, _, _ in _OPTIMIZATION_FLAGS:
         value = getattr(args, flag.lstrip("-"), None)
         if value is not None:
@@ -142,10 +135,8 @@ def config_from(args: argparse.Namespace) -> Any:
         changes["kys" if isinstance(ky, list) else "ky"] = tuple(ky) if isinstance(ky, list) else ky
     box = getattr(args, "search_box", None)
     if box is not None:
-        if box < 0:
-            raise CliError(f"--search-box must be >= 0, got {box}")
         changes["search_box"] = box or None
-    return dataclasses.replace(e.config_type(), **changes)
+    return dataclasses.replace(get(args.experiment).config_type(), **changes)
 
 
 def _log(line: str) -> None:
@@ -158,8 +149,8 @@ def run(args: argparse.Namespace) -> int:
         print(list_text())
         return 0
     if args.experiment is None:
-        raise CliError("name an experiment (see --list) or give --list")
-    from .experiments import get
+        raise _common.CliError("name an experiment (see --list) or give --list")
+    from ..experiments import get
 
     config = config_from(args)
     t0 = time.perf_counter()

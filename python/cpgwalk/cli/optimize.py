@@ -1,13 +1,14 @@
 """``cpgwalk optimize``: the QEA walking optimization from the command line (see ``EPILOG``).
 
 Writes ``best.json`` (replay it: ``cpgwalk walk --params DIR/best.json``), ``history.csv`` and ``fitness.png``
-into the output folder, and ``checkpoint.json`` after every generation (``--resume`` continues from it).
+into ``--out``, and ``checkpoint.json`` after every generation (``--resume`` continues from it).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import os
 import sys
 import time
 from pathlib import Path
@@ -15,7 +16,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from .cli import CliError
+from . import _common
 
 #: Rerun application id of optimization recordings.
 APP_ID = "cpgwalk_optimize"
@@ -27,12 +28,13 @@ EPILOG = """examples:
   cpgwalk walk --params runs/a/best.json --spawn      # watch the best gait
 Ctrl-C stops between generations and writes the best so far (a generation is population x K episodes).
 """
-HISTORY_COLUMNS = ("generation", "best", "mean", "worst", "evaluations", "wall_time")
+#: Columns of ``history.csv``: the optimizer's history record, one row per generation.
+HISTORY_COLUMNS = ("generation", "best", "mean", "worst", "nfev", "wall_time_s")
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argparse.ArgumentParser:
     """Register ``optimize`` on the ``cpgwalk`` subcommand parsers."""
-    from .viz.sink import add_sink_args
+    from ..viz.sink import add_sink_args
 
     p = sub.add_parser(
         "optimize",
@@ -52,14 +54,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     q.add_argument("--population", type=int, default=20, help="population size (default: 20)")
     q.add_argument("--bits", type=int, default=16, help="bits per parameter (default: 16)")
     q.add_argument("--seed", type=int, default=0, help="run seed; episode seeds are seed, seed+1, ... (default: 0)")
-    q.add_argument("--threads", type=int, default=None, help="worker threads (default: one per core)")
+    _common.add_threads(q, what="worker threads simulating the population")
     s = p.add_argument_group("search space and episodes")
-    s.add_argument(
-        "--params",
-        metavar="PRESET|FILE",
-        default="walk",
-        help="base parameters: a preset name or a JSON file (WalkParams fields, or a best.json) (default: walk)",
-    )
+    _common.add_params(s, what="base parameters, supplying every field not optimized")
     s.add_argument("--names", metavar="AX,AY,...", default=None, help="optimized fields (default: the paper's 8)")
     s.add_argument(
         "--bounds",
@@ -71,19 +68,8 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     s.add_argument("--episodes-per-candidate", type=int, default=1, metavar="K", help="episodes averaged (default: 1)")
     s.add_argument("--steps", type=int, default=15, help="steps of a complete episode (default: 15)")
     s.add_argument("--max-time", type=float, default=None, metavar="S", help="episode time limit, s (default: 20)")
-    s.add_argument(
-        "--physics",
-        default="fast",
-        metavar="PROFILE",
-        help="the search's physics profile: reference, accurate or fast (default: fast)",
-    )
-    s.add_argument(
-        "--dt",
-        type=float,
-        default=None,
-        metavar="S",
-        help="physics time step, s, overriding the profile's (default: the profile's)",
-    )
+    _common.add_model(s)
+    _common.add_physics(s, default="fast", what="the search")
     s.add_argument(
         "--early-stop",
         action=argparse.BooleanOptionalAction,
@@ -104,7 +90,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="the re-scoring's physics profile (default: accurate, what `cpgwalk walk` replays)",
     )
     o = p.add_argument_group("output")
-    o.add_argument("--out", type=Path, default=Path("optimize_out"), metavar="DIR", help="output folder")
+    _common.add_out(o, "optimize", what="directory of best.json, history.csv, fitness.png, checkpoint.json")
     o.add_argument(
         "--checkpoint-every-generation",
         action=argparse.BooleanOptionalAction,
@@ -120,31 +106,25 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 
 def run(args: argparse.Namespace) -> int:
     """Run ``cpgwalk optimize`` with parsed arguments; returns the exit status (130 after Ctrl-C)."""
-    import cpgwalk
+    from .. import viz
+    from ..optimize import optimize
+    from ..sim import EpisodeOptions, walk
 
-    base = _base_params(args.params)
+    base = _common.load_params(args.params)
     bounds = _parse_bounds(args.bounds)
     names = None if args.names is None else [n.strip() for n in args.names.split(",") if n.strip()]
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    if args.resume is not None and not args.resume.is_file():
-        raise CliError(f"--resume {args.resume}: no such file")
-    rec = _open_recording(args)
+    out = _common.prepare_out(args.out)
+    rec = _common.open_recording(args, APP_ID, viz.make_optimization_blueprint)
     bar = None if args.quiet else ProgressLine(args.generations, sys.stderr)
 
-    def progress(record: cpgwalk.GenerationProgress) -> None:
+    def progress(record: Any) -> None:
         if bar is not None:
             bar.update(record)
         if rec is not None:
-            from . import viz
+            viz.log_optimization({c: np.asarray([getattr(record, c)]) for c in HISTORY_COLUMNS}, rec)
 
-            viz.log_optimization({k: np.asarray([v]) for k, v in record._asdict().items()}, rec)
-
-    options = cpgwalk.EpisodeOptions(dt=args.dt)
-    if args.rescore_top < 0:
-        raise CliError(f"--rescore-top {args.rescore_top}: must be >= 0")
     t0 = time.perf_counter()
-    result = cpgwalk.optimize(
+    result = optimize(
         kx=args.kx,
         ky=args.ky,
         fall_penalty=args.fall_penalty,
@@ -166,41 +146,30 @@ def run(args: argparse.Namespace) -> int:
         resume=args.resume,
         bits=args.bits,
         progress=progress,
-        options=options,
+        options=EpisodeOptions(dt=args.dt),
+        model=None if args.model is None else os.fspath(args.model),
     )
     wall = time.perf_counter() - t0
     if bar is not None:
         bar.close()
-    written = [result.save(out / "best.json"), write_history_csv(result.history, out / "history.csv")]
-    written.append(plot_fitness(result.history, out / "fitness.png", title=_title(result)))
+    best = out / "best.json"
+    result.save(best)
+    written = [best, write_history_csv(result.history, out / "history.csv")]
+    written.append(plot_fitness(result.history, out / "fitness.png", title=_title(result, args)))
+    replay = replay_settings(result, args)
     if rec is not None:
-        _log_best_gait(result, rec)
-        from . import viz
-
-        viz.close_sink(rec, args)
-    print(summary(result, wall, written))
-    if result.stopped == "stopped":
+        viz.log_rollout(walk(result.params, **{k: v for k, v in replay.items() if v is not None}), rec)
+        _common.close_recording(rec, args)
+    print(summary(result, args, wall, written, replay=replay_command(best, replay)))
+    if result.stop_reason == "stopped":
         resume = out / "checkpoint.json"
         print(f"interrupted: the best so far is written; continue with --resume {resume}", file=sys.stderr)
         return 130
     return 0
 
 
-def _base_params(spec: str) -> Any:
-    import cpgwalk
-
-    from .walk_cmd import params_from_file
-
-    path = Path(spec)
-    if spec.endswith(".json") or path.is_file():
-        return params_from_file(path)
-    try:
-        return cpgwalk.WalkParams.preset(spec)
-    except ValueError as exc:
-        raise CliError(f"--params {spec}: not a file, and {' '.join(str(exc).split())}") from None
-
-
 def _parse_bounds(items: list[str]) -> dict[str, tuple[float, float]] | None:
+    """``--bounds NAME=LO:HI`` items; only their syntax is checked here (the core checks the values)."""
     if not items:
         return None
     bounds: dict[str, tuple[float, float]] = {}
@@ -212,42 +181,28 @@ def _parse_bounds(items: list[str]) -> dict[str, tuple[float, float]] | None:
                 raise ValueError
             bounds[name.strip()] = (float(lo), float(hi))
         except ValueError:
-            raise CliError(f"--bounds {item!r}: expected NAME=LO:HI, e.g. ax=2:5") from None
+            raise _common.CliError(f"--bounds {item!r}: expected NAME=LO:HI, e.g. ax=2:5") from None
     return bounds
 
 
-def _open_recording(args: argparse.Namespace) -> Any:
-    from . import viz
+def replay_settings(result: Any, args: argparse.Namespace) -> dict[str, Any]:
+    """The ``cpgwalk walk`` settings of the result's first episode (None: walk's default): the re-scored
+    episode if there was re-scoring, else the search's (which may have ended early)."""
+    physics, dt = (args.rescore_physics, None) if result.rescored else (args.physics, args.dt)
+    return {
+        "seed": result.settings["episode_seeds"][0],
+        "steps": args.steps,
+        "physics": physics,
+        "max_time": args.max_time,
+        "dt": dt,
+        "model": None if args.model is None else os.fspath(args.model),
+    }
 
-    if not (args.save or args.spawn or args.connect or args.serve):
-        return None
-    try:
-        rec = viz.open_sink(args, APP_ID, blueprint=viz.make_optimization_blueprint())
-    except ImportError as exc:
-        raise CliError(str(exc)) from None
-    where = viz.sink_description(args)
-    if where:
-        print(f"recording: {where}", file=sys.stderr)
-    return rec
 
-
-def _log_best_gait(result: Any, rec: Any) -> None:
-    """The best candidate's first episode, simulated again (on the re-scoring profile if there was one, else
-    on the search's) and logged beside the fitness curves."""
-    import cpgwalk
-
-    from . import viz
-
-    s = result.settings
-    episode = dict(s["rescore_options"] or s["episode_options"])
-    episode["early_stop"] = False
-    for k in ("steps", "max_time"):
-        episode.pop(k, None)
-    kwargs: dict[str, Any] = {"steps": s["steps"], "seed": s["episode_seeds"][0]}
-    if s["max_time"] is not None:
-        kwargs["max_time"] = s["max_time"]
-    rollout = cpgwalk.walk(result.params, **kwargs, **episode)
-    viz.log_rollout(rollout, rec)
+def replay_command(best: Path, replay: dict[str, Any]) -> str:
+    """The command line that replays ``best`` with the :func:`replay_settings`."""
+    flags = "".join(f" --{k.replace('_', '-')} {v}" for k, v in replay.items() if v is not None)
+    return f"cpgwalk walk --params {best}{flags}"
 
 
 class ProgressLine:
@@ -267,14 +222,14 @@ class ProgressLine:
         self.width = 0
 
     def line(self, r: Any) -> str:
-        """The display of history record ``r`` (a :class:`~cpgwalk.optimize.GenerationProgress`)."""
+        """The display of generation record ``r`` (a :class:`cpgwalk.GenerationRecord`)."""
         now = time.perf_counter()
         done = int(r.generation) + 1
         if self.base is None:
-            self.base = (self.start, 0, 0) if done == 1 else (now, int(r.evaluations), done)
+            self.base = (self.start, 0, 0) if done == 1 else (now, int(r.nfev), done)
         t0, e0, g0 = self.base
         elapsed, gens = now - t0, done - g0
-        rate = f"{(int(r.evaluations) - e0) / elapsed:.2f}" if gens > 0 and elapsed > 0 else "-"
+        rate = f"{(int(r.nfev) - e0) / elapsed:.2f}" if gens > 0 and elapsed > 0 else "-"
         if done >= self.generations:
             eta = "done"
         else:
@@ -307,18 +262,18 @@ def _clock(seconds: float) -> str:
     return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60:02d}:{s % 60:02d}"
 
 
-def write_history_csv(history: dict[str, Any], path: Path) -> Path:
-    """One row per generation: generation, best, mean, worst, evaluations, wall_time (s)."""
+def write_history_csv(history: Any, path: Path) -> Path:
+    """One row per generation, the columns of :data:`HISTORY_COLUMNS` (floats at full precision)."""
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(HISTORY_COLUMNS)
-        cols = [np.asarray(history[c]) for c in HISTORY_COLUMNS]
+        cols = [np.asarray(getattr(history, c)).tolist() for c in HISTORY_COLUMNS]
         for row in zip(*cols, strict=True):
-            w.writerow([repr(v.item()) if isinstance(v.item(), float) else v.item() for v in row])
+            w.writerow([repr(v) if isinstance(v, float) else v for v in row])
     return path
 
 
-def plot_fitness(history: dict[str, Any], path: Path, *, title: str = "") -> Path:
+def plot_fitness(history: Any, path: Path, *, title: str = "") -> Path:
     """Best, mean and worst fitness per generation (log scale), as a PNG (matplotlib's Agg canvas)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -327,10 +282,10 @@ def plot_fitness(history: dict[str, Any], path: Path, *, title: str = "") -> Pat
     fig = Figure(figsize=(7, 4), dpi=120)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    g = np.asarray(history["generation"])
-    ax.plot(g, history["worst"], color="#db4437", alpha=0.35, lw=1, label="worst of generation")
-    ax.plot(g, history["mean"], color="#4285f4", lw=1.2, label="mean of generation")
-    ax.plot(g, history["best"], color="#2ea043", lw=2, label="best so far")
+    g = np.asarray(history.generation)
+    ax.plot(g, history.worst, color="#db4437", alpha=0.35, lw=1, label="worst of generation")
+    ax.plot(g, history.mean, color="#4285f4", lw=1.2, label="mean of generation")
+    ax.plot(g, history.best, color="#2ea043", lw=2, label="best so far")
     ax.set_yscale("log")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("generation")
@@ -344,42 +299,44 @@ def plot_fitness(history: dict[str, Any], path: Path, *, title: str = "") -> Pat
     return path
 
 
-def _title(result: Any) -> str:
-    s = result.settings
+def _title(result: Any, args: argparse.Namespace) -> str:
     return (
-        f"QEA: population {s['population']}, {result.generations} generations, kx {s['kx']:g}, ky {s['ky']:g}, "
-        f"K {s['episodes_per_candidate']}, seed {result.seed}"
+        f"QEA: population {args.population}, {result.nit} generations, kx {args.kx:g}, ky {args.ky:g}, "
+        f"K {args.episodes_per_candidate}, seed {result.seed}"
     )
 
 
-def summary(result: Any, wall_s: float, written: list[Path]) -> str:
+def summary(result: Any, args: argparse.Namespace, wall_s: float, written: list[Path], *, replay: str) -> str:
     """What the command prints at the end."""
-    m = result.metrics
     lines = [
-        f"stopped: {result.stopped} after {result.generations} generations, {result.evaluations} candidates "
-        f"in {wall_s:.1f} s",
-        f"best fitness: {result.fitness:.6g} on the {result.settings.get('physics')} profile "
-        f"({m['end_reason']}, {m['steps']} steps, {m['mean_speed']:.4f} m/s, sum |Perr| {m['perr_sum']:.3f} m)",
-        *_rescore_lines(result),
+        f"stopped: {result.stop_reason} after {result.nit} generations, {result.nfev} candidates in {wall_s:.1f} s",
+        f"best fitness: {result.fun:.6g} on the {args.physics} profile "
+        f"({_episode_text(result.metrics, result.episodes)})",
+        *_rescore_lines(result, args),
         *_stats_lines(result),
         "best parameters: " + ", ".join(f"{n} {v:.4g}" for n, v in zip(result.names, result.x, strict=True)),
         "wrote: " + ", ".join(str(p) for p in written),
-        f"replay: cpgwalk walk --params {written[0]} --seed {result.settings['episode_seeds'][0]}"
-        + (f" --steps {result.settings['steps']}" if result.settings["steps"] != 15 else ""),
+        f"replay: {replay}",
     ]
     return "\n".join(lines)
 
 
-def _rescore_lines(result: Any) -> list[str]:
+def _episode_text(m: Any, episodes: list[Any]) -> str:
+    """End reasons, steps, speed and lateral error of a candidate's episodes (metrics: their mean)."""
+    reasons = [e.end_reason for e in episodes]
+    ends = ", ".join(r if len(reasons) == 1 else f"{r} x{reasons.count(r)}" for r in dict.fromkeys(reasons))
+    return f"{ends}, {m['steps']:g} steps, {m['mean_speed']:.4f} m/s, sum |Perr| {m['perr_sum']:.3f} m"
+
+
+def _rescore_lines(result: Any, args: argparse.Namespace) -> list[str]:
     """The re-scoring's summary: the result's fitness on the re-scoring profile and the candidates compared."""
     if not result.rescored:
         return []
-    m = result.rescore_metrics
-    phys = result.settings.get("rescore_physics")
-    ranked = ", ".join(f"{c['search_fitness']:.6g} -> {c['fitness']:.6g}" for c in result.rescored)
+    phys = args.rescore_physics
+    mine = next(c for c in result.rescored if np.array_equal(c.x, result.x))
+    ranked = ", ".join(f"{c.search_fun:.6g} -> {c.fun:.6g}" for c in result.rescored)
     return [
-        f"re-scored on {phys}: {result.rescore_fitness:.6g} ({m['end_reason']}, {m['steps']} steps, "
-        f"{m['mean_speed']:.4f} m/s, sum |Perr| {m['perr_sum']:.3f} m)",
+        f"re-scored on {phys}: {result.rescore_fun:.6g} ({_episode_text(result.rescore_metrics, mine.episodes)})",
         f"top {len(result.rescored)} re-scored (search -> {phys}): {ranked}",
     ]
 

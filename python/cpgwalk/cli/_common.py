@@ -1,0 +1,224 @@
+"""What the ``cpgwalk`` commands share, so that a flag means the same in every command that has it.
+
+The flags (``--params``, ``--model``, ``--physics``, ``--dt``, ``--threads``, ``--out``), reading walking
+parameters from a preset name or a JSON file, the output-directory rule, opening a Rerun recording, and JSON
+output. Command modules import this module and nothing of each other.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..exceptions import CpgwalkError
+
+if TYPE_CHECKING:
+    from ..sim import WalkParams
+
+#: The parameters when ``--params`` is not given: ``cpgwalk.walk``'s default, a gait that walks.
+DEFAULT_PARAMS = "walk"
+#: Parent of every command's default output directory.
+RUNS_DIR = Path("runs")
+#: The output rule, stated in ``cpgwalk --help``.
+OUT_RULE = (
+    "Output: a command that writes files writes them into --out DIR, created if missing; the default is "
+    f"{RUNS_DIR}/<command> ({RUNS_DIR}/experiment-<name> for an experiment). Rerun recordings go where "
+    "--save/--spawn/--connect/--serve say."
+)
+
+
+class CliError(CpgwalkError):
+    """A mistake only the command line can see (a flag's syntax, a parameter file's layout); reported like every
+    other :class:`~cpgwalk.CpgwalkError`, as one line with exit status 1."""
+
+
+def message(exc: BaseException) -> str:
+    """An exception's text on one line, so that every error the CLI reports is one line."""
+    text = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
+    return " ".join(str(text).split()) or type(exc).__name__
+
+
+# --- flags -------------------------------------------------------------------------------------------------
+
+
+def add_params(parser: argparse.ArgumentParser | Any, *, what: str = "walking parameters") -> None:
+    """``--params PRESET|FILE``: one flag for both ways of naming a gait, read by :func:`load_params`."""
+    from ..sim import PRESETS
+
+    parser.add_argument(
+        "--params",
+        metavar="PRESET|FILE",
+        default=DEFAULT_PARAMS,
+        help=(
+            f"{what}: a preset ({', '.join(PRESETS)}) or a JSON file of WalkParams fields, directly or under "
+            f'"params" (an optimizer\'s best.json) (default: {DEFAULT_PARAMS})'
+        ),
+    )
+
+
+def add_model(parser: argparse.ArgumentParser | Any) -> None:
+    """``--model URDF``: the robot every episode of the command simulates."""
+    parser.add_argument(
+        "--model", type=Path, default=None, metavar="URDF", help="robot model, a URDF file (default: built-in hsr9)"
+    )
+
+
+def add_physics(
+    parser: argparse.ArgumentParser | Any, *, default: str | None, what: str, dt_what: str | None = None
+) -> None:
+    """``--physics PROFILE`` and ``--dt S`` of the episodes ``what`` (``dt_what``) names; ``default`` None leaves
+    the profile to the core (``accurate``)."""
+    from ..sim import PHYSICS_PROFILES
+
+    parser.add_argument(
+        "--physics",
+        default=default,
+        metavar="PROFILE",
+        help=f"physics profile of {what}: {', '.join(PHYSICS_PROFILES)} (default: {default or 'accurate'})",
+    )
+    parser.add_argument(
+        "--dt",
+        type=float,
+        default=None,
+        metavar="S",
+        help=f"physics time step of {dt_what or what}, s, overriding the profile's (default: the profile's)",
+    )
+
+
+def add_threads(parser: argparse.ArgumentParser | Any, *, what: str = "worker threads") -> None:
+    """``--threads N``: 0 or absent is every core, as everywhere in cpgwalk."""
+    parser.add_argument(
+        "--threads", type=int, default=None, metavar="N", help=f"{what}; 0: all cores (default: all cores)"
+    )
+
+
+def default_out(command: str) -> Path:
+    """The output directory of ``command`` when ``--out`` is not given (see :data:`OUT_RULE`)."""
+    return RUNS_DIR / command
+
+
+def add_out(parser: argparse.ArgumentParser | Any, command: str, *, what: str = "output directory") -> None:
+    """``--out DIR`` with the default of :func:`default_out`."""
+    default = default_out(command)
+    parser.add_argument(
+        "--out", type=Path, default=default, metavar="DIR", help=f"{what}, created if missing (default: {default})"
+    )
+
+
+def prepare_out(out: Path) -> Path:
+    """Creates ``out`` (and its parents) before a long run, so that a bad path fails first."""
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+# --- walking parameters ------------------------------------------------------------------------------------
+
+
+def load_params(spec: str) -> WalkParams:
+    """The WalkParams ``--params`` names: a preset name, else a JSON file (see :func:`params_from_file`).
+
+    Raises:
+        CliError: neither a preset nor a readable parameter file.
+    """
+    from ..sim import PRESETS, WalkParams
+
+    if spec in PRESETS:
+        return WalkParams.preset(spec)
+    path = Path(spec)
+    if path.suffix.lower() == ".json" or path.exists():
+        return params_from_file(path)
+    try:
+        return WalkParams.preset(spec)
+    except CpgwalkError as exc:
+        raise CliError(f"--params {spec}: no such file, and {message(exc)}") from None
+
+
+def params_from_file(path: Path) -> WalkParams:
+    """WalkParams from a JSON file holding its fields, directly or under a ``"params"`` key (best.json).
+
+    Raises:
+        CliError: the file is missing or unreadable, not JSON, not an object, or has unknown or invalid fields.
+    """
+    from ..sim import WalkParams
+
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise CliError(f"--params {path}: cannot read: {exc.strerror or exc}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise CliError(f"--params {path}: not valid JSON: {exc}") from None
+    if isinstance(data, dict) and isinstance(data.get("params"), dict):
+        data = data["params"]
+    if not isinstance(data, dict):
+        raise CliError(f"--params {path}: expected a JSON object of WalkParams fields, got {type(data).__name__}")
+    try:
+        return WalkParams.from_dict(data)
+    except CpgwalkError as exc:
+        raise CliError(f"--params {path}: {message(exc)}") from None
+
+
+# --- recordings --------------------------------------------------------------------------------------------
+
+
+def open_recording(args: argparse.Namespace, app_id: str, blueprint: Callable[[], Any]) -> Any:
+    """The Rerun recording the sink flags (or the command's default file) ask for, or None if none.
+
+    ``blueprint`` is called only when there is a recording, so that a run without one never needs rerun-sdk.
+
+    Raises:
+        CliError: rerun-sdk is not installed.
+    """
+    from .. import viz
+
+    if not (args.save or args.spawn or args.connect or args.serve or getattr(args, "sink_default_save", None)):
+        return None
+    try:
+        rec = viz.open_sink(args, app_id, blueprint=blueprint())
+    except ImportError as exc:
+        raise CliError(message(exc)) from None
+    where = viz.sink_description(args)
+    if rec is not None and where:
+        print(f"recording: {where}", file=sys.stderr)
+    return rec
+
+
+def close_recording(rec: Any, args: argparse.Namespace) -> None:
+    """Finishes the recording (a saved file is complete when this returns)."""
+    from .. import viz
+
+    viz.close_sink(rec, args)
+
+
+# --- JSON --------------------------------------------------------------------------------------------------
+
+
+def metrics_dict(metrics: Mapping[str, Any] | Any) -> dict[str, Any]:
+    """An episode's metrics as a plain dict, from a mapping or a record with ``to_dict()``."""
+    to_dict = getattr(metrics, "to_dict", None)
+    return dict(to_dict() if callable(to_dict) else metrics)
+
+
+def jsonable(value: Any) -> Any:
+    """``value`` with NumPy scalars and arrays as Python numbers and lists, non-finite floats as None (JSON has
+    no NaN)."""
+    if isinstance(value, Mapping):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        return jsonable(value.tolist())
+    if isinstance(value, Path):
+        return str(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def dumps(value: Any, *, indent: int | None = 2) -> str:
+    """``value`` as strict JSON text (see :func:`jsonable`)."""
+    return json.dumps(jsonable(value), indent=indent, allow_nan=False)
