@@ -11,12 +11,14 @@ mod generator;
 mod ik;
 mod model;
 mod optimize;
+mod options;
 mod oscillator;
 mod params;
 mod qea;
 mod records;
 mod rollout;
 mod sim;
+mod simulation;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -32,6 +34,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rollout::register(m)?;
     model::register(m)?;
     sim::register(m)?;
+    simulation::register(m)?;
     optimize::register(m)?;
     Ok(())
 }

@@ -20,12 +20,13 @@ use pyo3::types::PyDict;
 
 use crate::conv;
 use crate::errors::core_err;
+use crate::errors::sim_err;
+use crate::model::{PyModel, model_arg};
 use crate::params::PyWalkParams;
 use crate::records::{PyGenerationRecord, PyOptimizeResult};
-use crate::sim::{PyModel, model_arg, sim_err};
 
 // The same parser of episode options as `walk`, so both bindings agree.
-use crate::sim::options::{Opts, options_from};
+use crate::options::{Opts, options_from};
 
 /// A non-negative integer argument, or a `ValueError` naming it.
 fn count(name: &str, value: i128) -> PyResult<u64> {

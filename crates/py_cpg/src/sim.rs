@@ -9,16 +9,12 @@ use hsr_sim::episode::run_episode;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-pub(crate) use crate::errors::sim_err;
-pub(crate) use crate::model::{PyModel, model_arg};
+use crate::errors::sim_err;
+use crate::model::{PyModel, model_arg};
 use crate::params::PyWalkParams;
 use crate::rollout::PyRollout;
 
-pub(crate) mod options;
-mod simulation;
-
-use options::options_from;
-use simulation::PySimulation;
+use crate::options::options_from;
 
 /// One episode; the GIL is released while it runs.
 #[pyfunction]
@@ -45,9 +41,14 @@ fn walk_many(
     params: Vec<Py<PyWalkParams>>,
     options: &Bound<'_, PyDict>,
     seeds: Vec<u64>,
-    threads: Option<usize>,
+    threads: Option<i64>,
     model: Option<&Bound<'_, PyModel>>,
 ) -> PyResult<Vec<PyRollout>> {
+    let threads = match threads {
+        None => 0,
+        Some(t) => usize::try_from(t)
+            .map_err(|_| crate::errors::invalid(format!("invalid parameter `threads` = {t}: must be >= 0")))?,
+    };
     if params.len() != seeds.len() {
         return Err(crate::errors::invalid(format!(
             "`params` and `seeds` must have the same length, got {} and {}",
@@ -66,9 +67,7 @@ fn walk_many(
         })
         .collect::<Vec<_>>();
     let m = model_arg(model);
-    let results = py
-        .detach(|| run_batch(&m, &specs, threads.unwrap_or(0)))
-        .map_err(sim_err)?;
+    let results = py.detach(|| run_batch(&m, &specs, threads)).map_err(sim_err)?;
     results
         .into_iter()
         .zip(params)
@@ -107,8 +106,6 @@ fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
-    m.add_class::<PySimulation>()?;
-    m.add_class::<simulation::PyObservation>()?;
     m.add_function(wrap_pyfunction!(builtin_model_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk_many, m)?)?;

@@ -6,6 +6,7 @@
 //! `assets/hsr9/servo.json`, embedded in the binary); [`RobotModel::from_urdf_file`] loads a user's URDF
 //! with the same joint and sensor names (see [`urdf`] for what is checked).
 
+mod names;
 pub mod servo;
 pub mod urdf;
 
@@ -13,31 +14,8 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix3, Unit, UnitQuaternion, Vector3};
 
+pub use names::{LEG_JOINT_NAMES, SENSOR_NAMES};
 pub use servo::{ServoConfig, ServoParams, TorqueModel};
-
-/// The 12 actuated leg joints, in the order of every joint array (left leg, then right leg; per leg
-/// hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll).
-pub const LEG_JOINT_NAMES: [&str; 12] = [
-    "l_hip_yaw",
-    "l_hip_roll",
-    "l_hip_pitch",
-    "l_knee",
-    "l_ankle_pitch",
-    "l_ankle_roll",
-    "r_hip_yaw",
-    "r_hip_roll",
-    "r_hip_pitch",
-    "r_knee",
-    "r_ankle_pitch",
-    "r_ankle_roll",
-];
-
-/// The sole sensors' collision-element names, `[foot][corner]`: foot left, right; corner front-left,
-/// front-right, back-left, back-right.
-pub const SENSOR_NAMES: [[&str; 4]; 2] = [
-    ["l_fsr_fl", "l_fsr_fr", "l_fsr_bl", "l_fsr_br"],
-    ["r_fsr_fl", "r_fsr_fr", "r_fsr_bl", "r_fsr_br"],
-];
 
 /// The built-in model's URDF text (`assets/hsr9/hsr9.urdf`).
 pub const HSR9_URDF: &str = include_str!("../../../../assets/hsr9/hsr9.urdf");
@@ -273,45 +251,6 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
-    /// The built-in HSR-IX-like humanoid with its servo config.
-    pub fn hsr9() -> Self {
-        // The embedded model is checked by the tests; failing here would be a build defect.
-        let servo = ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json").expect("built-in servo.json is valid");
-        urdf::from_urdf_str(HSR9_URDF, "builtin:hsr9", None, &servo).expect("built-in hsr9.urdf is valid")
-    }
-
-    /// Loads a URDF file. The servo config is `servo` if given, else a `servo.json` next to the URDF
-    /// if there is one, else the built-in model's.
-    pub fn from_urdf_file(path: &std::path::Path, servo: Option<&ServoConfig>) -> crate::Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::file(path, &e))?;
-        let config = match servo {
-            Some(s) => s.clone(),
-            None => {
-                let next_to = path.with_file_name("servo.json");
-                if next_to.is_file() {
-                    ServoConfig::from_file(&next_to)?
-                } else {
-                    ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json")?
-                }
-            }
-        };
-        urdf::from_urdf_str(&text, &path.display().to_string(), path.parent(), &config)
-    }
-
-    /// Parses URDF text; `source` names it in errors. The servo config is `servo` if given, else the
-    /// built-in model's. Relative mesh paths are not looked up (there is no folder to look in).
-    pub fn from_urdf_str(text: &str, source: &str, servo: Option<&ServoConfig>) -> crate::Result<Self> {
-        match servo {
-            Some(s) => urdf::from_urdf_str(text, source, None, s),
-            None => urdf::from_urdf_str(
-                text,
-                source,
-                None,
-                &ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json")?,
-            ),
-        }
-    }
-
     /// The leg a body belongs to (0 left, 1 right: the bodies below a hip yaw joint); `None` for the
     /// torso's.
     pub fn body_leg(&self, body: usize) -> Option<usize> {

@@ -157,7 +157,7 @@ impl ServoConfig {
         if let Some(name) = self
             .joints
             .keys()
-            .find(|n| !super::LEG_JOINT_NAMES.contains(&n.as_str()))
+            .find(|n| !super::names::LEG_JOINT_NAMES.contains(&n.as_str()))
         {
             return Err(Error::invalid(
                 "servo.joints",

@@ -24,8 +24,8 @@ use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::{Geometry, JointType, Robot};
 
 use super::{
-    BodySpec, ColliderSpec, ContactClass, JointSpec, LEG_JOINT_NAMES, LegDims, LinkSpec, RobotModel, SENSOR_NAMES,
-    ServoConfig, Shape, VisualGeometry, VisualSpec,
+    BodySpec, ColliderSpec, ContactClass, HSR9_SERVO, HSR9_URDF, JointSpec, LEG_JOINT_NAMES, LegDims, LinkSpec,
+    RobotModel, SENSOR_NAMES, ServoConfig, Shape, VisualGeometry, VisualSpec,
 };
 use crate::error::{Error, Result};
 
@@ -622,4 +622,45 @@ fn classify_and_check(model: &mut RobotModel) -> Result<()> {
         ankle_height: h,
     };
     Ok(())
+}
+
+impl RobotModel {
+    /// The built-in HSR-IX-like humanoid with its servo config.
+    pub fn hsr9() -> Self {
+        // The embedded model is checked by the tests; failing here would be a build defect.
+        let servo = ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json").expect("built-in servo.json is valid");
+        from_urdf_str(HSR9_URDF, "builtin:hsr9", None, &servo).expect("built-in hsr9.urdf is valid")
+    }
+
+    /// Loads a URDF file. The servo config is `servo` if given, else a `servo.json` next to the URDF
+    /// if there is one, else the built-in model's.
+    pub fn from_urdf_file(path: &std::path::Path, servo: Option<&ServoConfig>) -> crate::Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::file(path, &e))?;
+        let config = match servo {
+            Some(s) => s.clone(),
+            None => {
+                let next_to = path.with_file_name("servo.json");
+                if next_to.is_file() {
+                    ServoConfig::from_file(&next_to)?
+                } else {
+                    ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json")?
+                }
+            }
+        };
+        from_urdf_str(&text, &path.display().to_string(), path.parent(), &config)
+    }
+
+    /// Parses URDF text; `source` names it in errors. The servo config is `servo` if given, else the
+    /// built-in model's. Relative mesh paths are not looked up (there is no folder to look in).
+    pub fn from_urdf_str(text: &str, source: &str, servo: Option<&ServoConfig>) -> crate::Result<Self> {
+        match servo {
+            Some(s) => from_urdf_str(text, source, None, s),
+            None => from_urdf_str(
+                text,
+                source,
+                None,
+                &ServoConfig::from_json(HSR9_SERVO, "assets/hsr9/servo.json")?,
+            ),
+        }
+    }
 }

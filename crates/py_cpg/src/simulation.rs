@@ -8,9 +8,10 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::options::{Opts, sim_params_from};
-use super::{PyModel, model_arg, sim_err};
 use crate::conv;
+use crate::errors::sim_err;
+use crate::model::{PyModel, model_arg};
+use crate::options::{Opts, sim_params_from};
 use crate::records::frozen;
 
 /// The robot on flat ground, stepped one control period at a time (the low-level interface).
@@ -297,4 +298,10 @@ impl PySimulation {
     fn joint_names(&self) -> Vec<&'static str> {
         LEG_JOINT_NAMES.to_vec()
     }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySimulation>()?;
+    m.add_class::<PyObservation>()?;
+    Ok(())
 }

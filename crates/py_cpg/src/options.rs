@@ -7,7 +7,7 @@ use hsr_sim::sim::SimParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::sim_err;
+use crate::errors::sim_err;
 
 /// Typed access to a dict of keyword options; every key must be consumed ([`Opts::finish`]).
 pub struct Opts<'a, 'py> {
