@@ -20,7 +20,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     p.add_argument(
         "--preset", default="sec3.1", choices=sorted(GAIT_PRESETS), help="the paper's parameter set (default: sec3.1)"
     )
-    p.add_argument("--weights", default="printed", choices=WEIGHT_VARIANTS, help="weight reading (default: printed)")
+    p.add_argument(
+        "--variant", default=WEIGHT_VARIANTS[0], choices=WEIGHT_VARIANTS, help="weight reading (default: printed)"
+    )
     p.add_argument("--duration", type=float, default=None, metavar="S", help="seconds (default: 15 periods)")
     p.add_argument("--dt", type=float, default=None, metavar="S", help="step of the generator, s (default: 0.001)")
     _common.add_out(p, "gait", what="directory of gait.csv and gait.png")
@@ -38,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
         duration=args.duration,
         dt=args.dt,
         out_dir=args.out,
-        variant=args.weights,
+        variant=args.variant,
         lateral=False if args.no_lateral else None,
     )
     print(report.summary())
