@@ -28,27 +28,27 @@ def targets() -> np.ndarray:
 
 def test_replay_is_a_step_loop(targets: np.ndarray) -> None:
     out = cpgwalk.Simulation().replay(targets)
-    assert out["end_reason"] == "completed" and out["message"] == ""
+    assert out.end_reason == "completed" and out.message == ""
     sim = cpgwalk.Simulation()
     obs = [sim.step(q) for q in targets]
     n = len(targets)
-    assert out["time"].shape == (n,) and out["sole_forces"].shape == (n, 2, 4)
-    assert out["torso_pose"].shape == (n, 7) and out["joint_angles"].shape == (n, 12)
-    assert np.array_equal(out["time"], [o.time for o in obs])
-    assert np.array_equal(out["sole_forces"], np.stack([o.sole_forces for o in obs]))
-    assert np.array_equal(out["torso_pose"], np.stack([o.torso_pose for o in obs]))
-    assert np.array_equal(out["joint_angles"], np.stack([o.joint_angles for o in obs]))
+    assert out.time.shape == (n,) and out.sole_forces.shape == (n, 2, 4)
+    assert out.torso_pose.shape == (n, 7) and out.joint_angles.shape == (n, 12)
+    assert np.array_equal(out.time, [o.time for o in obs])
+    assert np.array_equal(out.sole_forces, np.stack([o.sole_forces for o in obs]))
+    assert np.array_equal(out.torso_pose, np.stack([o.torso_pose for o in obs]))
+    assert np.array_equal(out.joint_angles, np.stack([o.joint_angles for o in obs]))
     # It continues from where the simulation is, like step.
     more = sim.replay(targets[:3])
-    assert more["time"][0] == pytest.approx(obs[-1].time + sim.control_period)
+    assert more.time[0] == pytest.approx(obs[-1].time + sim.control_period)
 
 
 def test_replay_reproduces_the_closed_loop_episode(targets: np.ndarray) -> None:
     p = cpgwalk.WalkParams.preset("walk")
     r = cpgwalk.walk(p, seed=0, steps=2, max_time=1.2)
     out = cpgwalk.Simulation(stand_height=p.zc_m).replay(r.joint_targets)  # an episode stands at its Zc
-    assert np.array_equal(out["torso_pose"], r.torso_pose)
-    assert np.array_equal(out["sole_forces"], r.sole_forces)
+    assert np.array_equal(out.torso_pose, r.torso_pose)
+    assert np.array_equal(out.sole_forces, r.sole_forces)
 
 
 def test_replay_refuses_bad_targets() -> None:
@@ -66,7 +66,7 @@ def test_replay_refuses_bad_targets() -> None:
         sim.replay(rows)
     assert sim.time == 0.0  # nothing was simulated
     empty = sim.replay(np.zeros((0, 12)))
-    assert empty["time"].shape == (0,) and empty["sole_forces"].shape == (0, 2, 4)
+    assert empty.time.shape == (0,) and empty.sole_forces.shape == (0, 2, 4)
 
 
 def test_count_steps_uses_cpgwalk_rule() -> None:

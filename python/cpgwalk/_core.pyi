@@ -884,6 +884,17 @@ class Observation:
     torso_velocity: NDArray[np.float64]
 
 @final
+class Replay:
+    """What ``Simulation.replay`` simulated, one row per control tick."""
+
+    time: NDArray[np.float64]
+    sole_forces: NDArray[np.float64]
+    torso_pose: NDArray[np.float64]
+    joint_angles: NDArray[np.float64]
+    end_reason: str
+    message: str
+
+@final
 class Simulation:
     """The robot on flat ground, stepped one control period at a time.
 
@@ -903,7 +914,7 @@ class Simulation:
         Raises:
             ValueError: Wrong shape or non-finite targets. RuntimeError: non-finite physics state.
         """
-    def replay(self, joint_targets: ArrayLike, max_speed: float = 100.0) -> dict[str, Any]:
+    def replay(self, joint_targets: ArrayLike, max_speed: float = 100.0) -> Replay:
         """(T, 12) servo targets (rad), one control period per row, GIL released; returns the rows simulated:
         ``time`` (T,), ``sole_forces`` (T, 2, 4), ``torso_pose`` (T, 7), ``joint_angles`` (T, 12), ``end_reason``
         (``"completed"`` or ``"numerical_failure"``) and ``message``.

@@ -158,7 +158,7 @@ def run_cpgwalk(model: Model | None, options: dict[str, Any], targets: NDArray[n
     sim = _simulation(model, options)
     out, wall, cpu = _timed(lambda: sim.replay(targets))
     substeps = round(sim.control_period / sim.dt)
-    return {"out": out, "wall": wall, "cpu": cpu, "physics_steps": len(out["time"]) * substeps, "dt": sim.dt}
+    return {"out": out, "wall": wall, "cpu": cpu, "physics_steps": len(out.time) * substeps, "dt": sim.dt}
 
 
 def run_mujoco(robot: MujocoRobot, targets: NDArray[np.float64], substeps: int) -> dict[str, Any]:
@@ -213,7 +213,7 @@ def same_robot(
     posture = sim.stand_posture()
     g = 9.81
     out = sim.replay(np.tile(posture, (ticks, 1)))
-    f_cpg = out["sole_forces"][-1]
+    f_cpg = out.sole_forces[-1]
     f_mj = np.zeros((2, 4))
     for _ in range(ticks):
         f_mj = robot.tick(posture, substeps)
@@ -308,11 +308,11 @@ def compare(
     # What the replays did, and that every repeat did the same.
     c0 = runs["cpgwalk"][0]["out"]
     weight = probe.total_mass * 9.81
-    res["cpgwalk"]["end_reason"] = str(c0["end_reason"])
-    res["cpgwalk"]["message"] = str(c0["message"])
-    res["cpgwalk"]["outcome"] = outcome(c0["time"], c0["sole_forces"], c0["torso_pose"], start_pose, weight)
+    res["cpgwalk"]["end_reason"] = str(c0.end_reason)
+    res["cpgwalk"]["message"] = str(c0.message)
+    res["cpgwalk"]["outcome"] = outcome(c0.time, c0.sole_forces, c0.torso_pose, start_pose, weight)
     res["cpgwalk"]["repeats_identical"] = all(
-        np.array_equal(x["out"]["torso_pose"], c0["torso_pose"]) for x in runs["cpgwalk"]
+        np.array_equal(x["out"].torso_pose, c0.torso_pose) for x in runs["cpgwalk"]
     )
     res["mujoco"]["outcome"] = outcome(
         recorded["time"], recorded["sole_forces"], recorded["torso_pose"], start_pose, robot.weight
@@ -322,11 +322,11 @@ def compare(
     res["mujoco"]["force_pass_matches_timed_pass"] = bool(np.array_equal(recorded["final_qpos"], q0[-1]))
     res["mujoco"]["finite"] = bool(np.isfinite(q0).all())
     res["peak_sensor_force"] = {
-        "cpgwalk": float(np.max(c0["sole_forces"])) if len(c0["time"]) else 0.0,
+        "cpgwalk": float(np.max(c0.sole_forces)) if len(c0.time) else 0.0,
         "mujoco": float(np.max(recorded["sole_forces"])) if len(recorded["time"]) else 0.0,
     }
     res["peak_foot_force"] = {
-        "cpgwalk": float(np.max(c0["sole_forces"].sum(axis=2))) if len(c0["time"]) else 0.0,
+        "cpgwalk": float(np.max(c0.sole_forces.sum(axis=2))) if len(c0.time) else 0.0,
         "mujoco": float(np.max(recorded["sole_forces"].sum(axis=2))) if len(recorded["time"]) else 0.0,
     }
     return res
@@ -412,8 +412,8 @@ def measure(
     start_pose = np.asarray(_simulation(robot_model, start).observe().torso_pose)
     # The replay at the episode's own physics must reproduce the closed-loop episode.
     rep = _simulation(robot_model, start).replay(targets)
-    n = len(rep["time"])
-    reproduces = bool(np.array_equal(rep["torso_pose"], r.torso_pose[:n]))
+    n = len(rep.time)
+    reproduces = bool(np.array_equal(rep.torso_pose, r.torso_pose[:n]))
     trajectory = {
         "preset": preset,
         "seed": seed,

@@ -95,6 +95,6 @@ def format_report(res: dict[str, Any]) -> str:
         lines.append(
             f"| {p} | {s['median']:.1f}x ({s['min']:.1f}-{s['max']:.1f}) | {q['median']:.2f} "
             f"({q['min']:.2f}-{q['max']:.2f}) | {b['episodes_per_s']:.2f} | {e['end_reason']}, {e['steps']:.0f} steps, "
-            f"{100 * e['mean_speed']:.2f} cm/s |"
+            f"{e['mean_speed']:.4f} m/s |"
         )
     return "\n".join(lines)

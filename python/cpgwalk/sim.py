@@ -196,3 +196,4 @@ def walk_many(
 
 Simulation = _core.Simulation
 Observation = _core.Observation
+Replay = _core.Replay

@@ -58,6 +58,20 @@ fn observation(py: Python<'_>, o: &hsr_sim::sim::Observation) -> PyResult<PyObse
     })
 }
 
+/// What `Simulation.replay` simulated, one row per control tick: `time` (T,) s, `sole_forces` (T, 2, 4) N,
+/// `torso_pose` (T, 7), `joint_angles` (T, 12) rad; `end_reason` "completed" or "numerical_failure" (a
+/// non-finite state, whose row is left out, or a generalized speed above `max_speed`, whose row is kept),
+/// and `message` (why it stopped early, else "").
+#[pyclass(name = "Replay", module = "cpgwalk._core", frozen, get_all)]
+pub struct PyReplay {
+    time: Py<PyAny>,
+    sole_forces: Py<PyAny>,
+    torso_pose: Py<PyAny>,
+    joint_angles: Py<PyAny>,
+    end_reason: &'static str,
+    message: String,
+}
+
 /// What [`PySimulation::replay`] recorded: one row per control tick actually simulated.
 struct Replay {
     time: Vec<f64>,
@@ -136,16 +150,15 @@ impl PySimulation {
         observation(py, &o)
     }
 
-    /// Steps once per row of the `(T, 12)` servo targets with the GIL released; returns the rows
-    /// simulated: `time` (T,), `sole_forces` (T, 2, 4), `torso_pose` (T, 7), `joint_angles` (T, 12),
-    /// and `end_reason` ("completed" or "numerical_failure") with a `message`.
+    /// Steps once per row of the `(T, 12)` servo targets (rad) with the GIL released, the same as `step`
+    /// in a loop (bit-identical); returns the rows simulated as a `Replay`.
     #[pyo3(signature = (joint_targets, max_speed = 100.0))]
     fn replay<'py>(
         &mut self,
         py: Python<'py>,
         joint_targets: &Bound<'py, PyAny>,
         max_speed: f64,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<PyReplay> {
         let (data, [rows, _]) = conv::matrix(joint_targets, "joint_targets", None, Some(12))?;
         for (i, row) in data.chunks_exact(12).enumerate() {
             if let Some(k) = row.iter().position(|x| !x.is_finite()) {
@@ -165,21 +178,18 @@ impl PySimulation {
         let sim = &mut self.inner;
         let r = py.detach(|| replay_rows(sim, &data, max_speed));
         let t = r.time.len();
-        let d = PyDict::new(py);
-        d.set_item("time", conv::pyarray1(py, r.time))?;
-        d.set_item("sole_forces", conv::pyarray3(py, r.sole_forces, [t, 2, 4])?)?;
-        d.set_item("torso_pose", conv::pyarray2(py, r.torso_pose, t, 7)?)?;
-        d.set_item("joint_angles", conv::pyarray2(py, r.joint_angles, t, 12)?)?;
-        d.set_item(
-            "end_reason",
-            if r.failure.is_some() {
+        Ok(PyReplay {
+            time: frozen(conv::pyarray1(py, r.time))?,
+            sole_forces: frozen(conv::pyarray3(py, r.sole_forces, [t, 2, 4])?)?,
+            torso_pose: frozen(conv::pyarray2(py, r.torso_pose, t, 7)?)?,
+            joint_angles: frozen(conv::pyarray2(py, r.joint_angles, t, 12)?)?,
+            end_reason: if r.failure.is_some() {
                 "numerical_failure"
             } else {
                 "completed"
             },
-        )?;
-        d.set_item("message", r.failure.unwrap_or_default())?;
-        Ok(d)
+            message: r.failure.unwrap_or_default(),
+        })
     }
 
     /// The observation now, without stepping.
@@ -303,5 +313,6 @@ impl PySimulation {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulation>()?;
     m.add_class::<PyObservation>()?;
+    m.add_class::<PyReplay>()?;
     Ok(())
 }
