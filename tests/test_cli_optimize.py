@@ -107,3 +107,14 @@ def test_bad_arguments_exit_non_zero_with_one_line(
     err = capsys.readouterr().err.strip().splitlines()
     assert code != 0
     assert len(err) == 1 and err[0].startswith("cpgwalk optimize: error:") and match in err[0], err
+
+
+def test_reevaluate_reports_the_result_on_fresh_episodes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "run"
+    argv = ["optimize", "--generations", "1", "--population", "2", *SHORT, "--rescore-top", "1", "--reevaluate", "2"]
+    assert main([*argv, "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    best = json.loads((out / "best.json").read_text())
+    assert len(best["reevaluation"]["episodes"]) == 2
+    line = next(x for x in printed.splitlines() if x.startswith("re-evaluated on 2 fresh episodes (accurate)"))
+    assert f"fall rate {best['reevaluation']['fall_rate']:.2f}" in line

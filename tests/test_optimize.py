@@ -251,3 +251,23 @@ def test_any_bounds_are_accepted_or_refused_cleanly(lo: float, hi: float, name: 
     else:
         assert out.shape == (0,)
         assert math.isfinite(lo) and math.isfinite(hi) and lo < hi
+
+
+def test_the_result_is_re_evaluated_on_fresh_seeds(tmp_path: Path) -> None:
+    r = optimize(**SHORT | {"rescore_top": 1, "reevaluate": 3})
+    fresh = [e.seed for e in r.reevaluation_episodes]
+    assert fresh == [SHORT["seed"] + 2**32 + i for i in range(3)]
+    assert not set(fresh) & set(r.settings["episode_seeds"])
+    # The re-evaluated fitness is the exact objective on those seeds (accurate physics, full episodes).
+    common = {k: SHORT[k] for k in ("steps", "max_time")}
+    exact = walking_objective(
+        r.x[None, :], seed=fresh[0], episodes_per_candidate=3, physics="accurate", early_stop=False, **common
+    )
+    assert exact[0] == r.reevaluation_fun
+    fell = [e.end_reason in ("fall", "falling") for e in r.reevaluation_episodes]
+    assert r.reevaluation_fall_rate == sum(fell) / 3
+    saved = json.loads(Path(r.save(tmp_path / "best.json")).read_text())
+    assert saved["reevaluation"]["fun"] == r.reevaluation_fun and saved["settings"]["reevaluate"] == 3
+    assert [e["seed"] for e in saved["reevaluation"]["episodes"]] == fresh
+    # Off by default.
+    assert optimize(**SHORT | {"rescore_top": 0}).reevaluation_fun is None

@@ -1013,6 +1013,10 @@ class OptimizeResult:
     rescored: list[RescoredCandidate]
     rescore_fun: float | None
     rescore_metrics: Metrics | None
+    reevaluation_fun: float | None
+    reevaluation_fall_rate: float | None
+    reevaluation_metrics: Metrics | None
+    reevaluation_episodes: list[EpisodeScore]
     search_stats: dict[str, Any]
     seed: int
     settings: dict[str, Any]
@@ -1042,6 +1046,8 @@ def optimize_walk(
     model: Model | None = None,
     rescore_top: int = 0,
     rescore_options: dict[str, Any] | None = None,
+    reevaluate: int = 0,
+    reevaluate_options: dict[str, Any] | None = None,
 ) -> OptimizeResult:
     """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released); ``None`` takes the
     core's default."""

@@ -139,6 +139,7 @@ def optimize(
     early_stop: bool | None = None,
     rescore_top: int = 3,
     rescore_physics: str = RESCORE_PHYSICS,
+    reevaluate: int = 0,
     checkpoint: str | os.PathLike[str] | None = None,
     resume: str | os.PathLike[str] | None = None,
     bits: int | None = None,
@@ -172,6 +173,10 @@ def optimize(
             full episodes (same seeds) and return the best of them by that score; 0 turns re-scoring off.
         rescore_physics: The re-scoring's physics profile (default ``"accurate"``, what ``cpgwalk walk``
             replays).
+        reevaluate: Re-evaluate the result on this many fresh episodes after the run (seeds
+            ``seed + 2**32 + 0 ..``, never trained on), on ``rescore_physics`` with full episodes and the
+            search's perturbations: ``reevaluation_fun``, ``reevaluation_fall_rate`` and the episodes are
+            reported beside the training fitness, and in ``best.json``; 0 turns it off.
         checkpoint: Write the whole state here after every generation.
         resume: Continue from a checkpoint written by a run with the same arguments (the set-up is checked);
             the result equals that of the uninterrupted run. ``generations`` may be raised to extend a run.
@@ -197,6 +202,7 @@ def optimize(
     """
     search = _episode_options(options, steps, max_time, physics, early_stop)
     rescore = _rescore_options(search, rescore_physics) if rescore_top else None
+    fresh = _rescore_options(search, rescore_physics) if reevaluate else None
     return _core.optimize_walk(
         None if params is None else _params(params),
         search,
@@ -218,6 +224,8 @@ def optimize(
         model=_model(model),
         rescore_top=rescore_top,
         rescore_options=rescore,
+        reevaluate=reevaluate,
+        reevaluate_options=fresh,
     )
 
 

@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use cpg_core::fitness::FitnessWeights;
 use cpg_core::qea::{QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
-    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, OptimizeOptions, ParamName, Rescore, SearchSpace, WalkingObjective,
-    optimize, resolve_bounds,
+    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, OptimizeOptions, ParamName, Reevaluate, Rescore, SearchSpace,
+    WalkingObjective, optimize, resolve_bounds,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -136,7 +136,7 @@ fn qea_from(
 #[pyo3(signature = (params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
     qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
-    rescore_options = None))]
+    rescore_options = None, reevaluate = 0, reevaluate_options = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -160,6 +160,8 @@ fn optimize_walk<'py>(
     model: Option<&Bound<'py, PyModel>>,
     rescore_top: i128,
     rescore_options: Option<&Bound<'py, PyDict>>,
+    reevaluate: i128,
+    reevaluate_options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<PyOptimizeResult> {
     let objective = objective_from(
         params,
@@ -189,12 +191,25 @@ fn optimize_walk<'py>(
             ));
         }
     };
+    let reevaluate = match (count("reevaluate", reevaluate)? as usize, reevaluate_options) {
+        (0, _) => None,
+        (episodes, Some(d)) => Some(Reevaluate {
+            episodes,
+            episode: options_from(d)?,
+        }),
+        (_, None) => {
+            return Err(crate::errors::invalid(
+                "invalid parameter `reevaluate_options` = None: required when reevaluate > 0",
+            ));
+        }
+    };
     let opts = OptimizeOptions {
         qea,
         termination,
         threads,
         checkpoint,
         rescore,
+        reevaluate,
     };
     let stop = AtomicBool::new(false);
     let mut callback_error: Option<PyErr> = None;

@@ -491,6 +491,18 @@ pub struct PyOptimizeResult {
     /// The result's mean metrics re-scored (`None` without re-scoring).
     #[pyo3(get)]
     rescore_metrics: Option<Py<PyMetrics>>,
+    /// The result's fitness on fresh episodes (`None` without re-evaluation).
+    #[pyo3(get)]
+    reevaluation_fun: Option<f64>,
+    /// The share of the re-evaluation episodes that fell (`None` without re-evaluation).
+    #[pyo3(get)]
+    reevaluation_fall_rate: Option<f64>,
+    /// The result's mean metrics on fresh episodes (`None` without re-evaluation).
+    #[pyo3(get)]
+    reevaluation_metrics: Option<Py<PyMetrics>>,
+    /// The re-evaluation episodes (empty without re-evaluation).
+    #[pyo3(get)]
+    reevaluation_episodes: Vec<Py<PyEpisodeScore>>,
     /// What the search simulated: `episodes`, `simulated_s`, `full_length_s`, `saved_share`, `ends`.
     #[pyo3(get)]
     search_stats: Py<PyAny>,
@@ -552,6 +564,14 @@ impl PyOptimizeResult {
             rescore_metrics: me
                 .map(|c| Py::new(py, PyMetrics::new(report::candidate_metrics(&c.score))))
                 .transpose()?,
+            reevaluation_fun: r.reevaluated.as_ref().map(|c| c.fitness),
+            reevaluation_fall_rate: r.reevaluated.as_ref().map(report::fall_rate),
+            reevaluation_metrics: r
+                .reevaluated
+                .as_ref()
+                .map(|c| Py::new(py, PyMetrics::new(report::candidate_metrics(c))))
+                .transpose()?,
+            reevaluation_episodes: r.reevaluated.as_ref().map_or(Ok(Vec::new()), |c| episodes(py, c))?,
             search_stats: json_to_py(py, &json["search_stats"])?,
             seed: options.qea.seed,
             settings: json_to_py(py, &json["settings"])?,

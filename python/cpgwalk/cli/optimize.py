@@ -89,6 +89,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         metavar="PROFILE",
         help="the re-scoring's physics profile (default: accurate, what `cpgwalk walk` replays)",
     )
+    s.add_argument(
+        "--reevaluate",
+        type=int,
+        default=0,
+        metavar="N",
+        help="re-evaluate the result on N fresh episodes (never trained on) on --rescore-physics; 0: off (default: 0)",
+    )
     o = p.add_argument_group("output")
     _common.add_out(o, "optimize", what="directory of best.json, history.csv, fitness.png, checkpoint.json")
     o.add_argument(
@@ -142,6 +149,7 @@ def run(args: argparse.Namespace) -> int:
         early_stop=args.early_stop,
         rescore_top=args.rescore_top,
         rescore_physics=args.rescore_physics,
+        reevaluate=args.reevaluate,
         checkpoint=out / "checkpoint.json" if args.checkpoint_every_generation else None,
         resume=args.resume,
         bits=args.bits,
@@ -313,6 +321,7 @@ def summary(result: Any, args: argparse.Namespace, wall_s: float, written: list[
         f"best fitness: {result.fun:.6g} on the {args.physics} profile "
         f"({_episode_text(result.metrics, result.episodes)})",
         *_rescore_lines(result, args),
+        *_reevaluation_lines(result, args),
         *_stats_lines(result),
         "best parameters: " + ", ".join(f"{n} {v:.4g}" for n, v in zip(result.names, result.x, strict=True)),
         "wrote: " + ", ".join(str(p) for p in written),
@@ -338,6 +347,18 @@ def _rescore_lines(result: Any, args: argparse.Namespace) -> list[str]:
     return [
         f"re-scored on {phys}: {result.rescore_fun:.6g} ({_episode_text(result.rescore_metrics, mine.episodes)})",
         f"top {len(result.rescored)} re-scored (search -> {phys}): {ranked}",
+    ]
+
+
+def _reevaluation_lines(result: Any, args: argparse.Namespace) -> list[str]:
+    """The result on fresh episodes: its fitness and how often it fell."""
+    if result.reevaluation_fun is None:
+        return []
+    n = len(result.reevaluation_episodes)
+    text = _episode_text(result.reevaluation_metrics, result.reevaluation_episodes)
+    return [
+        f"re-evaluated on {n} fresh episodes ({args.rescore_physics}): {result.reevaluation_fun:.6g}, "
+        f"fall rate {result.reevaluation_fall_rate:.2f} ({text})"
     ]
 
 

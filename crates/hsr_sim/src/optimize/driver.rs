@@ -12,7 +12,7 @@ use crate::episode::EpisodeOptions;
 use crate::error::{Error, Result};
 use crate::params::WalkParams;
 
-use super::objective::{CandidateScore, EpisodeStats, WalkingObjective};
+use super::objective::{CandidateScore, EpisodeStats, WalkingObjective, reevaluation_seed};
 
 /// How the optimization runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +29,18 @@ pub struct OptimizeOptions {
     /// Multi-fidelity: re-score the best candidates of the search on other (more exact) episode options
     /// after the run, and pick the result among them by that score (`None`: the search's best).
     pub rescore: Option<Rescore>,
+    /// Re-evaluate the result on fresh episodes after the run (`None`: no re-evaluation).
+    pub reevaluate: Option<Reevaluate>,
+}
+
+/// The re-evaluation of a run's result on episodes it was not selected on: the generalisation check of a
+/// gait chosen on K training episodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reevaluate {
+    /// Fresh episodes, seeded [`super::objective::reevaluation_seed`]`(run seed, 0 .. episodes)`. >= 1.
+    pub episodes: usize,
+    /// Their options (typically the re-scoring's: `accurate`, full episodes, the same perturbations).
+    pub episode: EpisodeOptions,
 }
 
 /// The final re-scoring of a search run on a cheaper physics profile (multi-fidelity).
@@ -68,6 +80,7 @@ impl Default for OptimizeOptions {
             threads: None,
             checkpoint: None,
             rescore: None,
+            reevaluate: None,
         }
     }
 }
@@ -101,6 +114,8 @@ pub struct OptimizeResult {
     /// With [`OptimizeOptions::rescore`]: the re-scored candidates, best search fitness first. The
     /// result (`params`, `x`, `fitness`, `best`) is then the one with the best re-scored fitness.
     pub rescored: Vec<RescoredCandidate>,
+    /// With [`OptimizeOptions::reevaluate`]: the result's episodes and fitness on the fresh seeds.
+    pub reevaluated: Option<CandidateScore>,
 }
 
 const FORMAT: &str = "cpgwalk.optimize/1";
@@ -248,6 +263,16 @@ where
         }
         r.episode.validate()?;
     }
+    let reevaluation = options
+        .reevaluate
+        .as_ref()
+        .map(|r| {
+            let seeds = (0..r.episodes)
+                .map(|i| reevaluation_seed(options.qea.seed, i))
+                .collect();
+            objective.with_seeds(r.episode.clone(), seeds)
+        })
+        .transpose()?;
     let pool = thread_pool(options.threads)?;
     // Written once up front as well, so an unwritable path fails now rather than after a generation.
     if let Some(path) = &options.checkpoint {
@@ -310,6 +335,11 @@ where
         .score_all(std::slice::from_ref(&x), &pool)
         .pop()
         .expect("one candidate in, one score out");
+    let reevaluated = reevaluation.map(|o| {
+        o.score_all(std::slice::from_ref(&x), &pool)
+            .pop()
+            .expect("one candidate in, one score out")
+    });
     Ok(OptimizeResult {
         params: objective.params(&x),
         x,
@@ -322,6 +352,7 @@ where
         resolution: qea.resolution(),
         search_stats,
         rescored,
+        reevaluated,
     })
 }
 

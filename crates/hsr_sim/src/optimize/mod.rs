@@ -39,6 +39,8 @@ pub mod objective;
 pub mod report;
 pub mod space;
 
-pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, Rescore, RescoredCandidate, optimize};
-pub use objective::{CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective, episode_seed};
+pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, Reevaluate, Rescore, RescoredCandidate, optimize};
+pub use objective::{
+    CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective, episode_seed, reevaluation_seed,
+};
 pub use space::{ALL_PARAMS, DEFAULT_PARAMS, ParamName, SearchSpace, resolve_bounds};

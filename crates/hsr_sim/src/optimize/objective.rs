@@ -22,6 +22,15 @@ pub fn episode_seed(run_seed: u64, index: usize) -> u64 {
     run_seed.wrapping_add(index as u64)
 }
 
+/// Offset of the re-evaluation seeds from the run seed: far from the training seeds `run_seed + 0 .. K`.
+const REEVALUATION_OFFSET: u64 = 1 << 32;
+
+/// The seed of re-evaluation episode `index` of a run seeded `run_seed`: `run_seed + 2^32 + index`
+/// (wrapping), fresh for any run with fewer than 2^32 training episodes per candidate.
+pub fn reevaluation_seed(run_seed: u64, index: usize) -> u64 {
+    run_seed.wrapping_add(REEVALUATION_OFFSET).wrapping_add(index as u64)
+}
+
 /// One episode of a candidate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeScore {
@@ -176,6 +185,18 @@ impl WalkingObjective {
             episode,
             counters: Arc::default(),
             ..self.clone()
+        })
+    }
+
+    /// The same objective (space, weights) on other episode options and `seeds`: the re-evaluation of a
+    /// run's result on fresh episodes. Errors: invalid options, no seed, or a different number of steps.
+    pub fn with_seeds(&self, episode: EpisodeOptions, seeds: Vec<u64>) -> Result<Self> {
+        if seeds.is_empty() {
+            return Err(Error::invalid("reevaluate", 0, "must be >= 1 episodes"));
+        }
+        Ok(WalkingObjective {
+            seeds,
+            ..self.with_episode_options(episode)?
         })
     }
 

@@ -4,7 +4,7 @@
 
 use serde_json::{Map, Value, json};
 
-use crate::rollout::Metrics;
+use crate::rollout::{EndReason, Metrics};
 
 use super::driver::{OptimizeOptions, OptimizeResult};
 use super::objective::{CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective};
@@ -46,6 +46,19 @@ fn candidate_json(c: &CandidateScore) -> (Value, Value) {
     )
 }
 
+/// The share of a candidate's episodes that fell (end reason `fall`, or `falling` with early ends).
+pub fn fall_rate(c: &CandidateScore) -> f64 {
+    if c.episodes.is_empty() {
+        return 0.0;
+    }
+    let fell = c
+        .episodes
+        .iter()
+        .filter(|e| matches!(e.end_reason, EndReason::Fall | EndReason::Falling))
+        .count();
+    fell as f64 / c.episodes.len() as f64
+}
+
 /// [`EpisodeStats`] as JSON: `episodes`, `simulated_s`, `full_length_s`, `saved_share`, `ends`.
 pub fn stats_json(s: &EpisodeStats) -> Value {
     let ends: Map<String, Value> = END_REASONS
@@ -83,6 +96,12 @@ pub fn settings_json(objective: &WalkingObjective, options: &OptimizeOptions) ->
         "qea": options.qea,
         "termination": options.termination,
         "rescore_top": options.rescore.as_ref().map_or(0, |r| r.top_k),
+        "reevaluate": options.reevaluate.as_ref().map_or(0, |r| r.episodes),
+        "reevaluate_options": options.reevaluate.as_ref().map(|r| {
+            let mut e = r.episode.clone();
+            e.record_links = false;
+            e.settings()
+        }),
         "rescore_options": options.rescore.as_ref().map(|r| {
             let mut e = r.episode.clone();
             e.record_links = false;
@@ -129,6 +148,15 @@ pub fn best_json(result: &OptimizeResult, objective: &WalkingObjective, options:
             "metrics": metrics,
             "episodes": episodes,
             "candidates": candidates,
+        });
+    }
+    if let Some(c) = &result.reevaluated {
+        let (metrics, episodes) = candidate_json(c);
+        d["reevaluation"] = json!({
+            "fun": c.fitness,
+            "fall_rate": fall_rate(c),
+            "metrics": metrics,
+            "episodes": episodes,
         });
     }
     d

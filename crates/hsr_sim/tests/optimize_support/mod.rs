@@ -66,6 +66,7 @@ pub fn options(population: usize, generations: u64, seed: u64, threads: Option<u
         threads,
         checkpoint: None,
         rescore: None,
+        reevaluate: None,
     }
 }
 
