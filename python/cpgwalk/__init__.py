@@ -43,6 +43,7 @@ from .qea import QEA, History, QeaResult, qea_minimize
 # --- sim ---
 from .rollout import COMMANDED_COLUMNS, Metrics, Rollout
 from .sim import (
+    PERTURBATIONS,
     PHYSICS_PROFILES,
     PRESETS,
     EpisodeOptions,
@@ -107,6 +108,7 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "qea_minimize",
     # --- sim ---
     "Metrics",
+    "PERTURBATIONS",
     "PHYSICS_PROFILES",
     "PRESETS",
     "Rollout",

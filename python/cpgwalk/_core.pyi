@@ -970,6 +970,9 @@ def optimize_defaults() -> dict[str, Any]:
     """``names`` (every optimizable name), ``default`` (the paper's eight) and ``bounds`` (name -> default
     ``(lo, hi)``, cm for ax, ay, az, zc)."""
 
+def perturbation_sets() -> dict[str, dict[str, float]]:
+    """The named perturbation sets: name -> ``init_perturbation``, ``sensor_noise`` N, ``friction_jitter``."""
+
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,
     ``servo_solver`` ("motor" or "implicit"), ``collisions`` ("all" or "feet")."""

@@ -30,6 +30,11 @@ PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
 #: default, ``fast`` the optimizer's search (README "Physics profiles" has their speed and deviation).
 PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
 
+#: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> ``init_perturbation``,
+#: ``sensor_noise`` N, ``friction_jitter``. ``nominal`` is an episode's default; ``trials`` the random
+#: differences between the experiments' trials (Figs. 3-5), for robust fitness and re-evaluation too.
+PERTURBATIONS: dict[str, dict[str, float]] = dict(_core.perturbation_sets())
+
 WalkParams = _core.WalkParams
 
 
@@ -46,6 +51,8 @@ class EpisodeOptions:
         stabilization_iterations: rapier stabilization iterations per step [the profile's].
         servo_solver: ``"motor"`` or ``"implicit"`` [the profile's].
         collisions: ``"all"`` or ``"feet"`` [the profile's].
+        perturbations: A named set of :data:`PERTURBATIONS` ["nominal"]: the defaults of
+            ``init_perturbation``, ``sensor_noise`` and ``friction_jitter``, which override it if given.
         friction: Ground friction coefficient [1.0].
         gravity: Gravity, m/s^2 [9.81].
         sensor_noise: Standard deviation of the noise on each sole-force reading, N [0].
@@ -78,6 +85,7 @@ class EpisodeOptions:
     stabilization_iterations: int | None = None
     servo_solver: str | None = None
     collisions: str | None = None
+    perturbations: str | None = None
     friction: float | None = None
     gravity: float | None = None
     sensor_noise: float | None = None

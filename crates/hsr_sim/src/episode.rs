@@ -94,6 +94,73 @@ impl EarlyStop {
     }
 }
 
+/// The random differences between episodes of one set-up, drawn from each episode's seed: a named set,
+/// so that experiments, robust fitness and re-evaluation speak of the same thing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbations {
+    /// Amplitude of the uniform change of each oscillator inner state u_i at the start.
+    pub init_perturbation: f64,
+    /// Standard deviation of the Gaussian noise on every sole-sensor reading, N.
+    pub sensor_noise: f64,
+    /// The ground friction is multiplied by a uniform draw in [1 - j, 1 + j].
+    pub friction_jitter: f64,
+}
+
+impl Perturbations {
+    /// The named sets: `nominal` (the defaults of an episode: only the oscillator's start varies, by 0.01)
+    /// and `trials` (the trials of Figs. 3-5: u_i + U(-0.05, 0.05), 0.5 N sensor noise against the
+    /// robot's 37.8 N, friction x U(0.8, 1.2)).
+    pub const NAMES: [&'static str; 2] = ["nominal", "trials"];
+    /// `nominal`: the defaults of [`EpisodeOptions`].
+    pub const NOMINAL: Perturbations = Perturbations {
+        init_perturbation: 0.01,
+        sensor_noise: 0.0,
+        friction_jitter: 0.0,
+    };
+    /// `trials`: the trials of the experiments.
+    pub const TRIALS: Perturbations = Perturbations {
+        init_perturbation: 0.05,
+        sensor_noise: 0.5,
+        friction_jitter: 0.2,
+    };
+
+    /// The set called `name`; the error lists the names.
+    pub fn named(name: &str) -> Result<Self> {
+        match name {
+            "nominal" => Ok(Self::NOMINAL),
+            "trials" => Ok(Self::TRIALS),
+            _ => Err(Error::invalid(
+                "perturbations",
+                format!("{name:?}"),
+                format!("must be one of {:?}", Self::NAMES),
+            )),
+        }
+    }
+
+    /// The perturbations of `options`.
+    pub fn of(options: &EpisodeOptions) -> Self {
+        Perturbations {
+            init_perturbation: options.init_perturbation,
+            sensor_noise: options.sim.sensor_noise,
+            friction_jitter: options.sim.friction_jitter,
+        }
+    }
+
+    /// `options` with these perturbations.
+    pub fn apply(&self, options: &mut EpisodeOptions) {
+        options.init_perturbation = self.init_perturbation;
+        options.sim.sensor_noise = self.sensor_noise;
+        options.sim.friction_jitter = self.friction_jitter;
+    }
+
+    /// The name of the set these perturbations are, if any.
+    pub fn name(&self) -> Option<&'static str> {
+        Self::NAMES
+            .into_iter()
+            .find(|n| Self::named(n).is_ok_and(|p| p == *self))
+    }
+}
+
 /// Largest step target of an episode.
 pub const MAX_STEPS: u32 = 100_000;
 
@@ -131,7 +198,7 @@ impl EpisodeOptions {
     /// Every setting under the flat names of the Python `EpisodeOptions` (`dt`, `friction`, `steps`,
     /// `touchdown_on`, ...), resolved: the record of a run in its JSON files, which the Python
     /// `EpisodeOptions(**settings)` turns back into these options. `physics` names the profile whose
-    /// physics settings these are (`null` if none).
+    /// physics settings these are, `perturbations` the [`Perturbations`] set (each `null` if none).
     pub fn settings(&self) -> serde_json::Map<String, serde_json::Value> {
         let w = &self.sim.world;
         let early = self.early_stop;
@@ -162,6 +229,7 @@ impl EpisodeOptions {
             .map(|p| p.name());
         let v = serde_json::json!({
             "physics": profile,
+            "perturbations": Perturbations::of(self).name(),
             "dt": w.dt,
             "solver_iterations": w.solver_iterations,
             "stabilization_iterations": w.stabilization_iterations,
@@ -207,7 +275,7 @@ impl Default for EpisodeOptions {
             fall_tilt: 0.8,
             max_speed: 100.0,
             touchdown: Touchdown::default(),
-            init_perturbation: 0.01,
+            init_perturbation: Perturbations::NOMINAL.init_perturbation,
             pushes: Vec::new(),
             record_links: true,
             early_stop: None,

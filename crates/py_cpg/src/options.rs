@@ -1,7 +1,7 @@
 //! Walking parameters and episode / simulation options from Python `dict`s: typed access by key, unknown
 //! keys refused; the values are validated in `hsr_sim`.
 
-use hsr_sim::episode::{EarlyStop, EpisodeOptions, Push};
+use hsr_sim::episode::{EarlyStop, EpisodeOptions, Perturbations, Push};
 use hsr_sim::profile::PhysicsProfile;
 use hsr_sim::sim::SimParams;
 use pyo3::prelude::*;
@@ -48,10 +48,25 @@ impl<'a, 'py> Opts<'a, 'py> {
     }
 }
 
+/// The named perturbation sets: name -> `init_perturbation`, `sensor_noise` N, `friction_jitter`.
+#[pyfunction]
+pub fn perturbation_sets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let out = PyDict::new(py);
+    for name in Perturbations::NAMES {
+        let p = Perturbations::named(name).map_err(sim_err)?;
+        let d = PyDict::new(py);
+        d.set_item("init_perturbation", p.init_perturbation)?;
+        d.set_item("sensor_noise", p.sensor_noise)?;
+        d.set_item("friction_jitter", p.friction_jitter)?;
+        out.set_item(name, d)?;
+    }
+    Ok(out)
+}
+
 /// Simulation settings: the `physics` profile (default `accurate`), then `dt` and `solver_iterations`
 /// override the profile's values if given.
-pub fn sim_params_from(o: &mut Opts<'_, '_>) -> PyResult<SimParams> {
-    let d = SimParams::default();
+pub fn sim_params_from(o: &mut Opts<'_, '_>, base: SimParams) -> PyResult<SimParams> {
+    let d = base;
     let mut s = d;
     let physics: String = o.get("physics", PhysicsProfile::default().name().to_string())?;
     let profile: PhysicsProfile = physics.parse().map_err(sim_err)?;
@@ -73,8 +88,13 @@ pub fn sim_params_from(o: &mut Opts<'_, '_>) -> PyResult<SimParams> {
 
 pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
     let mut o = Opts::new(d, "episode");
-    let e = EpisodeOptions::default();
-    let sim = sim_params_from(&mut o)?;
+    // A named perturbation set gives the defaults of its three fields; the fields themselves override it.
+    let mut e = EpisodeOptions::default();
+    let named: Option<String> = o.get("perturbations", None)?;
+    if let Some(name) = named {
+        Perturbations::named(&name).map_err(sim_err)?.apply(&mut e);
+    }
+    let sim = sim_params_from(&mut o, e.sim)?;
     let steps: i64 = o.get("steps", i64::from(e.max_steps))?;
     let pushes: Vec<(f64, f64, [f64; 3])> = o.get("pushes", Vec::new())?;
     let opts = EpisodeOptions {

@@ -127,7 +127,7 @@ impl PySimulation {
         let empty = PyDict::new(py);
         let d = options.unwrap_or(&empty);
         let mut o = Opts::new(d, "simulation");
-        let mut p = sim_params_from(&mut o)?;
+        let mut p = sim_params_from(&mut o, hsr_sim::sim::SimParams::default())?;
         p.stand_height = o.get("stand_height", p.stand_height)?;
         p.world.fixed_base = o.get("fixed_base", p.world.fixed_base)?;
         p.fixed_base_lift = o.get("fixed_base_lift", p.fixed_base_lift)?;

@@ -90,6 +90,12 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="the re-scoring's physics profile (default: accurate, what `cpgwalk walk` replays)",
     )
     s.add_argument(
+        "--perturbations",
+        default=None,
+        metavar="NAME",
+        help="a named perturbation set of every episode (cpgwalk.PERTURBATIONS: nominal, trials; default: nominal)",
+    )
+    s.add_argument(
         "--reevaluate",
         type=int,
         default=0,
@@ -154,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
         resume=args.resume,
         bits=args.bits,
         progress=progress,
-        options=EpisodeOptions(dt=args.dt),
+        options=EpisodeOptions(dt=args.dt, perturbations=args.perturbations),
         model=None if args.model is None else os.fspath(args.model),
     )
     wall = time.perf_counter() - t0
@@ -203,6 +209,7 @@ def replay_settings(result: Any, args: argparse.Namespace) -> dict[str, Any]:
         "physics": physics,
         "max_time": args.max_time,
         "dt": dt,
+        "perturbations": args.perturbations,
         "model": None if args.model is None else os.fspath(args.model),
     }
 

@@ -59,6 +59,12 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     p.add_argument("--max-time", type=float, default=None, metavar="S", help="simulated time limit, s (default: 20)")
     _common.add_model(p)
     _common.add_physics(p, default=None, what="the episode")
+    p.add_argument(
+        "--perturbations",
+        default=None,
+        metavar="NAME",
+        help="a named perturbation set (cpgwalk.PERTURBATIONS: nominal, trials; default: nominal)",
+    )
     p.add_argument("--no-feedback", action="store_true", help="open loop: switch off the sole-force feedback")
     p.add_argument("--no-lateral", action="store_true", help="switch off the lateral hip trajectory (eq. 8)")
     p.add_argument("--json", action="store_true", help="print the result as JSON instead of a table")
@@ -78,7 +84,9 @@ def run(args: argparse.Namespace) -> int:
     args.sink_default_save = str(args.out / RECORDING) if to_out else None
     if not to_out:
         viz.check_sink_args(args)
-    overrides = {k: getattr(args, k) for k in ("max_time", "physics", "dt") if getattr(args, k) is not None}
+    overrides = {
+        k: getattr(args, k) for k in ("max_time", "physics", "dt", "perturbations") if getattr(args, k) is not None
+    }
     model = None if args.model is None else os.fspath(args.model)
 
     t0 = time.perf_counter()

@@ -21,7 +21,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..exceptions import InvalidParameterError
-from ..sim import EpisodeOptions, WalkParams, walk_many
+from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
@@ -52,9 +52,9 @@ class Perturbations:
         friction_jitter: The ground friction (1.0) is multiplied by a uniform draw in [1 - j, 1 + j].
     """
 
-    init_perturbation: float = 0.05
-    sensor_noise: float = 0.5
-    friction_jitter: float = 0.2
+    init_perturbation: float = PERTURBATIONS["trials"]["init_perturbation"]
+    sensor_noise: float = PERTURBATIONS["trials"]["sensor_noise"]
+    friction_jitter: float = PERTURBATIONS["trials"]["friction_jitter"]
 
     def options(self) -> EpisodeOptions:
         """The episode options that apply these perturbations."""
