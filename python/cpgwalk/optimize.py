@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import GenerationRecord, OptimizeResult
 from .exceptions import InvalidParameterError, ParameterTypeError
-from .sim import EpisodeOptions, Model, WalkParams, _model, _params
+from .sim import EpisodeOptions, Model, WalkParams, _model, _options, _params
 
 __all__ = [
     "DEFAULT_BOUNDS",
@@ -72,11 +72,7 @@ def _episode_options(
     """The search's episode options: ``options`` with ``steps``/``max_time``; the physics profile is
     ``physics``, else ``options.physics``, else :data:`SEARCH_PHYSICS`; early ends likewise (default on)."""
     o = options or EpisodeOptions()
-    d = o.to_dict()
-    if steps is not None:
-        d["steps"] = steps
-    if max_time is not None:
-        d["max_time"] = max_time
+    d = _options(o, steps, max_time, {})
     d["physics"] = physics or o.physics or SEARCH_PHYSICS
     d["early_stop"] = next(v for v in (early_stop, o.early_stop, True) if v is not None)
     return d

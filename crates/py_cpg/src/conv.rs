@@ -111,6 +111,12 @@ pub fn rows(obj: &Bound<'_, PyAny>, name: &str, width: usize) -> PyResult<(Vec<f
     }
 }
 
+/// A non-negative integer argument, or an `InvalidParameterError` naming it.
+pub fn count(name: &str, value: i128) -> PyResult<u64> {
+    u64::try_from(value)
+        .map_err(|_| crate::errors::invalid(format!("invalid parameter `{name}` = {value}: must be >= 0")))
+}
+
 /// Every value must be finite: `ValueError` naming `name[i]`, the first bad element (flat index).
 pub fn finite(name: &str, values: &[f64]) -> PyResult<()> {
     cpg_core::error::ensure_all_finite(name, values).map_err(core_err)

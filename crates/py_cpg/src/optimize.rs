@@ -19,6 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::conv;
+use crate::conv::count;
 use crate::errors::core_err;
 use crate::errors::sim_err;
 use crate::model::{PyModel, model_arg};
@@ -27,12 +28,6 @@ use crate::records::{PyGenerationRecord, PyOptimizeResult};
 
 // The same parser of episode options as `walk`, so both bindings agree.
 use crate::options::{Opts, options_from};
-
-/// A non-negative integer argument, or a `ValueError` naming it.
-fn count(name: &str, value: i128) -> PyResult<u64> {
-    u64::try_from(value)
-        .map_err(|_| crate::errors::invalid(format!("invalid parameter `{name}` = {value}: must be >= 0")))
-}
 
 fn names_from(names: Option<Vec<String>>) -> PyResult<Vec<ParamName>> {
     match names {

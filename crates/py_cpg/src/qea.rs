@@ -150,42 +150,8 @@ impl PyQea {
         max_evaluations: Option<i128>,
         target: Option<f64>,
     ) -> PyResult<&'static str> {
-        let termination = Termination {
-            generations: generations.map(|g| unsigned("generations", g, u64::MAX)).transpose()?,
-            max_evaluations: max_evaluations
-                .map(|m| unsigned("max_evaluations", m, u64::MAX))
-                .transpose()?,
-            target,
-        };
-        let mut error: Option<PyErr> = None;
-        let evaluate_all = |xs: &[Vec<f64>]| -> PyResult<Vec<f64>> {
-            py.check_signals()?;
-            xs.iter()
-                .map(|x| {
-                    let value = f.call1((PyArray1::from_slice(py, x),))?;
-                    value.extract::<f64>().map_err(|_| {
-                        let kind = value
-                            .get_type()
-                            .name()
-                            .map_or_else(|_| "?".to_string(), |n| n.to_string());
-                        crate::errors::wrong_type(format!("the objective must return a float, got {kind}"))
-                    })
-                })
-                .collect()
-        };
-        let reason = self
-            .inner
-            .run_with(
-                &termination,
-                None,
-                |xs| evaluate_all(xs).map_err(|e| error = Some(e)).ok(),
-                |_| {},
-            )
-            .map_err(core_err)?;
-        match error {
-            Some(e) => Err(e),
-            None => Ok(reason.as_str()),
-        }
+        self.run_until(py, f, generations, max_evaluations, target)
+            .map(StopReason::as_str)
     }
 
     /// Generations told so far (the index of the population `ask()` returns).
@@ -270,12 +236,56 @@ impl PyQea {
     }
 }
 
-fn qea_result(py: Python<'_>, q: &Qea, reason: StopReason) -> PyResult<PyQeaResult> {
-    if q.generation() == 0 {
-        return Err(crate::errors::invalid(
-            "no generation has been evaluated yet: there is no result",
-        ));
+impl PyQea {
+    /// Runs generations calling `f` until a criterion holds; the stop reason.
+    fn run_until(
+        &mut self,
+        py: Python<'_>,
+        f: Bound<'_, PyAny>,
+        generations: Option<i128>,
+        max_evaluations: Option<i128>,
+        target: Option<f64>,
+    ) -> PyResult<StopReason> {
+        let termination = Termination {
+            generations: generations.map(|g| unsigned("generations", g, u64::MAX)).transpose()?,
+            max_evaluations: max_evaluations
+                .map(|m| unsigned("max_evaluations", m, u64::MAX))
+                .transpose()?,
+            target,
+        };
+        let mut error: Option<PyErr> = None;
+        let evaluate_all = |xs: &[Vec<f64>]| -> PyResult<Vec<f64>> {
+            py.check_signals()?;
+            xs.iter()
+                .map(|x| {
+                    let value = f.call1((PyArray1::from_slice(py, x),))?;
+                    value.extract::<f64>().map_err(|_| {
+                        let kind = value
+                            .get_type()
+                            .name()
+                            .map_or_else(|_| "?".to_string(), |n| n.to_string());
+                        crate::errors::wrong_type(format!("the objective must return a float, got {kind}"))
+                    })
+                })
+                .collect()
+        };
+        let reason = self
+            .inner
+            .run_with(
+                &termination,
+                None,
+                |xs| evaluate_all(xs).map_err(|e| error = Some(e)).ok(),
+                |_| {},
+            )
+            .map_err(core_err)?;
+        match error {
+            Some(e) => Err(e),
+            None => Ok(reason),
+        }
     }
+}
+
+fn qea_result(py: Python<'_>, q: &Qea, reason: StopReason) -> PyResult<PyQeaResult> {
     let r = q.result(reason).map_err(core_err)?;
     PyQeaResult::new(
         py,
@@ -335,12 +345,7 @@ fn qea_minimize(
         h_epsilon,
         gray,
     )?;
-    let reason = q.run(py, f, generations, max_evaluations, target)?;
-    let reason = match reason {
-        "target" => StopReason::Target,
-        "evaluations" => StopReason::Evaluations,
-        _ => StopReason::Generations,
-    };
+    let reason = q.run_until(py, f, generations, max_evaluations, target)?;
     qea_result(py, &q.inner, reason)
 }
 

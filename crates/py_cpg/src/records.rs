@@ -545,7 +545,14 @@ impl PyOptimizeResult {
                 )
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let me = r.rescored.iter().find(|c| c.x == r.x);
+        // The result is one of the re-scored candidates (when there was re-scoring): its record, shared.
+        let (rescore_fun, rescore_metrics) = match r.rescored.iter().position(|c| c.x == r.x) {
+            Some(i) => {
+                let c = rescored[i].get();
+                (Some(c.fun), Some(c.metrics.clone_ref(py)))
+            }
+            None => (None, None),
+        };
         Ok(PyOptimizeResult {
             x: frozen(conv::pyarray1(py, r.x.clone()))?,
             fun: r.fitness,
@@ -560,10 +567,8 @@ impl PyOptimizeResult {
             metrics: Py::new(py, PyMetrics::new(report::candidate_metrics(&r.best)))?,
             episodes: episodes(py, &r.best)?,
             rescored,
-            rescore_fun: me.map(|c| c.score.fitness),
-            rescore_metrics: me
-                .map(|c| Py::new(py, PyMetrics::new(report::candidate_metrics(&c.score))))
-                .transpose()?,
+            rescore_fun,
+            rescore_metrics,
             reevaluation_fun: r.reevaluated.as_ref().map(|c| c.fitness),
             reevaluation_fall_rate: r.reevaluated.as_ref().map(report::fall_rate),
             reevaluation_metrics: r

@@ -41,14 +41,10 @@ fn walk_many(
     params: Vec<Py<PyWalkParams>>,
     options: &Bound<'_, PyDict>,
     seeds: Vec<u64>,
-    threads: Option<i64>,
+    threads: Option<i128>,
     model: Option<&Bound<'_, PyModel>>,
 ) -> PyResult<Vec<PyRollout>> {
-    let threads = match threads {
-        None => 0,
-        Some(t) => usize::try_from(t)
-            .map_err(|_| crate::errors::invalid(format!("invalid parameter `threads` = {t}: must be >= 0")))?,
-    };
+    let threads = threads.map_or(Ok(0), |t| crate::conv::count("threads", t))? as usize;
     if params.len() != seeds.len() {
         return Err(crate::errors::invalid(format!(
             "`params` and `seeds` must have the same length, got {} and {}",

@@ -146,9 +146,13 @@ impl Qea {
     ///
     /// Errors: no generation has been evaluated yet.
     pub fn result(&self, reason: StopReason) -> Result<QeaResult> {
-        let best = self
-            .best()
-            .ok_or_else(|| Error::Numerical("no generation was evaluated, there is no best solution".into()))?;
+        let best = self.best().ok_or_else(|| {
+            Error::invalid(
+                "generation",
+                0,
+                "no generation has been evaluated yet: there is no result",
+            )
+        })?;
         Ok(QeaResult {
             best,
             generations: self.generation,
