@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import GenerationRecord, OptimizeResult
 from .exceptions import InvalidParameterError, ParameterTypeError
+from .parallel import evaluator_for
 from .sim import EpisodeOptions, Model, WalkParams, _model, _options, _params
 
 __all__ = [
@@ -143,6 +144,8 @@ def optimize(
     progress: Callable[[GenerationRecord], Any] | None = None,
     options: EpisodeOptions | None = None,
     model: Model | str | os.PathLike[str] | None = None,
+    seed_schedule: str = "run",
+    executor: Any = None,
 ) -> OptimizeResult:
     """Optimizes the CPG's walking parameters with the QEA on eq. (15) of simulated episodes.
 
@@ -184,6 +187,14 @@ def optimize(
         options: Episode options (noise, pushes, ``dt``, ...); ``steps``/``max_time``/``physics``/``early_stop``
             take precedence.
         model: A :class:`~cpgwalk.sim.Model`, a URDF path, or ``None`` for the built-in robot.
+        seed_schedule: Which seeds a generation's candidates share (common random numbers within a
+            generation either way): ``"run"``, the same ``seed + 0 .. K - 1`` in every generation (a fitness is
+            a pure function of the candidate); ``"generation"``, fresh seeds ``seed + g K + 0 .. K - 1`` in
+            generation g, so the search cannot fit one set of perturbation draws (re-scoring and the result's
+            episodes use generation 0's). Recorded in ``settings["seed_schedule"]``.
+        executor: Where the episodes run (:mod:`cpgwalk.parallel`): ``None`` for Rust threads here, a
+            :class:`concurrent.futures.Executor`, ``"ray"`` / ``"ray:ADDRESS"`` or a
+            :class:`~cpgwalk.parallel.RayEvaluator`. The result is the same, bit for bit, on every backend.
 
     Returns:
         The :class:`OptimizeResult`. Ctrl-C stops the run cleanly between generations and returns the best so
@@ -199,30 +210,36 @@ def optimize(
     search = _episode_options(options, steps, max_time, physics, early_stop)
     rescore = _rescore_options(search, rescore_physics) if rescore_top else None
     fresh = _rescore_options(search, rescore_physics) if reevaluate else None
-    return _core.optimize_walk(
-        None if params is None else _params(params),
-        search,
-        names=_names_arg(names),
-        bounds=_bounds_arg(bounds),
-        kx=kx,
-        ky=ky,
-        fall_penalty=fall_penalty,
-        episodes_per_candidate=episodes_per_candidate,
-        generations=generations,
-        population=population,
-        bits=bits,
-        seed=seed,
-        threads=threads,
-        qea_options=None if qea_options is None else dict(qea_options),
-        checkpoint=None if checkpoint is None else os.fspath(checkpoint),
-        resume=None if resume is None else os.fspath(resume),
-        progress=progress,
-        model=_model(model),
-        rescore_top=rescore_top,
-        rescore_options=rescore,
-        reevaluate=reevaluate,
-        reevaluate_options=fresh,
-    )
+    evaluator, close = evaluator_for(executor)
+    try:
+        return _core.optimize_walk(
+            None if params is None else _params(params),
+            search,
+            names=_names_arg(names),
+            bounds=_bounds_arg(bounds),
+            kx=kx,
+            ky=ky,
+            fall_penalty=fall_penalty,
+            episodes_per_candidate=episodes_per_candidate,
+            generations=generations,
+            population=population,
+            bits=bits,
+            seed=seed,
+            threads=threads,
+            qea_options=None if qea_options is None else dict(qea_options),
+            checkpoint=None if checkpoint is None else os.fspath(checkpoint),
+            resume=None if resume is None else os.fspath(resume),
+            progress=progress,
+            model=_model(model),
+            rescore_top=rescore_top,
+            rescore_options=rescore,
+            reevaluate=reevaluate,
+            reevaluate_options=fresh,
+            seed_schedule=seed_schedule,
+            evaluator=evaluator,
+        )
+    finally:
+        close()
 
 
 def walking_objective(
@@ -243,6 +260,7 @@ def walking_objective(
     threads: int | None = None,
     options: EpisodeOptions | None = None,
     model: Model | str | os.PathLike[str] | None = None,
+    executor: Any = None,
 ) -> NDArray[np.float64]:
     """Eq. (15) of each row of ``x``, simulated in parallel in Rust: the objective :func:`optimize` minimises.
 
@@ -253,6 +271,7 @@ def walking_objective(
 
     Args:
         x: Candidates, shape (n, D), each row inside ``bounds``.
+        executor: Where the episodes run, as for :func:`optimize`.
 
     Returns:
         Fitness per row, shape (n,) (lower is better; always finite).
@@ -261,17 +280,22 @@ def walking_objective(
         ValueError: Wrong shape, a value outside the bounds or not finite (naming the row and name), or an
             invalid argument as in :func:`optimize`.
     """
-    return _core.walking_objective(
-        x,
-        None if params is None else _params(params),
-        _episode_options(options, steps, max_time, physics, early_stop),
-        names=_names_arg(names),
-        bounds=_bounds_arg(bounds),
-        kx=kx,
-        ky=ky,
-        fall_penalty=fall_penalty,
-        episodes_per_candidate=episodes_per_candidate,
-        seed=seed,
-        threads=threads,
-        model=_model(model),
-    )
+    evaluator, close = evaluator_for(executor)
+    try:
+        return _core.walking_objective(
+            x,
+            None if params is None else _params(params),
+            _episode_options(options, steps, max_time, physics, early_stop),
+            names=_names_arg(names),
+            bounds=_bounds_arg(bounds),
+            kx=kx,
+            ky=ky,
+            fall_penalty=fall_penalty,
+            episodes_per_candidate=episodes_per_candidate,
+            seed=seed,
+            threads=threads,
+            model=_model(model),
+            evaluator=evaluator,
+        )
+    finally:
+        close()

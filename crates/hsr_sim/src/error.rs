@@ -42,6 +42,10 @@ pub enum Error {
         /// What is wrong with it.
         reason: String,
     },
+    /// Episodes simulated elsewhere (an [`crate::optimize::EpisodeEvaluator`]: processes, Ray actors)
+    /// could not be scored: a worker failed, or answered something that is not a score.
+    #[error("episode evaluation failed: {0}")]
+    Evaluation(String),
     /// A parameter is out of its valid range or not finite (from this crate or from `cpg_core`).
     #[error(transparent)]
     Core(#[from] cpg_core::Error),

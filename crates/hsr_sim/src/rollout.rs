@@ -34,6 +34,20 @@ impl EndReason {
             EndReason::Falling => "falling",
         }
     }
+
+    /// The end reason named `name` ([`Self::as_str`]); `None` for any other text.
+    pub fn parse(name: &str) -> Option<Self> {
+        [
+            EndReason::Steps,
+            EndReason::Fall,
+            EndReason::TimeLimit,
+            EndReason::NumericalFailure,
+            EndReason::Stalled,
+            EndReason::Falling,
+        ]
+        .into_iter()
+        .find(|e| e.as_str() == name)
+    }
 }
 
 /// A detected step: a touchdown of the swing foot.
@@ -121,6 +135,34 @@ impl Metrics {
             self.ik_limit_clamps as f64,
             self.torque_limited_steps as f64,
         ]
+    }
+
+    /// The metrics of [`Self::values`] (episodes scored elsewhere and sent back). Errors name the first
+    /// count that is not a non-negative integer.
+    pub fn from_values(v: &[f64; 14]) -> crate::Result<Self> {
+        fn count<T: TryFrom<u64>>(name: &str, x: f64) -> crate::Result<T> {
+            let bad = || crate::Error::invalid(name, x, "must be a non-negative integer");
+            if !(x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53)) {
+                return Err(bad());
+            }
+            T::try_from(x as u64).map_err(|_| bad())
+        }
+        Ok(Metrics {
+            steps: count("steps", v[0])?,
+            t1: v[1],
+            distance: v[2],
+            t1_over_d: v[3],
+            mean_speed: v[4],
+            perr_sum: v[5],
+            perr_max: v[6],
+            heading_drift: v[7],
+            commanded_speed: v[8],
+            speed_ratio: v[9],
+            duration: v[10],
+            ik_reach_clamps: count("ik_reach_clamps", v[11])?,
+            ik_limit_clamps: count("ik_limit_clamps", v[12])?,
+            torque_limited_steps: count("torque_limited_steps", v[13])?,
+        })
     }
 
     /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on

@@ -46,6 +46,7 @@ pub fn sim_err(e: hsr_sim::Error) -> PyErr {
         E::Read { .. } | E::MissingJoint(_) | E::MissingSensor(_) | E::InvalidModel { .. } => {
             ModelError::new_err(e.to_string())
         }
+        E::Evaluation(_) => SimulationError::new_err(e.to_string()),
         E::Core(c) => core_err(c),
     }
 }

@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 mod analysis;
 mod conv;
 mod errors;
+mod evaluator;
 mod feedback;
 mod generator;
 mod ik;
@@ -36,5 +37,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     simulation::register(m)?;
     optimize::register(m)?;
+    evaluator::register(m)?;
     Ok(())
 }

@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use cpg_core::fitness::FitnessWeights;
 use cpg_core::qea::{QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
-    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, OptimizeOptions, ParamName, Reevaluate, Rescore, SearchSpace,
-    WalkingObjective, optimize, resolve_bounds,
+    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, EpisodeEvaluator, OptimizeOptions, ParamName, PoolEvaluator, Reevaluate,
+    Rescore, SearchSpace, SeedSchedule, WalkingObjective, optimize_on, resolve_bounds,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -22,6 +22,7 @@ use crate::conv;
 use crate::conv::count;
 use crate::errors::core_err;
 use crate::errors::sim_err;
+use crate::evaluator::PyEvaluator;
 use crate::model::{PyModel, model_arg};
 use crate::params::PyWalkParams;
 use crate::records::{PyGenerationRecord, PyOptimizeResult};
@@ -54,7 +55,7 @@ fn bounds_from(names: &[ParamName], overrides: Option<Vec<(String, (f64, f64))>>
 
 /// The objective every entry point builds the same way.
 #[allow(clippy::too_many_arguments)]
-fn objective_from(
+pub(crate) fn objective_from(
     params: Option<&Bound<'_, PyWalkParams>>,
     options: &Bound<'_, PyDict>,
     names: Option<Vec<String>>,
@@ -131,7 +132,7 @@ fn qea_from(
 #[pyo3(signature = (params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
     qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
-    rescore_options = None, reevaluate = 0, reevaluate_options = None))]
+    rescore_options = None, reevaluate = 0, reevaluate_options = None, seed_schedule = None, evaluator = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -157,7 +158,10 @@ fn optimize_walk<'py>(
     rescore_options: Option<&Bound<'py, PyDict>>,
     reevaluate: i128,
     reevaluate_options: Option<&Bound<'py, PyDict>>,
+    seed_schedule: Option<String>,
+    evaluator: Option<Py<PyAny>>,
 ) -> PyResult<PyOptimizeResult> {
+    let schedule: SeedSchedule = seed_schedule.as_deref().unwrap_or("run").parse().map_err(sim_err)?;
     let objective = objective_from(
         params,
         options,
@@ -169,7 +173,8 @@ fn optimize_walk<'py>(
         episodes_per_candidate,
         seed,
         model,
-    )?;
+    )?
+    .with_schedule(schedule);
     let (qea, termination) = qea_from(population, bits, seed, generations, qea_options)?;
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
     let resume = resume.map(|p| Checkpoint::read(&p)).transpose().map_err(sim_err)?;
@@ -208,27 +213,42 @@ fn optimize_walk<'py>(
     };
     let stop = AtomicBool::new(false);
     let mut callback_error: Option<PyErr> = None;
-    let result = py
-        .detach(|| {
-            optimize(&objective, &opts, resume, Some(&stop), |q| {
-                Python::attach(|py| {
-                    let outcome = py.check_signals().and_then(|()| match &progress {
-                        Some(f) => match q.history().last() {
-                            Some(r) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
-                            None => Ok(()),
-                        },
+    let mut remote = evaluator.map(|f| PyEvaluator::new(f, objective.model()));
+    let pool = if remote.is_none() {
+        Some(thread_pool(threads).map_err(core_err)?)
+    } else {
+        None
+    };
+    let mut local = pool.as_ref().map(PoolEvaluator);
+    let evaluator: &mut (dyn EpisodeEvaluator + Send) = match (&mut remote, &mut local) {
+        (Some(r), _) => r,
+        (None, Some(l)) => l,
+        (None, None) => unreachable!("a pool is built when there is no evaluator"),
+    };
+    let result = py.detach(|| {
+        optimize_on(&objective, &opts, resume, Some(&stop), &mut *evaluator, |q| {
+            Python::attach(|py| {
+                let outcome = py.check_signals().and_then(|()| match &progress {
+                    Some(f) => match q.history().last() {
+                        Some(r) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
                         None => Ok(()),
-                    });
-                    if let Err(e) = outcome {
-                        stop.store(true, Ordering::Relaxed);
-                        if !e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                            callback_error = Some(e);
-                        }
-                    }
+                    },
+                    None => Ok(()),
                 });
-            })
+                if let Err(e) = outcome {
+                    stop.store(true, Ordering::Relaxed);
+                    if !e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                        callback_error = Some(e);
+                    }
+                }
+            });
         })
-        .map_err(sim_err)?;
+    });
+    let result = match result {
+        Ok(r) => r,
+        // The worker's own exception (a model it cannot load, a Ctrl-C while waiting for it), not a copy.
+        Err(e) => return Err(remote.and_then(|r| r.error).unwrap_or_else(|| sim_err(e))),
+    };
     if let Some(e) = callback_error {
         return Err(e);
     }
@@ -244,7 +264,7 @@ fn optimize_walk<'py>(
 /// Eq. (15) of each row of `x` (n, D) in parallel, with the same code path as the optimization.
 #[pyfunction]
 #[pyo3(signature = (x, params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
-    episodes_per_candidate = None, seed = 0, threads = None, model = None))]
+    episodes_per_candidate = None, seed = 0, threads = None, model = None, evaluator = None))]
 #[allow(clippy::too_many_arguments)]
 fn walking_objective<'py>(
     py: Python<'py>,
@@ -260,6 +280,7 @@ fn walking_objective<'py>(
     seed: i128,
     threads: Option<i128>,
     model: Option<&Bound<'py, PyModel>>,
+    evaluator: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let objective = objective_from(
         params,
@@ -278,8 +299,17 @@ fn walking_objective<'py>(
     let (data, [rows, _]) = conv::matrix(x, "x", None, Some(dim))?;
     let xs: Vec<Vec<f64>> = data.chunks(dim.max(1)).take(rows).map(<[f64]>::to_vec).collect();
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
-    let pool = thread_pool(threads).map_err(core_err)?;
-    let f = py.detach(|| objective.evaluate_checked(&xs, &pool)).map_err(sim_err)?;
+    let f = match evaluator {
+        Some(f) => {
+            let mut remote = PyEvaluator::new(f, objective.model());
+            let r = py.detach(|| objective.evaluate_checked_on(&xs, &mut remote));
+            r.map_err(|e| remote.error.take().unwrap_or_else(|| sim_err(e)))?
+        }
+        None => {
+            let pool = thread_pool(threads).map_err(core_err)?;
+            py.detach(|| objective.evaluate_checked(&xs, &pool)).map_err(sim_err)?
+        }
+    };
     Ok(conv::pyarray1(py, f))
 }
 

@@ -97,6 +97,31 @@ def add_threads(parser: argparse.ArgumentParser | Any, *, what: str = "worker th
     )
 
 
+def add_ray(parser: argparse.ArgumentParser | Any) -> None:
+    """``--ray [ADDRESS]``: simulate the optimizations' episodes on Ray actors (:mod:`cpgwalk.parallel`)."""
+    parser.add_argument(
+        "--ray",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="ADDRESS",
+        help=(
+            "simulate the episodes on Ray actors, one core each (pip install 'cpgwalk[ray]'): on the cluster at "
+            "ADDRESS (auto, ray://host:10001, ...), else RAY_ADDRESS, else a local Ray; the results are the same"
+        ),
+    )
+
+
+def executor_of(args: argparse.Namespace) -> str | None:
+    """The ``executor=`` argument of ``--ray [ADDRESS]`` (``None``: threads in this process)."""
+    address = getattr(args, "ray", None)
+    if address is None:
+        return None
+    if not address:
+        return "ray"
+    return address if address.startswith("ray://") else f"ray:{address}"
+
+
 def default_out(command: str) -> Path:
     """The output directory of ``command`` when ``--out`` is not given (see :data:`OUT_RULE`)."""
     return RUNS_DIR / command

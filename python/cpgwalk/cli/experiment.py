@@ -32,6 +32,8 @@ _OPTIMIZATION_FLAGS = (
 _METAVARS = {"runs": "R", "generations": "G", "population": "P", "kx": "KX"}
 #: Flags copied into the Config field of the same name when given.
 _CONFIG_FLAGS = ("trials", "out", "threads", "seed", "max_time", "physics", "dt")
+#: Flags of some experiments only, copied likewise when given.
+_OPTIONAL_CONFIG_FLAGS = ("episodes_per_candidate", "search_perturbations", "seed_schedule")
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argparse.ArgumentParser:
@@ -86,6 +88,26 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                     "0: the optimizer's default bounds"
                 ),
             )
+        if "seed_schedule" in fields:
+            q.add_argument(
+                "--episodes-per-candidate",
+                type=int,
+                default=None,
+                metavar="K",
+                help=f"episodes of the robust fitness per candidate (default: {defaults.episodes_per_candidate})",
+            )
+            q.add_argument(
+                "--search-perturbations",
+                default=None,
+                metavar="NAME",
+                help=f"perturbation set of the search's episodes (default: {defaults.search_perturbations})",
+            )
+            q.add_argument(
+                "--seed-schedule",
+                choices=("run", "generation"),
+                default=None,
+                help=f"episode seeds of the search (see cpgwalk optimize; default: {defaults.seed_schedule})",
+            )
         elif "ky" in fields:
             q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {defaults.ky:g})")
         q.set_defaults(handler=run)
@@ -98,6 +120,8 @@ def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"{what} (default: {defaults.trials})")
     _common.add_out(q, f"experiment-{name}")
     _common.add_threads(q, what="simulation threads (the results do not depend on it)")
+    if optimizes:
+        _common.add_ray(q)
     q.add_argument("--seed", type=int, default=None, metavar="S", help=f"first seed (default: {defaults.seed})")
     q.add_argument(
         "--max-time",
@@ -124,6 +148,7 @@ def config_from(args: argparse.Namespace) -> Any:
     from ..experiments import get
 
     changes: dict[str, Any] = {k: getattr(args, k) for k in _CONFIG_FLAGS if getattr(args, k) is not None}
+    changes |= {k: v for k in _OPTIONAL_CONFIG_FLAGS if (v := getattr(args, k, None)) is not None}
     if args.model is not None:
         changes["model"] = str(args.model)
     for flag, field, _, _ in _OPTIMIZATION_FLAGS:
@@ -154,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
 
     config = config_from(args)
     t0 = time.perf_counter()
-    result = get(args.experiment).run(config, log=_log)
+    result = get(args.experiment).run(config, log=_log, executor=_common.executor_of(args))
     print(result.text())
     print(f"cpgwalk experiment {args.experiment}: done in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0

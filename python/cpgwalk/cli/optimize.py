@@ -55,6 +55,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     q.add_argument("--bits", type=int, default=16, help="bits per parameter (default: 16)")
     q.add_argument("--seed", type=int, default=0, help="run seed; episode seeds are seed, seed+1, ... (default: 0)")
     _common.add_threads(q, what="worker threads simulating the population")
+    _common.add_ray(q)
     s = p.add_argument_group("search space and episodes")
     _common.add_params(s, what="base parameters, supplying every field not optimized")
     s.add_argument("--names", metavar="AX,AY,...", default=None, help="optimized fields (default: the paper's 8)")
@@ -66,6 +67,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="override a default bound (cm for ax, ay, az, zc); repeatable",
     )
     s.add_argument("--episodes-per-candidate", type=int, default=1, metavar="K", help="episodes averaged (default: 1)")
+    s.add_argument(
+        "--seed-schedule",
+        choices=("run", "generation"),
+        default="run",
+        help="episode seeds: the same K in every generation (run) or fresh K per generation, shared by its "
+        "candidates (generation) (default: run)",
+    )
     s.add_argument("--steps", type=int, default=15, help="steps of a complete episode (default: 15)")
     s.add_argument("--max-time", type=float, default=None, metavar="S", help="episode time limit, s (default: 20)")
     _common.add_model(s)
@@ -137,7 +145,48 @@ def run(args: argparse.Namespace) -> int:
             viz.log_optimization({c: np.asarray([getattr(record, c)]) for c in HISTORY_COLUMNS}, rec)
 
     t0 = time.perf_counter()
-    result = optimize(
+    try:
+        result = _optimize(args, optimize, base, bounds, names, out, progress, EpisodeOptions)
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        print(
+            "interrupted while the workers simulated a generation: the checkpoint holds the last complete one; "
+            f"continue with --resume {out / 'checkpoint.json'}",
+            file=sys.stderr,
+        )
+        return 130
+    wall = time.perf_counter() - t0
+    if bar is not None:
+        bar.close()
+    best = out / "best.json"
+    result.save(best)
+    written = [best, write_history_csv(result.history, out / "history.csv")]
+    written.append(plot_fitness(result.history, out / "fitness.png", title=_title(result, args)))
+    replay = replay_settings(result, args)
+    if rec is not None:
+        viz.log_rollout(walk(result.params, **{k: v for k, v in replay.items() if v is not None}), rec)
+        _common.close_recording(rec, args)
+    print(summary(result, args, wall, written, replay=replay_command(best, replay)))
+    if result.stop_reason == "stopped":
+        resume = out / "checkpoint.json"
+        print(f"interrupted: the best so far is written; continue with --resume {resume}", file=sys.stderr)
+        return 130
+    return 0
+
+
+def _optimize(
+    args: argparse.Namespace,
+    optimize: Any,
+    base: Any,
+    bounds: Any,
+    names: Any,
+    out: Path,
+    progress: Any,
+    episode_options: Any,
+) -> Any:
+    """The :func:`cpgwalk.optimize` call of the parsed arguments."""
+    return optimize(
         kx=args.kx,
         ky=args.ky,
         fall_penalty=args.fall_penalty,
@@ -160,26 +209,11 @@ def run(args: argparse.Namespace) -> int:
         resume=args.resume,
         bits=args.bits,
         progress=progress,
-        options=EpisodeOptions(dt=args.dt, perturbations=args.perturbations),
+        options=episode_options(dt=args.dt, perturbations=args.perturbations),
         model=None if args.model is None else os.fspath(args.model),
+        seed_schedule=args.seed_schedule,
+        executor=_common.executor_of(args),
     )
-    wall = time.perf_counter() - t0
-    if bar is not None:
-        bar.close()
-    best = out / "best.json"
-    result.save(best)
-    written = [best, write_history_csv(result.history, out / "history.csv")]
-    written.append(plot_fitness(result.history, out / "fitness.png", title=_title(result, args)))
-    replay = replay_settings(result, args)
-    if rec is not None:
-        viz.log_rollout(walk(result.params, **{k: v for k, v in replay.items() if v is not None}), rec)
-        _common.close_recording(rec, args)
-    print(summary(result, args, wall, written, replay=replay_command(best, replay)))
-    if result.stop_reason == "stopped":
-        resume = out / "checkpoint.json"
-        print(f"interrupted: the best so far is written; continue with --resume {resume}", file=sys.stderr)
-        return 130
-    return 0
 
 
 def _parse_bounds(items: list[str]) -> dict[str, tuple[float, float]] | None:

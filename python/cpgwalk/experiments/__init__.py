@@ -12,6 +12,7 @@ Example:
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from types import ModuleType
 from typing import Any
@@ -36,9 +37,15 @@ class Experiment:
         """The experiment's ``Config`` dataclass."""
         return self.module.Config  # type: ignore[no-any-return]
 
-    def run(self, config: Any = None, *, log: Log | None = None) -> Result:
-        """Runs the experiment with ``config`` (``None``: the default size); ``log`` receives progress lines."""
-        return self.module.run(config, log=log)  # type: ignore[no-any-return]
+    def run(self, config: Any = None, *, log: Log | None = None, executor: Any = None) -> Result:
+        """Runs the experiment with ``config`` (``None``: the default size); ``log`` receives progress lines;
+        ``executor`` is where the optimizations' episodes run (:mod:`cpgwalk.parallel`; experiments without
+        optimizations simulate their trials on threads here)."""
+        if executor is None:
+            return self.module.run(config, log=log)  # type: ignore[no-any-return]
+        if "executor" not in inspect.signature(self.module.run).parameters:
+            raise InvalidParameterError(f"experiment {self.name} runs no optimization: it has no executor option")
+        return self.module.run(config, log=log, executor=executor)  # type: ignore[no-any-return]
 
 
 #: The experiments, by name, in the paper's order.

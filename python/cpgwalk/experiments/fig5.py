@@ -1,10 +1,13 @@
 """Fig. 5: optimizations with kx 500 and ky 100 vs 200, and the velocity and lateral error of their results.
 
-Each ky gets a few QEA runs (seeds S, S + 1, ...; the same seeds for every ky, so run r of each starts
-from the same random population), searching around the walk gait. Each run's best gait is then
-re-evaluated on fresh perturbed episodes (seeds from 10000 + S). The unit of the comparison is the run: a
-ky's velocity is the mean over its runs of each run's mean over its trials, and the claims are judged on
-the differences between runs of equal seed.
+Each ky gets R QEA runs (seeds S, S + 1, ...; the same seeds for every ky, so run r of each starts
+from the same random population), searching around the walk gait with a robust fitness: each candidate is
+scored on K perturbed episodes (the ``trials`` perturbation set by default), fresh every generation and
+shared by its candidates (common random numbers). Each run's best gait is then re-evaluated on fresh
+perturbed episodes (seeds from 10000 + S). The unit of the comparison is the run: a ky's velocity is the
+mean over its runs of each run's mean over its trials, and the claims are judged on the differences between
+runs of equal seed. The default size (20 runs per ky, 10 trials) takes about 70 min on 2 cores; the
+episodes can run on Ray (``--ray [ADDRESS]``) with the same result.
 """
 
 from __future__ import annotations
@@ -13,12 +16,14 @@ import itertools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..exceptions import InvalidParameterError
 from ..optimize import DEFAULT_NAMES
-from ..sim import WalkParams
+from ..parallel import evaluator_for
+from ..sim import EpisodeOptions, WalkParams
 from . import optruns, render
 from .common import (
     CONFIG_JSON,
@@ -84,7 +89,11 @@ class Config:
             the optimizer's default bounds): a local search among walking gaits, so that a small budget
             compares what ky trades rather than the luck of finding any walking gait. ``None``: the
             optimizer's default bounds.
-        episodes_per_candidate: Episodes averaged per candidate during the optimization.
+        episodes_per_candidate: Episodes K averaged per candidate during the optimization (the robust fitness).
+        search_perturbations: The named perturbation set (:data:`cpgwalk.sim.PERTURBATIONS`) of the search's
+            episodes.
+        seed_schedule: ``"generation"`` (fresh episode seeds every generation, shared by its candidates) or
+            ``"run"`` (the same K seeds throughout); see :func:`cpgwalk.optimize`.
         steps: Episodes end after this many steps.
         max_time: Episode time limit, s (optimization and re-evaluation).
         seed: First optimization seed; re-evaluation seeds start at ``EVAL_SEED_OFFSET + seed``.
@@ -100,14 +109,16 @@ class Config:
 
     kx: float = 500.0
     kys: tuple[float, ...] = (100.0, 200.0)
-    runs: int = 4
+    runs: int = 20
     generations: int = 8
     population: int = 10
-    trials: int = 5
+    trials: int = 10
     base: str = "walk"
     names: tuple[str, ...] | None = None
     search_box: float | None = 0.25
-    episodes_per_candidate: int = 1
+    episodes_per_candidate: int = 3
+    search_perturbations: str = "trials"
+    seed_schedule: str = "generation"
     steps: int = 15
     max_time: float = 20.0
     seed: int = 0
@@ -124,8 +135,11 @@ def group_label(i: int, kx: float, ky: float) -> str:
     return f"{chr(ord('A') + i)}: kx {kx:g}, ky {ky:g}"
 
 
-def run(config: Config | None = None, *, log: Log | None = None) -> Result:
-    """Runs every optimization, re-evaluates each best gait, writes the CSVs, then the figures and summary."""
+def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
+    """Runs every optimization, re-evaluates each best gait, writes the CSVs, then the figures and summary.
+
+    ``executor``: where the optimizations' episodes run (see :mod:`cpgwalk.parallel`; one Ray evaluator
+    serves every run); the results do not depend on it."""
     c = config or Config()
     check_count("runs", c.runs, 2)
     check_count("trials", c.trials, 2)
@@ -134,28 +148,11 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
     names = c.names or DEFAULT_NAMES
     bounds = None if c.search_box is None else optruns.local_box(WalkParams.preset(c.base), names, c.search_box)
     outcomes = []
-    for i, ky in enumerate(c.kys):
-        for r in range(c.runs):
-            outcomes.append(
-                optruns.optimize_run(
-                    group_label(i, c.kx, ky),
-                    r,
-                    c.seed + r,
-                    log,
-                    kx=c.kx,
-                    ky=ky,
-                    generations=c.generations,
-                    population=c.population,
-                    threads=c.threads,
-                    params=c.base,
-                    names=names,
-                    bounds=bounds,
-                    episodes_per_candidate=c.episodes_per_candidate,
-                    steps=c.steps,
-                    max_time=c.max_time,
-                    **optruns.setup_kwargs(c.model, c.physics),
-                )
-            )
+    evaluator, close = evaluator_for(executor)
+    try:
+        outcomes = _optimize_all(c, names, bounds, log, evaluator)
+    finally:
+        close()
     kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
     conditions = [
         Condition(
@@ -193,6 +190,8 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
                 base=c.base,
                 search_box=c.search_box,
                 episodes_per_candidate=c.episodes_per_candidate,
+                search_perturbations=c.search_perturbations,
+                seed_schedule=c.seed_schedule,
             )
             for o in outcomes
         ],
@@ -200,6 +199,37 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
     write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
     write_config(out / CONFIG_JSON, c)
     return report_from_csv(out)
+
+
+def _optimize_all(c: Config, names: Any, bounds: Any, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
+    """Every optimization run, ky by ky, on the same evaluator."""
+    outcomes = []
+    for i, ky in enumerate(c.kys):
+        for r in range(c.runs):
+            outcomes.append(
+                optruns.optimize_run(
+                    group_label(i, c.kx, ky),
+                    r,
+                    c.seed + r,
+                    log,
+                    kx=c.kx,
+                    ky=ky,
+                    generations=c.generations,
+                    population=c.population,
+                    threads=c.threads,
+                    params=c.base,
+                    names=names,
+                    bounds=bounds,
+                    episodes_per_candidate=c.episodes_per_candidate,
+                    options=EpisodeOptions(perturbations=c.search_perturbations),
+                    seed_schedule=c.seed_schedule,
+                    steps=c.steps,
+                    max_time=c.max_time,
+                    executor=evaluator,
+                    **optruns.setup_kwargs(c.model, c.physics),
+                )
+            )
+    return outcomes
 
 
 def claims(groups: list[str]) -> list[Claim]:
@@ -287,9 +317,7 @@ def report_from_csv(out: Path) -> Result:
     setup = [
         f"Each optimization: QEA on eq. (15) with kx, ky as labelled, {int(float(r0['generations']))} generations "
         f"(the initial population included) of population {_population(runs)}, "
-        f"{r0['episodes_per_candidate']} episode(s) per candidate with the simulation's default episode "
-        f"options (no sensor noise or friction jitter); run seeds "
-        f"{_seeds(runs)} for every ky.",
+        f"{_search_text(r0)}; run seeds {_seeds(runs)} for every ky.",
         f"Optimized: {', '.join(names)} (cm for ax, ay, az, zc) within {r0['bounds']}; every other field from "
         f"the preset `{r0['base']}`.",
         *render.setup_lines(rows, gaits=False),
@@ -308,7 +336,7 @@ def report_from_csv(out: Path) -> Result:
             ("Results per run (mean ± 95 % CI over its trials)", run_table),
         ],
         verdicts=verdicts,
-        notes=[*same_gait_notes(runs, names), *render.marking_time_notes(per_run)],
+        notes=[*fall_notes(rows, groups), *same_gait_notes(runs, names), *render.marking_time_notes(per_run)],
         reproduce=(
             f"cpgwalk experiment fig5 --runs {n_runs} --generations {int(float(r0['generations']))} "
             f"--population {_population(runs)} --trials {trials} --seed {min(int(r['opt_seed']) for r in runs)}"
@@ -317,11 +345,30 @@ def report_from_csv(out: Path) -> Result:
             + flag_if("--kx", float(r0["kx"]), Config.kx)
             + _ky_flag(runs)
             + _box_flag(r0)
+            + _search_flags(r0)
         ),
         files=optruns.OUTPUT_FILES,
     )
     files = optruns.write_summary(out, text, figure, convergence)
     return Result(NAME, out, files, rows, verdicts, text)
+
+
+#: The fall rate the optimized gaits should stay under in the perturbed re-evaluations.
+FALL_RATE_TARGET = 0.10
+
+
+def fall_notes(rows: list[dict[str, str]], groups: list[str]) -> list[str]:
+    """The fall rate of each ky's gaits over all their re-evaluation trials, against :data:`FALL_RATE_TARGET`."""
+    parts = []
+    for g in groups:
+        fell = column(select(rows, group=g), "fell")
+        parts.append(f"{g}: {fell.mean():.1%} ({int(fell.sum())} of {fell.size})")
+    every = column(rows, "fell")
+    met = "met" if every.mean() < FALL_RATE_TARGET else "not met"
+    return [
+        f"Fall rate of the optimized gaits in their perturbed re-evaluations: {'; '.join(parts)}; all: "
+        f"{every.mean():.1%} of {every.size} (target under {FALL_RATE_TARGET:.0%}: {met})."
+    ]
 
 
 def same_gait_notes(runs: list[dict[str, str]], names: list[str]) -> list[str]:
@@ -362,6 +409,37 @@ def _ky_flag(runs: list) -> str:
 def _box_flag(r0: dict) -> str:
     box = float(r0["search_box"]) if r0["search_box"] else 0.0
     return "" if box == Config.search_box else f" --search-box {box:g}"
+
+
+def _search_text(r0: Mapping[str, str]) -> str:
+    """How the search scored a candidate (runs.csv written before the robust fitness: one nominal episode)."""
+    k = r0["episodes_per_candidate"]
+    pert = r0.get("search_perturbations") or "nominal"
+    schedule = r0.get("seed_schedule") or "run"
+    if pert == "nominal" and k == "1":
+        return (
+            "1 episode per candidate with the simulation's default episode options (no sensor noise or friction jitter)"
+        )
+    seeds = (
+        "fresh seeds every generation, shared by all its candidates (common random numbers)"
+        if schedule == "generation"
+        else "the same seeds for every candidate of every generation"
+    )
+    return (
+        f"robust fitness: the mean of eq. (15) over {k} episodes per candidate with the `{pert}` perturbations, "
+        f"on {seeds}"
+    )
+
+
+def _search_flags(r0: Mapping[str, str]) -> str:
+    k = int(float(r0["episodes_per_candidate"]))
+    pert = r0.get("search_perturbations") or "nominal"
+    schedule = r0.get("seed_schedule") or "run"
+    return (
+        ("" if k == Config.episodes_per_candidate else f" --episodes-per-candidate {k}")
+        + ("" if pert == Config.search_perturbations else f" --search-perturbations {pert}")
+        + ("" if schedule == Config.seed_schedule else f" --seed-schedule {schedule}")
+    )
 
 
 def _seeds(runs: list) -> str:

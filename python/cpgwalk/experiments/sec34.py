@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
+from ..parallel import evaluator_for
 from ..sim import WalkParams
 from . import optruns, render
 from .common import (
@@ -105,31 +107,19 @@ class Config:
     out: Path = Path("out/experiments/sec34")
 
 
-def run(config: Config | None = None, *, log: Log | None = None) -> Result:
-    """Optimizes k1..k3, re-evaluates the gains found and the baselines, writes the CSVs, figures, summary."""
+def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
+    """Optimizes k1..k3, re-evaluates the gains found and the baselines, writes the CSVs, figures, summary.
+
+    ``executor``: where the optimizations' episodes run (:mod:`cpgwalk.parallel`); the results do not
+    depend on it."""
     c = config or Config()
     check_count("runs", c.runs, 1)
     check_count("trials", c.trials, 2)
-    outcomes = [
-        optruns.optimize_run(
-            OPTIMIZED,
-            r,
-            c.seed + r,
-            log,
-            kx=c.kx,
-            ky=c.ky,
-            generations=c.generations,
-            population=c.population,
-            threads=c.threads,
-            params=PRESET,
-            names=("k1", "k2", "k3"),
-            bounds=c.bounds,
-            steps=c.steps,
-            max_time=c.max_time,
-            **optruns.setup_kwargs(c.model, c.physics),
-        )
-        for r in range(c.runs)
-    ]
+    evaluator, close = evaluator_for(executor)
+    try:
+        outcomes = _optimize_all(c, log, evaluator)
+    finally:
+        close()
     base = WalkParams.preset(PRESET)
     baselines = {ZERO: (0.0, 0.0, 0.0), PRESET_GAINS: (base.k1, base.k2, base.k3)}
     baseline_fitness = [_baseline_fitness(c, o.seed, baselines) for o in outcomes]
@@ -164,6 +154,31 @@ def run(config: Config | None = None, *, log: Log | None = None) -> Result:
     write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
     write_config(out / CONFIG_JSON, c)
     return report_from_csv(out)
+
+
+def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
+    """Every optimization run, on the same evaluator."""
+    return [
+        optruns.optimize_run(
+            OPTIMIZED,
+            r,
+            c.seed + r,
+            log,
+            kx=c.kx,
+            ky=c.ky,
+            generations=c.generations,
+            population=c.population,
+            threads=c.threads,
+            params=PRESET,
+            names=("k1", "k2", "k3"),
+            bounds=c.bounds,
+            steps=c.steps,
+            max_time=c.max_time,
+            executor=evaluator,
+            **optruns.setup_kwargs(c.model, c.physics),
+        )
+        for r in range(c.runs)
+    ]
 
 
 def _baseline_fitness(c: Config, seed: int, gains: dict[str, tuple[float, float, float]]) -> dict[str, float]:

@@ -12,7 +12,9 @@ use crate::episode::EpisodeOptions;
 use crate::error::{Error, Result};
 use crate::params::WalkParams;
 
-use super::objective::{CandidateScore, EpisodeStats, WalkingObjective, reevaluation_seed};
+use super::objective::{
+    CandidateScore, EpisodeEvaluator, EpisodeStats, PoolEvaluator, WalkingObjective, reevaluation_seed,
+};
 
 /// How the optimization runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,6 +146,7 @@ fn setup_of(objective: &WalkingObjective) -> BTreeMap<String, String> {
         ("weights", format!("{:?}", objective.weights())),
         ("episode", format!("{:?}", objective.episode_options())),
         ("seeds", format!("{:?}", objective.seeds())),
+        ("seed_schedule", objective.schedule().as_str().to_string()),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
@@ -242,6 +245,34 @@ pub fn optimize<G>(
     options: &OptimizeOptions,
     resume: Option<Checkpoint>,
     stop: Option<&AtomicBool>,
+    on_generation: G,
+) -> Result<OptimizeResult>
+where
+    G: FnMut(&Qea),
+{
+    let pool = thread_pool(options.threads)?;
+    optimize_on(
+        objective,
+        options,
+        resume,
+        stop,
+        &mut PoolEvaluator(&pool),
+        on_generation,
+    )
+}
+
+/// [`optimize`] with every episode (search, re-scoring, the result's episodes and its re-evaluation)
+/// simulated by `evaluator` instead of a local thread pool; `options.threads` is not used. The result is
+/// the same as [`optimize`]'s, bit for bit, for any evaluator that meets [`EpisodeEvaluator`]'s contract.
+///
+/// Errors: as [`optimize`], and the evaluator's (the run ends; the checkpoint holds the last complete
+/// generation).
+pub fn optimize_on<G>(
+    objective: &WalkingObjective,
+    options: &OptimizeOptions,
+    resume: Option<Checkpoint>,
+    stop: Option<&AtomicBool>,
+    evaluator: &mut dyn EpisodeEvaluator,
     mut on_generation: G,
 ) -> Result<OptimizeResult>
 where
@@ -273,17 +304,28 @@ where
             objective.with_seeds(r.episode.clone(), seeds)
         })
         .transpose()?;
-    let pool = thread_pool(options.threads)?;
     // Written once up front as well, so an unwritable path fails now rather than after a generation.
     if let Some(path) = &options.checkpoint {
         Checkpoint::new(objective, &qea).write(path)?;
     }
     let halt = AtomicBool::new(false);
     let mut failure: Option<Error> = None;
+    let mut evaluation_failure: Option<Error> = None;
+    let mut generation = qea.generation();
     let reason = qea.run_with(
         &options.termination,
         Some(&halt),
-        |xs| Some(objective.evaluate_all(xs, &pool)),
+        |xs| {
+            let seeds = objective.generation_seeds(generation);
+            generation += 1;
+            match objective.score_all_on(xs, &seeds, &mut *evaluator) {
+                Ok(scores) => Some(scores.into_iter().map(|c| c.fitness).collect()),
+                Err(e) => {
+                    evaluation_failure = Some(e);
+                    None
+                }
+            }
+        },
         |q| {
             if let Some(path) = &options.checkpoint
                 && failure.is_none()
@@ -299,7 +341,7 @@ where
             }
         },
     )?;
-    if let Some(e) = failure {
+    if let Some(e) = evaluation_failure.or(failure) {
         return Err(e);
     }
     let best = qea
@@ -312,7 +354,7 @@ where
         let exact = objective.with_episode_options(r.episode.clone())?;
         let leaders = top_distinct(&qea, r.top_k);
         let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
-        let scores = exact.score_all(&xs, &pool);
+        let scores = exact.score_all_on(&xs, exact.seeds(), &mut *evaluator)?;
         rescored = leaders
             .into_iter()
             .zip(scores)
@@ -331,15 +373,15 @@ where
             .expect("top_k >= 1 and one generation evaluated");
         (x, fitness) = (pick.x.clone(), pick.search_fitness);
     }
+    let one = std::slice::from_ref(&x);
     let scored = objective
-        .score_all(std::slice::from_ref(&x), &pool)
+        .score_all_on(one, objective.seeds(), &mut *evaluator)?
         .pop()
         .expect("one candidate in, one score out");
-    let reevaluated = reevaluation.map(|o| {
-        o.score_all(std::slice::from_ref(&x), &pool)
-            .pop()
-            .expect("one candidate in, one score out")
-    });
+    let reevaluated = match reevaluation {
+        Some(o) => o.score_all_on(one, o.seeds(), &mut *evaluator)?.pop(),
+        None => None,
+    };
     Ok(OptimizeResult {
         params: objective.params(&x),
         x,

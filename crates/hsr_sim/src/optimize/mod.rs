@@ -39,8 +39,11 @@ pub mod objective;
 pub mod report;
 pub mod space;
 
-pub use driver::{Checkpoint, OptimizeOptions, OptimizeResult, Reevaluate, Rescore, RescoredCandidate, optimize};
+pub use driver::{
+    Checkpoint, OptimizeOptions, OptimizeResult, Reevaluate, Rescore, RescoredCandidate, optimize, optimize_on,
+};
 pub use objective::{
-    CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective, episode_seed, reevaluation_seed,
+    CandidateScore, END_REASONS, EpisodeEvaluator, EpisodeScore, EpisodeStats, PoolEvaluator, SeedSchedule,
+    WalkingObjective, episode_seed, reevaluation_seed,
 };
 pub use space::{ALL_PARAMS, DEFAULT_PARAMS, ParamName, SearchSpace, resolve_bounds};

@@ -44,6 +44,8 @@ pub struct EpisodeScore {
     pub metrics: Metrics,
     /// The error, when the episode could not be simulated at all (scored as a numerical failure).
     pub error: Option<String>,
+    /// Control ticks simulated (0 when the episode could not be simulated).
+    pub ticks: u64,
 }
 
 /// A candidate's episodes and their mean fitness.
@@ -113,6 +115,74 @@ impl EpisodeStats {
     }
 }
 
+/// Which seeds a generation's candidates are simulated on. Within a generation every candidate gets the
+/// same K seeds either way (common random numbers: candidates are compared on the same perturbations).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeedSchedule {
+    /// The same K seeds `run_seed + 0 .. K` in every generation: a fitness is a pure function of the
+    /// candidate, so fitnesses of different generations compare exactly (but the search may fit those K
+    /// draws).
+    #[default]
+    Run,
+    /// Fresh seeds every generation, `run_seed + g K + 0 .. K` in generation g (generation 0 as `Run`):
+    /// the search cannot fit a fixed set of draws, at the price of comparing B(t) across generations on
+    /// different draws. Re-scoring and the result's episodes use generation 0's seeds.
+    Generation,
+}
+
+impl SeedSchedule {
+    /// `"run"` or `"generation"`, the names of the Python API and `best.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SeedSchedule::Run => "run",
+            SeedSchedule::Generation => "generation",
+        }
+    }
+}
+
+impl std::str::FromStr for SeedSchedule {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "run" => Ok(SeedSchedule::Run),
+            "generation" => Ok(SeedSchedule::Generation),
+            _ => Err(Error::invalid(
+                "seed_schedule",
+                format!("{s:?}"),
+                "must be \"run\" or \"generation\"",
+            )),
+        }
+    }
+}
+
+/// Where episodes are simulated: a thread pool here ([`PoolEvaluator`]) or workers elsewhere (the Python
+/// binding's executors and Ray actors).
+///
+/// An implementation returns one score per job, in the order of `jobs`, each computed as
+/// [`WalkingObjective::score_episode`] of the job's candidate and seed on `objective`'s set-up. Episodes are
+/// pure functions of those, so a run's result does not depend on where (or how many times) they ran.
+pub trait EpisodeEvaluator {
+    /// Scores every `(candidate, seed)` job on `objective`. Errors end the run (a worker that cannot
+    /// load the model, a lost cluster); an episode that fails to simulate is a score, not an error.
+    fn score_episodes(&mut self, objective: &WalkingObjective, jobs: &[(&[f64], u64)]) -> Result<Vec<EpisodeScore>>;
+}
+
+/// Episodes on a rayon pool, one task per episode.
+pub struct PoolEvaluator<'a>(pub &'a rayon::ThreadPool);
+
+impl EpisodeEvaluator for PoolEvaluator<'_> {
+    fn score_episodes(&mut self, objective: &WalkingObjective, jobs: &[(&[f64], u64)]) -> Result<Vec<EpisodeScore>> {
+        // One task per episode (`with_max_len(1)`): episodes last from 0.1 s (an early fall) to the whole
+        // time limit, and rayon's default splitting into runs of several episodes leaves a thread idle.
+        Ok(self.0.install(|| {
+            jobs.par_iter()
+                .with_max_len(1)
+                .map(|&(x, seed)| objective.score_episode(x, seed))
+                .collect()
+        }))
+    }
+}
+
 /// Eq. (15) of simulated walking episodes, for candidates of a [`SearchSpace`].
 ///
 /// Every candidate is simulated on the same K seeds ([`episode_seed`]), so candidates are compared on
@@ -127,6 +197,7 @@ pub struct WalkingObjective {
     weights: FitnessWeights,
     episode: EpisodeOptions,
     seeds: Vec<u64>,
+    schedule: SeedSchedule,
     counters: Arc<Counters>,
 }
 
@@ -164,8 +235,31 @@ impl WalkingObjective {
             weights,
             episode,
             seeds,
+            schedule: SeedSchedule::Run,
             counters: Arc::default(),
         })
+    }
+
+    /// The same objective with the seeds of each generation chosen by `schedule`.
+    pub fn with_schedule(self, schedule: SeedSchedule) -> Self {
+        WalkingObjective { schedule, ..self }
+    }
+
+    /// The seed schedule of the search.
+    pub fn schedule(&self) -> SeedSchedule {
+        self.schedule
+    }
+
+    /// The seeds of generation `generation`'s candidates (see [`SeedSchedule`]).
+    pub fn generation_seeds(&self, generation: u64) -> Vec<u64> {
+        match self.schedule {
+            SeedSchedule::Run => self.seeds.clone(),
+            SeedSchedule::Generation => {
+                let k = self.seeds.len() as u64;
+                let first = generation.wrapping_mul(k);
+                self.seeds.iter().map(|s| s.wrapping_add(first)).collect()
+            }
+        }
     }
 
     /// The same objective (space, weights, seeds) on other episode options: the re-scoring of a
@@ -196,6 +290,7 @@ impl WalkingObjective {
         }
         Ok(WalkingObjective {
             seeds,
+            schedule: SeedSchedule::Run,
             ..self.with_episode_options(episode)?
         })
     }
@@ -212,21 +307,24 @@ impl WalkingObjective {
         }
     }
 
-    fn count(&self, end: EndReason, ticks: usize, stalled_full_ticks: usize) {
+    /// Counts scored episodes into [`Self::stats`] (on the driver, whatever simulated them).
+    fn count(&self, episodes: &[EpisodeScore]) {
         let c = &self.counters;
-        c.episodes.fetch_add(1, Ordering::Relaxed);
-        c.ticks.fetch_add(ticks as u64, Ordering::Relaxed);
-        let full = if end == EndReason::Stalled {
-            stalled_full_ticks
-        } else {
-            ticks
-        };
-        c.full_ticks.fetch_add(full as u64, Ordering::Relaxed);
-        let i = END_REASONS
-            .iter()
-            .position(|&e| e == end)
-            .expect("every end reason is listed");
-        c.ends[i].fetch_add(1, Ordering::Relaxed);
+        for e in episodes {
+            c.episodes.fetch_add(1, Ordering::Relaxed);
+            c.ticks.fetch_add(e.ticks, Ordering::Relaxed);
+            let full = if e.end_reason == EndReason::Stalled {
+                self.episode.max_ticks() as u64
+            } else {
+                e.ticks
+            };
+            c.full_ticks.fetch_add(full, Ordering::Relaxed);
+            let i = END_REASONS
+                .iter()
+                .position(|&r| r == e.end_reason)
+                .expect("every end reason is listed");
+            c.ends[i].fetch_add(1, Ordering::Relaxed);
+        }
     }
 
     /// The search space.
@@ -263,19 +361,15 @@ impl WalkingObjective {
     pub fn score_episode(&self, x: &[f64], seed: u64) -> EpisodeScore {
         let params = self.space.params(x);
         match run_episode(&self.model, &params, &self.episode, seed) {
-            Ok(r) => {
-                let end_reason = r.end_reason.unwrap_or(EndReason::TimeLimit);
-                self.count(end_reason, r.len(), self.episode.max_ticks());
-                EpisodeScore {
-                    seed,
-                    fitness: walking_fitness(&r.outcome(), &self.weights),
-                    end_reason,
-                    metrics: r.metrics,
-                    error: None,
-                }
-            }
+            Ok(r) => EpisodeScore {
+                seed,
+                fitness: walking_fitness(&r.outcome(), &self.weights),
+                end_reason: r.end_reason.unwrap_or(EndReason::TimeLimit),
+                metrics: r.metrics,
+                error: None,
+                ticks: r.len() as u64,
+            },
             Err(e) => {
-                self.count(EndReason::NumericalFailure, 0, 0);
                 let failed = EpisodeOutcome {
                     numerical_failure: true,
                     ..Default::default()
@@ -286,6 +380,7 @@ impl WalkingObjective {
                     end_reason: EndReason::NumericalFailure,
                     metrics: Metrics::default(),
                     error: Some(e.to_string()),
+                    ticks: 0,
                 }
             }
         }
@@ -301,7 +396,9 @@ impl WalkingObjective {
 
     /// Candidate `x`'s episodes, sequentially on this thread.
     pub fn score(&self, x: &[f64]) -> CandidateScore {
-        self.combine(self.seeds.iter().map(|&s| self.score_episode(x, s)).collect())
+        let episodes: Vec<EpisodeScore> = self.seeds.iter().map(|&s| self.score_episode(x, s)).collect();
+        self.count(&episodes);
+        self.combine(episodes)
     }
 
     /// The fitness of candidate `x`, sequentially on this thread.
@@ -309,26 +406,39 @@ impl WalkingObjective {
         self.score(x).fitness
     }
 
-    /// Every candidate's episodes on `pool`: the `rows * K` episodes are one parallel job list (one
-    /// world and one task each), collected in order and combined sequentially, so the result does not
-    /// depend on the pool's size.
-    pub fn score_all(&self, xs: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<CandidateScore> {
-        let k = self.seeds.len();
-        let jobs: Vec<(usize, u64)> = (0..xs.len())
-            .flat_map(|i| self.seeds.iter().map(move |&s| (i, s)))
+    /// Every candidate's episodes on `seeds` by `evaluator`: the `rows * K` episodes are one job list,
+    /// collected in order and combined sequentially, so the result does not depend on where they ran.
+    ///
+    /// Errors: the evaluator's, or a wrong number of scores from it.
+    pub fn score_all_on(
+        &self,
+        xs: &[Vec<f64>],
+        seeds: &[u64],
+        evaluator: &mut dyn EpisodeEvaluator,
+    ) -> Result<Vec<CandidateScore>> {
+        let jobs: Vec<(&[f64], u64)> = xs
+            .iter()
+            .flat_map(|x| seeds.iter().map(move |&s| (x.as_slice(), s)))
             .collect();
-        // One task per episode (`with_max_len(1)`): episodes last from 0.1 s (an early fall) to the whole
-        // time limit, and rayon's default splitting into runs of several episodes leaves a thread idle.
-        let episodes: Vec<EpisodeScore> = pool.install(|| {
-            jobs.par_iter()
-                .with_max_len(1)
-                .map(|&(i, seed)| self.score_episode(&xs[i], seed))
-                .collect()
-        });
+        let episodes = evaluator.score_episodes(self, &jobs)?;
+        if episodes.len() != jobs.len() {
+            return Err(Error::invalid(
+                "evaluator",
+                episodes.len(),
+                format!("returned that many episode scores for {} episodes", jobs.len()),
+            ));
+        }
+        self.count(&episodes);
         let mut episodes = episodes.into_iter();
-        (0..xs.len())
-            .map(|_| self.combine(episodes.by_ref().take(k).collect()))
-            .collect()
+        Ok((0..xs.len())
+            .map(|_| self.combine(episodes.by_ref().take(seeds.len()).collect()))
+            .collect())
+    }
+
+    /// Every candidate's episodes on `pool` (see [`Self::score_all_on`]), on this objective's seeds.
+    pub fn score_all(&self, xs: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<CandidateScore> {
+        self.score_all_on(xs, &self.seeds, &mut PoolEvaluator(pool))
+            .expect("the pool evaluator scores every job")
     }
 
     /// Every candidate's fitness on `pool` (see [`Self::score_all`]).
@@ -339,9 +449,15 @@ impl WalkingObjective {
     /// Like [`Self::evaluate_all`] for vectors from outside the optimizer: each row is checked first
     /// (one finite value per name, inside the bounds; the error names the row and field).
     pub fn evaluate_checked(&self, xs: &[Vec<f64>], pool: &rayon::ThreadPool) -> Result<Vec<f64>> {
+        self.evaluate_checked_on(xs, &mut PoolEvaluator(pool))
+    }
+
+    /// [`Self::evaluate_checked`] with the episodes simulated by `evaluator`.
+    pub fn evaluate_checked_on(&self, xs: &[Vec<f64>], evaluator: &mut dyn EpisodeEvaluator) -> Result<Vec<f64>> {
         for (i, x) in xs.iter().enumerate() {
             self.space.check(x, i)?;
         }
-        Ok(self.evaluate_all(xs, pool))
+        let scores = self.score_all_on(xs, &self.seeds, evaluator)?;
+        Ok(scores.into_iter().map(|c| c.fitness).collect())
     }
 }

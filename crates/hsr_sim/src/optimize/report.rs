@@ -92,6 +92,7 @@ pub fn settings_json(objective: &WalkingObjective, options: &OptimizeOptions) ->
         "model": objective.model().source,
         "episodes_per_candidate": objective.seeds().len(),
         "episode_seeds": objective.seeds(),
+        "seed_schedule": objective.schedule().as_str(),
         "episode_options": objective.episode_options().settings(),
         "qea": options.qea,
         "termination": options.termination,

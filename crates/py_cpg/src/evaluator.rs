@@ -1,0 +1,249 @@
+//! Episodes of the walking optimization simulated outside this process: the driver side
+//! ([`PyEvaluator`], an `hsr_sim::optimize::EpisodeEvaluator` that hands each batch to a Python callable:
+//! `cpgwalk.parallel`'s executors and Ray actors) and the worker side ([`score_episodes`]).
+//!
+//! The wire format is plain Python data, so any `concurrent.futures` executor or Ray can carry it: the
+//! objective's set-up as a dict (the model's source and fingerprint, base parameters, names, bounds,
+//! weights, episode options as `EpisodeOptions::settings`), candidates as a float64 array and seeds as
+//! integers one way; fitness, end reasons, ticks, metrics and errors back. Floats travel as float64, so a
+//! worker's scores are the driver's, bit for bit.
+
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+
+use cpg_core::qea::thread_pool;
+use hsr_sim::model::RobotModel;
+use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, PoolEvaluator, WalkingObjective};
+use hsr_sim::rollout::{EndReason, Metrics};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::conv;
+use crate::conv::count;
+use crate::errors::{ModelError, core_err, sim_err};
+use crate::model::PyModel;
+use crate::params::PyWalkParams;
+use crate::records::json_to_py;
+
+/// A fingerprint of everything in `model` that an episode reads (its `source` path excluded, so the same
+/// file found under another path on a worker matches).
+pub fn fingerprint(model: &RobotModel) -> u64 {
+    let mut m = model.clone();
+    m.source.clear();
+    let mut h = DefaultHasher::new();
+    format!("{m:?}").hash(&mut h);
+    h.finish()
+}
+
+/// The set-up a worker needs to score episodes of `objective` exactly as the driver would.
+pub fn setup_dict<'py>(
+    py: Python<'py>,
+    objective: &WalkingObjective,
+    model_fingerprint: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let w = objective.weights();
+    let space = objective.space();
+    d.set_item("model", &objective.model().source)?;
+    d.set_item("model_fingerprint", model_fingerprint)?;
+    d.set_item("params", json_to_py(py, &space.base().settings())?)?;
+    let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
+    d.set_item("names", names.clone())?;
+    let bounds: Vec<(&str, (f64, f64))> = names.iter().copied().zip(space.bounds().iter().copied()).collect();
+    d.set_item("bounds", bounds)?;
+    d.set_item("kx", w.kx)?;
+    d.set_item("ky", w.ky)?;
+    d.set_item("fall_penalty", w.fall_penalty)?;
+    let options = PyDict::new(py);
+    for (k, v) in objective.episode_options().settings() {
+        if !v.is_null() {
+            options.set_item(k, json_to_py(py, &v)?)?;
+        }
+    }
+    d.set_item("options", options)?;
+    Ok(d)
+}
+
+/// Hands every batch of episodes to a Python callable `evaluate(setup, x, seeds) -> dict` (see
+/// [`score_episodes`] for both sides of the call). The GIL is taken for the call only.
+pub struct PyEvaluator {
+    callable: Py<PyAny>,
+    fingerprint: u64,
+    /// The exception the callable raised, re-raised by the binding once the run has ended.
+    pub error: Option<PyErr>,
+}
+
+impl PyEvaluator {
+    pub fn new(callable: Py<PyAny>, model: &RobotModel) -> Self {
+        PyEvaluator {
+            callable,
+            fingerprint: fingerprint(model),
+            error: None,
+        }
+    }
+
+    fn call(
+        &self,
+        py: Python<'_>,
+        objective: &WalkingObjective,
+        jobs: &[(&[f64], u64)],
+    ) -> PyResult<Vec<EpisodeScore>> {
+        let dim = objective.space().dimension();
+        let data: Vec<f64> = jobs.iter().flat_map(|(x, _)| x.iter().copied()).collect();
+        let x = conv::pyarray2(py, data, jobs.len(), dim)?;
+        let seeds: Vec<u64> = jobs.iter().map(|&(_, s)| s).collect();
+        let setup = setup_dict(py, objective, self.fingerprint)?;
+        let out = self.callable.bind(py).call1((setup, x, seeds.clone()))?;
+        scores_from(&out, &seeds)
+    }
+}
+
+impl EpisodeEvaluator for PyEvaluator {
+    fn score_episodes(
+        &mut self,
+        objective: &WalkingObjective,
+        jobs: &[(&[f64], u64)],
+    ) -> hsr_sim::Result<Vec<EpisodeScore>> {
+        let r = Python::attach(|py| self.call(py, objective, jobs));
+        r.map_err(|e| {
+            let message = e.to_string();
+            self.error = Some(e);
+            hsr_sim::Error::Evaluation(message)
+        })
+    }
+}
+
+/// The scores of a worker's answer (a dict of [`score_episodes`]), one per seed, checked.
+fn scores_from(out: &Bound<'_, PyAny>, seeds: &[u64]) -> PyResult<Vec<EpisodeScore>> {
+    let n = seeds.len();
+    let bad = |what: &str| sim_err(hsr_sim::Error::Evaluation(format!("a worker answered {what}")));
+    let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        out.get_item(key)
+            .map_err(|_| {
+                bad(&format!(
+                    "without `{key}` (expected the dict of cpgwalk._core.score_episodes)"
+                ))
+            })?
+            .call_method0("tolist")
+            .or_else(|_| out.get_item(key))
+    };
+    let fitness: Vec<f64> = get("fitness")?.extract()?;
+    let ticks: Vec<u64> = get("ticks")?.extract()?;
+    let metrics: Vec<Vec<f64>> = get("metrics")?.extract()?;
+    let ends: Vec<String> = out.get_item("end_reason")?.extract()?;
+    let errors: Vec<Option<String>> = out.get_item("error")?.extract()?;
+    let answered: Vec<u64> = get("seed")?.extract()?;
+    if [fitness.len(), ticks.len(), metrics.len(), ends.len(), errors.len()] != [n; 5] || answered != seeds {
+        return Err(bad(&format!("for other episodes than the {n} it was sent")));
+    }
+    (0..n)
+        .map(|i| {
+            let values: [f64; 14] = metrics[i]
+                .as_slice()
+                .try_into()
+                .map_err(|_| bad(&format!("{} metrics instead of 14", metrics[i].len())))?;
+            Ok(EpisodeScore {
+                seed: seeds[i],
+                fitness: fitness[i],
+                end_reason: EndReason::parse(&ends[i]).ok_or_else(|| bad(&format!("end reason {:?}", ends[i])))?,
+                metrics: Metrics::from_values(&values).map_err(sim_err)?,
+                error: errors[i].clone(),
+                ticks: ticks[i],
+            })
+        })
+        .collect()
+}
+
+/// The objective a worker rebuilds from [`setup_dict`], on its own `model` (checked against the
+/// driver's fingerprint).
+fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResult<WalkingObjective> {
+    let py = setup.py();
+    let item = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        setup
+            .get_item(key)?
+            .ok_or_else(|| crate::errors::wrong_type(format!("setup has no `{key}` (a set-up of the driver)")))
+    };
+    let expected: u64 = item("model_fingerprint")?.extract()?;
+    if fingerprint(&model.get().inner) != expected {
+        return Err(ModelError::new_err(format!(
+            "the worker's model (from {:?}) differs from the driver's ({:?}): workers must load the same URDF and \
+             servo config",
+            model.get().inner.source,
+            item("model")?.extract::<String>()?
+        )));
+    }
+    let params = py
+        .get_type::<PyWalkParams>()
+        .call_method1("from_dict", (item("params")?,))?;
+    let params = params.cast::<PyWalkParams>()?;
+    let options = item("options")?;
+    let options = options.cast::<PyDict>()?;
+    crate::optimize::objective_from(
+        Some(params),
+        options,
+        Some(item("names")?.extract()?),
+        Some(item("bounds")?.extract()?),
+        Some(item("kx")?.extract()?),
+        Some(item("ky")?.extract()?),
+        Some(item("fall_penalty")?.extract()?),
+        Some(1),
+        0,
+        Some(model),
+    )
+}
+
+/// Worker side: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of `setup` on `model`, with
+/// the GIL released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`,
+/// `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, 14) in `Metrics` order and
+/// `error` (n, None or the message of an episode that could not be simulated).
+#[pyfunction]
+#[pyo3(signature = (setup, x, seeds, model, threads = None))]
+fn score_episodes<'py>(
+    py: Python<'py>,
+    setup: &Bound<'py, PyDict>,
+    x: &Bound<'py, PyAny>,
+    seeds: Vec<u64>,
+    model: &Bound<'py, PyModel>,
+    threads: Option<i128>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let objective = objective_of(setup, model)?;
+    let dim = objective.space().dimension();
+    let (data, [rows, _]) = conv::matrix(x, "x", Some(seeds.len()), Some(dim))?;
+    let xs: Vec<&[f64]> = data.chunks(dim.max(1)).take(rows).collect();
+    for (i, row) in xs.iter().enumerate() {
+        objective.space().check(row, i).map_err(sim_err)?;
+    }
+    let jobs: Vec<(&[f64], u64)> = xs.into_iter().zip(seeds.iter().copied()).collect();
+    let threads = count("threads", threads.unwrap_or(1))? as usize;
+    let pool = thread_pool(Some(threads)).map_err(core_err)?;
+    let scores = py
+        .detach(|| PoolEvaluator(&pool).score_episodes(&objective, &jobs))
+        .map_err(sim_err)?;
+    let d = PyDict::new(py);
+    d.set_item("seed", seeds)?;
+    d.set_item(
+        "fitness",
+        conv::pyarray1(py, scores.iter().map(|s| s.fitness).collect()),
+    )?;
+    d.set_item(
+        "end_reason",
+        PyList::new(py, scores.iter().map(|s| s.end_reason.as_str()))?,
+    )?;
+    d.set_item("ticks", scores.iter().map(|s| s.ticks).collect::<Vec<_>>())?;
+    let m: Vec<f64> = scores.iter().flat_map(|s| s.metrics.values()).collect();
+    d.set_item("metrics", conv::pyarray2(py, m, scores.len(), 14)?)?;
+    d.set_item("error", scores.iter().map(|s| s.error.clone()).collect::<Vec<_>>())?;
+    Ok(d)
+}
+
+/// The fingerprint a worker's model must match (see [`fingerprint`]).
+#[pyfunction]
+fn model_fingerprint(model: &Bound<'_, PyModel>) -> u64 {
+    fingerprint(&model.get().inner)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(score_episodes, m)?)?;
+    m.add_function(wrap_pyfunction!(model_fingerprint, m)?)?;
+    Ok(())
+}
