@@ -1051,6 +1051,8 @@ def optimize_walk(
     rescore_options: dict[str, Any] | None = None,
     reevaluate: int = 0,
     reevaluate_options: dict[str, Any] | None = None,
+    seed_schedule: str | None = None,
+    evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
 ) -> OptimizeResult:
     """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released); ``None`` takes the
     core's default."""
@@ -1069,5 +1071,20 @@ def walking_objective(
     seed: int = 0,
     threads: int | None = None,
     model: Model | None = None,
+    evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
 ) -> NDArray[np.float64]:
     """Eq. (15) of each row of ``x`` (n, D; cm for lengths) in parallel, as :func:`optimize_walk` scores them."""
+
+def score_episodes(
+    setup: dict[str, Any],
+    x: ArrayLike,
+    seeds: list[int],
+    model: Model,
+    threads: int | None = None,
+) -> dict[str, Any]:
+    """Worker side of :mod:`cpgwalk.parallel`: row i of ``x`` (n, D) on ``seeds[i]`` with the objective of the
+    driver's ``setup``, on the worker's ``model`` (checked against the setup's fingerprint). Returns ``seed``,
+    ``fitness`` (n,), ``end_reason``, ``ticks``, ``metrics`` (n, 14) and ``error``."""
+
+def model_fingerprint(model: Model) -> int:
+    """The fingerprint a worker's model must match: everything an episode reads, the source path excluded."""

@@ -33,10 +33,11 @@ Example:
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor
 from typing import Any
 
@@ -45,7 +46,20 @@ import numpy as np
 from . import _core
 from .exceptions import InvalidParameterError, MissingExtraError, ModelError, ParameterTypeError, SimulationError
 
-__all__ = ["BUILTIN_MODEL", "ExecutorEvaluator", "RayEvaluator", "evaluator_for", "score_chunk"]
+__all__ = [
+    "BUILTIN_MODEL",
+    "ExecutorEvaluator",
+    "RayEvaluator",
+    "backend",
+    "evaluator_for",
+    "portable_source",
+    "score_chunk",
+    "walk_chunk",
+]
+
+#: Sub-batches in flight per Ray actor. One: the next sub-batch goes to whichever actor finishes first, the
+#: best balance for episodes of 0.1 s to 20 s; a round trip (about a millisecond here) is what it costs.
+INFLIGHT = 1
 
 #: The source name of the built-in robot.
 BUILTIN_MODEL = "builtin:hsr9"
@@ -78,12 +92,23 @@ def score_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
     return _core.score_episodes(setup, x, list(seeds), worker_model(setup["model"]), threads=1)
 
 
-def _portable(setup: dict) -> dict:
-    """The set-up with its model path made absolute, so workers with another working directory find it."""
-    src = setup["model"]
-    if src != BUILTIN_MODEL and not src.startswith("<") and os.path.exists(src):
-        setup = {**setup, "model": os.path.abspath(src)}
-    return setup
+def walk_chunk(source: str, params: Sequence[Any], options: dict, seeds: Sequence[int]) -> list[Any]:
+    """Worker side of :func:`cpgwalk.walk_many`: whole rollouts of a sub-batch, simulated on one core."""
+    return _core.walk_many(list(params), options, list(seeds), 1, worker_model(source))
+
+
+def portable_source(source: str) -> str:
+    """A model source that workers with another working directory find: file paths made absolute."""
+    if source != BUILTIN_MODEL and not source.startswith("<") and os.path.exists(source):
+        return os.path.abspath(source)
+    return source
+
+
+def _score(backend: Any, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+    """One batch of the optimizer's episodes on ``backend``, in sub-batches."""
+    setup = {**setup, "model": portable_source(setup["model"])}
+    calls = [(setup, x[s], list(seeds[s])) for s in _chunks(len(seeds), backend.workers)]
+    return _merge(backend.map(score_chunk, calls, setup["model"]))
 
 
 def _chunks(n: int, workers: int, per_worker: int = 4) -> list[slice]:
@@ -128,18 +153,21 @@ class ExecutorEvaluator:
         #: Sub-batches submitted so far.
         self.tasks = 0
 
-    def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
-        setup = _portable(setup)
-        futures = [
-            self.executor.submit(score_chunk, setup, x[s], list(seeds[s])) for s in _chunks(len(seeds), self.workers)
-        ]
+    def map(self, fn: Callable[..., Any], calls: Sequence[tuple], source: str) -> list[Any]:
+        """``fn(*args)`` for every ``args`` of ``calls`` on the executor, results in order (``source``, the
+        model the calls load, is loaded by each worker process on first use)."""
+        del source
+        futures = [self.executor.submit(fn, *args) for args in calls]
         self.tasks += len(futures)
         try:
-            return _merge([f.result() for f in futures])
+            return [f.result() for f in futures]
         except BaseException:
             for f in futures:
                 f.cancel()
             raise
+
+    def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+        return _score(self, setup, x, seeds)
 
 
 def _ray() -> Any:
@@ -155,7 +183,7 @@ def _ray() -> Any:
 class RayEvaluator:
     """Sub-batches of episodes on Ray actors, each holding its own loaded model and one core.
 
-    The driver keeps at most two sub-batches in flight per actor and hands out the next one as each
+    The driver keeps :data:`INFLIGHT` sub-batches in flight per actor and hands out the next one as each
     returns, so fast and slow episodes balance. An actor that dies (its process killed, its node lost)
     is replaced and its sub-batch simulated again on the new actor, up to ``max_retries`` times per
     sub-batch; the result is unchanged (episodes are pure functions of their inputs).
@@ -165,6 +193,8 @@ class RayEvaluator:
             process is already connected to, else ``RAY_ADDRESS``, else starts a local one.
         num_actors: Actors (one core each); ``None``: the cluster's CPU count.
         max_retries: Re-runs of one sub-batch after actor deaths before the run fails.
+        start_timeout: Seconds an actor may take to start and load the model (the cluster may have no free
+            CPU for it) before the run fails.
         init_kwargs: Further ``ray.init`` arguments (e.g. ``runtime_env``).
 
     Use it as a context manager, or call :meth:`close` (it shuts down a Ray it started).
@@ -176,6 +206,7 @@ class RayEvaluator:
         *,
         num_actors: int | None = None,
         max_retries: int = 3,
+        start_timeout: float = 120.0,
         init_kwargs: dict[str, Any] | None = None,
     ) -> None:
         ray = _ray()
@@ -183,6 +214,8 @@ class RayEvaluator:
             isinstance(num_actors, bool) or not isinstance(num_actors, int) or num_actors < 1
         ):
             raise InvalidParameterError(f"invalid parameter `num_actors` = {num_actors!r}: must be an integer >= 1")
+        if not (isinstance(start_timeout, (int, float)) and start_timeout > 0):
+            raise InvalidParameterError(f"invalid parameter `start_timeout` = {start_timeout!r}: must be > 0 s")
         if isinstance(max_retries, bool) or not isinstance(max_retries, int) or max_retries < 0:
             raise InvalidParameterError(f"invalid parameter `max_retries` = {max_retries!r}: must be an integer >= 0")
         self._started = not ray.is_initialized()
@@ -191,7 +224,9 @@ class RayEvaluator:
             ray.init(address=address or os.environ.get("RAY_ADDRESS"), **kwargs)
         self.ray = ray
         self.num_actors = num_actors or max(1, int(ray.cluster_resources().get("CPU", 1)))
+        self.workers = self.num_actors
         self.max_retries = max_retries
+        self.start_timeout = float(start_timeout)
         self._worker_class = ray.remote(num_cpus=1, max_restarts=0)(EpisodeWorker)
         self.actors: list[Any] = []
         self._loaded: dict[str, Any] = {}
@@ -220,7 +255,15 @@ class RayEvaluator:
     def _new_actor(self, source: str) -> Any:
         actor = self._worker_class.remote()
         # Load first and wait: a worker that cannot load the model fails the run now, with its own error.
-        self.ray.get(actor.load.remote(source))
+        try:
+            self.ray.get(actor.load.remote(source), timeout=self.start_timeout)
+        except self.ray.exceptions.GetTimeoutError:
+            self.ray.kill(actor)
+            free = self.ray.available_resources().get("CPU", 0.0)
+            raise SimulationError(
+                f"a Ray actor did not start within start_timeout = {self.start_timeout:g} s: the cluster has "
+                f"{free:g} free CPUs for {self.num_actors} actors of one CPU each (lower num_actors, or free CPUs)"
+            ) from None
         return actor
 
     def _ensure(self, source: str) -> None:
@@ -231,25 +274,26 @@ class RayEvaluator:
             self._loaded = {"source": source}
 
     def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+        return _score(self, setup, x, seeds)
+
+    def map(self, fn: Callable[..., Any], calls: Sequence[tuple], source: str) -> list[Any]:
+        """``fn(*args)`` for every ``args`` of ``calls`` on the actors (which hold the model of ``source``),
+        results in order; a call whose actor died runs again on a fresh actor."""
         ray = self.ray
-        setup = _portable(setup)
-        self._ensure(setup["model"])
-        setup_ref = ray.put(setup)
-        chunks = _chunks(len(seeds), self.num_actors)
-        todo: list[int] = list(range(len(chunks)))[::-1]
-        tries = [0] * len(chunks)
-        results: list[dict | None] = [None] * len(chunks)
-        inflight: dict[Any, tuple[int, int]] = {}  # ref -> (chunk, actor index)
+        self._ensure(source)
+        todo: list[int] = list(range(len(calls)))[::-1]
+        tries = [0] * len(calls)
+        results: list[Any] = [None] * len(calls)
+        inflight: dict[Any, tuple[int, int]] = {}  # ref -> (call, actor index)
         load = [0] * len(self.actors)
 
         def submit() -> None:
             while todo:
                 i = min(range(len(self.actors)), key=lambda a: load[a])
-                if load[i] >= 2:
+                if load[i] >= INFLIGHT:
                     return
                 c = todo.pop()
-                s = chunks[c]
-                ref = self.actors[i].evaluate.remote(setup_ref, x[s], list(seeds[s]))
+                ref = self.actors[i].call.remote(fn, *calls[c])
                 inflight[ref] = (c, i)
                 load[i] += 1
                 self.tasks += 1
@@ -271,7 +315,7 @@ class RayEvaluator:
                         ) from e
                     self.retries += 1
                     todo.append(c)
-                    self._replace(i, setup["model"], inflight, todo, load)
+                    self._replace(i, source, inflight, todo, load)
                 submit()
         except BaseException:
             for ref in inflight:
@@ -280,7 +324,7 @@ class RayEvaluator:
                 except Exception:  # best effort: the run is ending anyway
                     pass
             raise
-        return _merge([r for r in results if r is not None])
+        return results
 
     def _replace(self, i: int, source: str, inflight: dict, todo: list[int], load: list[int]) -> None:
         """Actor ``i`` died: every sub-batch still assigned to it goes back to the queue, and a new actor
@@ -302,16 +346,30 @@ class EpisodeWorker:
         worker_model(source)
         return source
 
-    def evaluate(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
-        return score_chunk(setup, x, seeds)
+    def call(self, fn: Callable[..., Any], *args: Any) -> Any:
+        """``fn(*args)`` in this actor (``score_chunk``, ``walk_chunk``)."""
+        return fn(*args)
 
     def pid(self) -> int:
         return os.getpid()
 
 
+@contextlib.contextmanager
+def backend(executor: Any) -> Iterator[Evaluate | None]:
+    """:func:`evaluator_for` as a context: the evaluator of ``executor``, ended on exit if it was made here."""
+    evaluator, close = evaluator_for(executor)
+    try:
+        yield evaluator
+    finally:
+        close()
+
+
 def evaluator_for(executor: Any) -> tuple[Evaluate | None, Callable[[], None]]:
     """The evaluator of an ``executor=`` argument and what ends it afterwards (``"ray"`` starts a
     :class:`RayEvaluator` for the call and closes it; objects passed in are the caller's to close).
+
+    An evaluator is any callable ``(setup, x, seeds) -> dict`` answering as ``cpgwalk._core.score_episodes``
+    (a custom transport); :func:`cpgwalk.walk_many` needs one with ``map`` and ``workers`` (the two here).
 
     Raises:
         TypeError: Not None, ``"ray"``, ``"ray://..."``/an address after ``"ray:"``, an Executor or an evaluator.
@@ -322,6 +380,8 @@ def evaluator_for(executor: Any) -> tuple[Evaluate | None, Callable[[], None]]:
         return executor, lambda: None
     if isinstance(executor, Executor):
         return ExecutorEvaluator(executor), lambda: None
+    if callable(executor):
+        return executor, lambda: None
     if isinstance(executor, str) and (executor == "ray" or executor.startswith("ray:")):
         address = None if executor == "ray" else executor.removeprefix("ray:") or None
         if executor.startswith("ray://"):

@@ -185,21 +185,39 @@ def walk_many(
     threads: int | None = None,
     model: Model | str | os.PathLike[str] | None = None,
     options: EpisodeOptions | None = None,
+    executor: Any = None,
     **overrides: Any,
 ) -> list[Rollout]:
     """Simulates ``len(params)`` episodes in parallel, episode ``i`` with ``params[i]`` and ``seeds[i]``.
 
-    Results do not depend on ``threads`` (``None`` or 0 = all cores). Link poses are not recorded unless
+    Results do not depend on ``threads`` (``None`` or 0 = all cores) nor on ``executor`` (where the episodes
+    run: ``None`` for threads here, a :class:`concurrent.futures.Executor` or ``"ray"``, see
+    :mod:`cpgwalk.parallel`; the rollouts come back pickled). Link poses are not recorded unless
     ``record_links=True`` is passed. Other arguments as :func:`walk`.
     """
+    from .parallel import _chunks, evaluator_for, portable_source, walk_chunk
+
     overrides.setdefault("record_links", False)
-    return _core.walk_many(
-        [_params(p) for p in params],
-        _options(options, steps, max_time, overrides),
-        [int(s) for s in seeds],
-        threads,
-        _model(model),
-    )
+    ps = [_params(p) for p in params]
+    opts = _options(options, steps, max_time, overrides)
+    ss = [int(s) for s in seeds]
+    m = _model(model)
+    evaluator, close = evaluator_for(executor)
+    if evaluator is None:
+        return _core.walk_many(ps, opts, ss, threads, m)
+    try:
+        if not hasattr(evaluator, "map"):
+            raise ParameterTypeError(
+                f"walk_many needs an executor, 'ray' or a cpgwalk.parallel evaluator, got {executor!r}"
+            )
+        if len(ps) != len(ss):
+            # The core's own check and message, before anything is sent.
+            return _core.walk_many(ps, opts, ss, threads, m)
+        source = portable_source(m.source if m is not None else "builtin:hsr9")
+        calls = [(source, ps[c], opts, ss[c]) for c in _chunks(len(ps), evaluator.workers)]
+        return [r for part in evaluator.map(walk_chunk, calls, source) for r in part]
+    finally:
+        close()
 
 
 Simulation = _core.Simulation

@@ -194,6 +194,14 @@ impl PyMetrics {
         PyList::new(py, Metrics::NAMES)?.try_iter().map(|i| i.into_any())
     }
 
+    /// Pickles as its values (rollouts and scores travel to and from worker processes).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Vec<f64>,))> {
+        Ok((
+            py.import("cpgwalk._core")?.getattr("_metrics_from_values")?,
+            (self.values.to_vec(),),
+        ))
+    }
+
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other.cast::<PyMetrics>().is_ok_and(|o| o.get().values == self.values)
     }
@@ -629,7 +637,17 @@ impl PyOptimizeResult {
     }
 }
 
+/// The `Metrics` of `values` in `Metrics::NAMES` order (the unpickler of `Metrics`).
+#[pyfunction]
+fn _metrics_from_values(values: Vec<f64>) -> PyResult<PyMetrics> {
+    let v: [f64; 14] = values
+        .try_into()
+        .map_err(|v: Vec<f64>| crate::errors::invalid(format!("Metrics needs 14 values, got {}", v.len())))?;
+    Ok(PyMetrics::new(v))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_metrics_from_values, m)?)?;
     m.add_class::<PyMetrics>()?;
     m.add_class::<PyEpisodeScore>()?;
     m.add_class::<PyGenerationRecord>()?;

@@ -62,6 +62,27 @@ pub struct PyRollout {
 }
 
 impl PyRollout {
+    /// The array (and name list) fields by name.
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 15] {
+        [
+            ("time", &self.time),
+            ("oscillator", &self.oscillator),
+            ("commanded", &self.commanded),
+            ("joint_names", &self.joint_names),
+            ("joint_targets", &self.joint_targets),
+            ("joint_angles", &self.joint_angles),
+            ("sole_forces", &self.sole_forces),
+            ("ankle_positions", &self.ankle_positions),
+            ("torso_pose", &self.torso_pose),
+            ("link_names", &self.link_names),
+            ("link_poses", &self.link_poses),
+            ("step_times", &self.step_times),
+            ("step_feet", &self.step_feet),
+            ("step_positions", &self.step_positions),
+            ("perr", &self.perr),
+        ]
+    }
+
     fn copy(&self, py: Python<'_>) -> Self {
         PyRollout {
             time: self.time.clone_ref(py),
@@ -164,6 +185,19 @@ impl PyRollout {
         Ok(r)
     }
 
+    /// Pickles as its fields (rollouts simulated in worker processes travel back to the driver).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyDict>,))> {
+        let d = PyDict::new(py);
+        for (name, v) in self.arrays() {
+            d.set_item(name, v.bind(py))?;
+        }
+        d.set_item("end_reason", &self.end_reason)?;
+        d.set_item("model_path", &self.model_path)?;
+        d.set_item("metrics", self.metrics.bind(py))?;
+        d.set_item("params", self.params.bind(py))?;
+        Ok((py.import("cpgwalk._core")?.getattr("_rollout_from_fields")?, (d,)))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "Rollout(n_ticks={}, end_reason={:?}, steps={}, model_path={:?})",
@@ -175,7 +209,44 @@ impl PyRollout {
     }
 }
 
+/// The unpickler of `Rollout`: the fields of `Rollout.__reduce__`, arrays read-only again.
+#[pyfunction]
+fn _rollout_from_fields(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<PyRollout> {
+    let np = py.import("numpy")?;
+    let field = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(key)?
+            .ok_or_else(|| wrong_type(format!("a pickled Rollout lacks `{key}`")))
+    };
+    let array = |key: &str| -> PyResult<Py<PyAny>> {
+        let a = np.call_method1("array", (field(key)?,))?;
+        frozen(a)
+    };
+    let list = |key: &str| -> PyResult<Py<PyAny>> { Ok(field(key)?.unbind()) };
+    Ok(PyRollout {
+        time: array("time")?,
+        oscillator: array("oscillator")?,
+        commanded: array("commanded")?,
+        joint_names: list("joint_names")?,
+        joint_targets: array("joint_targets")?,
+        joint_angles: array("joint_angles")?,
+        sole_forces: array("sole_forces")?,
+        ankle_positions: array("ankle_positions")?,
+        torso_pose: array("torso_pose")?,
+        link_names: list("link_names")?,
+        link_poses: array("link_poses")?,
+        step_times: array("step_times")?,
+        step_feet: array("step_feet")?,
+        step_positions: array("step_positions")?,
+        perr: array("perr")?,
+        end_reason: field("end_reason")?.extract()?,
+        metrics: field("metrics")?.cast_into::<PyMetrics>()?.unbind(),
+        model_path: field("model_path")?.extract()?,
+        params: field("params")?.cast_into::<PyWalkParams>()?.unbind(),
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_rollout_from_fields, m)?)?;
     m.add_class::<PyRollout>()?;
     m.add("SENSOR_CORNERS", pyo3::types::PyTuple::new(m.py(), SENSOR_CORNERS)?)?;
     m.add("FEET", pyo3::types::PyTuple::new(m.py(), FEET)?)?;

@@ -1,6 +1,6 @@
 """``cpgwalk bench WHAT``: timing runs (not tests). Each benchmark lives in a library module (``cpgwalk.bench``,
-``bench_sim``, ``bench_qea``, ``bench_engines``, ``bench_viz``) that measures and formats; this module only
-parses its flags and prints the text or, with ``--json``, the numbers."""
+``bench_sim``, ``bench_qea``, ``bench_engines``, ``bench_parallel``, ``bench_viz``) that measures and formats;
+this module only parses its flags and prints the text or, with ``--json``, the numbers."""
 
 from __future__ import annotations
 
@@ -155,6 +155,26 @@ def _viz(args: argparse.Namespace) -> int:
     return _print(args, b.to_dict(), lambda: report(b))
 
 
+def _parallel_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--population", type=int, default=20, help="episodes per generation (default: 20, the paper's)")
+    p.add_argument("--rounds", type=int, default=3, help="interleaved rounds per backend (default: 3)")
+    p.add_argument(
+        "--cost-scale",
+        type=float,
+        default=0.25,
+        metavar="F",
+        help="simulated episodes sleep F x their real 1-thread time (default: 0.25)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the population and episodes (default: 0)")
+
+
+def _parallel(args: argparse.Namespace) -> int:
+    from ..bench_parallel import format_report, measure
+
+    res = measure(population=args.population, rounds=args.rounds, cost_scale=args.cost_scale, seed=args.seed)
+    return _print(args, res, lambda: format_report(res))
+
+
 #: The benchmarks, by subcommand name.
 BENCHMARKS: dict[str, Benchmark] = {
     "cpg": Benchmark("Matsuoka oscillator steps/s: Rust against a plain NumPy loop (target >= 100x)", _cpg_args, _cpg),
@@ -172,6 +192,12 @@ BENCHMARKS: dict[str, Benchmark] = {
         "cpgwalk (rapier) against MuJoCo on the same robot and targets: steps/s, real-time factor, ratio, gait",
         _engines_args,
         _engines,
+    ),
+    "parallel": Benchmark(
+        "a generation on Ray actors against threads (targets: 2 actors >= 1.8x, overhead < 5 %), and a simulated "
+        "scale-out to N actors (needs the ray extra)",
+        _parallel_args,
+        _parallel,
     ),
     "viz": Benchmark(
         "Rerun logging time of a walking episode against its simulation time (target: under 10 percent)",

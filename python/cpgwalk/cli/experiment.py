@@ -120,8 +120,7 @@ def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"{what} (default: {defaults.trials})")
     _common.add_out(q, f"experiment-{name}")
     _common.add_threads(q, what="simulation threads (the results do not depend on it)")
-    if optimizes:
-        _common.add_ray(q)
+    _common.add_ray(q)
     q.add_argument("--seed", type=int, default=None, metavar="S", help=f"first seed (default: {defaults.seed})")
     q.add_argument(
         "--max-time",

@@ -12,7 +12,6 @@ Example:
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 from types import ModuleType
 from typing import Any
@@ -39,12 +38,8 @@ class Experiment:
 
     def run(self, config: Any = None, *, log: Log | None = None, executor: Any = None) -> Result:
         """Runs the experiment with ``config`` (``None``: the default size); ``log`` receives progress lines;
-        ``executor`` is where the optimizations' episodes run (:mod:`cpgwalk.parallel`; experiments without
-        optimizations simulate their trials on threads here)."""
-        if executor is None:
-            return self.module.run(config, log=log)  # type: ignore[no-any-return]
-        if "executor" not in inspect.signature(self.module.run).parameters:
-            raise InvalidParameterError(f"experiment {self.name} runs no optimization: it has no executor option")
+        ``executor`` is where the episodes run, the optimizations' and the trials' (:mod:`cpgwalk.parallel`);
+        the results do not depend on it."""
         return self.module.run(config, log=log, executor=executor)  # type: ignore[no-any-return]
 
 

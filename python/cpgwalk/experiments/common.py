@@ -103,8 +103,10 @@ def run_trials(
     model: str | None = None,
     physics: str | None = None,
     dt: float | None = None,
+    executor: Any = None,
 ) -> list[dict[str, Any]]:
-    """Simulates ``trials`` episodes of every condition in one parallel batch; one row per episode.
+    """Simulates ``trials`` episodes of every condition in one parallel batch (on ``executor``, see
+    :mod:`cpgwalk.parallel`; the rows do not depend on it); one row per episode.
 
     Rows hold the experiment, group, condition, trial, seed, end reason, every metric of the rollout (SI
     units, as :attr:`~cpgwalk.rollout.Rollout.metrics`), the derived columns (``total_steps`` = the
@@ -125,6 +127,7 @@ def run_trials(
         threads=threads or 0,
         model=model,
         options=dataclasses.replace(perturbations.options(), physics=physics, dt=dt),
+        executor=executor,
     )
     if log is not None:
         log(

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from . import onoff
 from .common import Log, Result
@@ -39,10 +40,10 @@ class Config(onoff.OnOffConfig):
     out: Path = Path("out/experiments/fig3")
 
 
-def run(config: Config | None = None, *, log: Log | None = None) -> Result:
+def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
     """Runs Fig. 3: every trial, then the CSV, figure and summary in ``config.out``; ``log`` receives
-    progress lines."""
-    return onoff.run(SPEC, config or Config(), log)
+    progress lines; ``executor``: where the trials run (:mod:`cpgwalk.parallel`), the rows do not depend on it."""
+    return onoff.run(SPEC, config or Config(), log, executor=executor)
 
 
 def report(out: Path) -> Result:

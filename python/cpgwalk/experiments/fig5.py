@@ -22,7 +22,7 @@ import numpy as np
 
 from ..exceptions import InvalidParameterError
 from ..optimize import DEFAULT_NAMES
-from ..parallel import evaluator_for
+from ..parallel import backend
 from ..sim import EpisodeOptions, WalkParams
 from . import optruns, render
 from .common import (
@@ -148,35 +148,10 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     names = c.names or DEFAULT_NAMES
     bounds = None if c.search_box is None else optruns.local_box(WalkParams.preset(c.base), names, c.search_box)
     outcomes = []
-    evaluator, close = evaluator_for(executor)
-    try:
+    with backend(executor) as evaluator:
         outcomes = _optimize_all(c, names, bounds, log, evaluator)
-    finally:
-        close()
+        rows = _trials(c, outcomes, log, evaluator)
     kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
-    conditions = [
-        Condition(
-            o.group,
-            f"run {o.run}",
-            o.result.params,
-            {"kx": c.kx, "ky": kys[o.group], "run": o.run, "opt_seed": o.seed, "opt_fitness": o.result.fun},
-        )
-        for o in outcomes
-    ]
-    rows = run_trials(
-        NAME,
-        conditions,
-        trials=c.trials,
-        seed=optruns.EVAL_SEED_OFFSET + c.seed,
-        threads=c.threads,
-        steps=c.steps,
-        max_time=c.max_time,
-        perturbations=c.perturbations,
-        log=log,
-        model=c.model,
-        physics=c.physics,
-        dt=c.dt,
-    )
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
     write_csv(
@@ -199,6 +174,35 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
     write_config(out / CONFIG_JSON, c)
     return report_from_csv(out)
+
+
+def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any) -> list[dict[str, Any]]:
+    """Every run's best gait on the re-evaluation trials."""
+    kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
+    conditions = [
+        Condition(
+            o.group,
+            f"run {o.run}",
+            o.result.params,
+            {"kx": c.kx, "ky": kys[o.group], "run": o.run, "opt_seed": o.seed, "opt_fitness": o.result.fun},
+        )
+        for o in outcomes
+    ]
+    return run_trials(
+        NAME,
+        conditions,
+        trials=c.trials,
+        seed=optruns.EVAL_SEED_OFFSET + c.seed,
+        threads=c.threads,
+        steps=c.steps,
+        max_time=c.max_time,
+        perturbations=c.perturbations,
+        log=log,
+        model=c.model,
+        physics=c.physics,
+        dt=c.dt,
+        executor=evaluator,
+    )
 
 
 def _optimize_all(c: Config, names: Any, bounds: Any, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:

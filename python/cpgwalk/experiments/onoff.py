@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from ..sim import WalkParams
 from . import render
@@ -104,7 +105,7 @@ def conditions(spec: OnOffSpec, gaits: tuple[str, ...]) -> list[Condition]:
     return out
 
 
-def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None) -> Result:
+def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executor: Any = None) -> Result:
     """Simulates every trial, writes the CSV and config, then the figure and summary from the CSV; ``log``
     receives progress lines."""
     rows = run_trials(
@@ -120,6 +121,7 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None) -> Result:
         model=config.model,
         physics=config.physics,
         dt=config.dt,
+        executor=executor,
     )
     out = Path(config.out)
     write_csv(out / TRIALS_CSV, rows)

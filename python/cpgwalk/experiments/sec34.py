@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..parallel import evaluator_for
+from ..parallel import backend
 from ..sim import WalkParams
 from . import optruns, render
 from .common import (
@@ -115,11 +115,27 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     c = config or Config()
     check_count("runs", c.runs, 1)
     check_count("trials", c.trials, 2)
-    evaluator, close = evaluator_for(executor)
-    try:
+    with backend(executor) as evaluator:
         outcomes = _optimize_all(c, log, evaluator)
-    finally:
-        close()
+        baseline_fitness, rows = _baselines_and_trials(c, outcomes, log, evaluator)
+    out = Path(c.out)
+    write_csv(out / TRIALS_CSV, rows)
+    write_csv(
+        out / optruns.RUNS_CSV,
+        [
+            optruns.run_row(o, kx=c.kx, ky=c.ky, population=c.population, **f)
+            for o, f in zip(outcomes, baseline_fitness, strict=True)
+        ],
+    )
+    write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
+    write_config(out / CONFIG_JSON, c)
+    return report_from_csv(out)
+
+
+def _baselines_and_trials(
+    c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any
+) -> tuple[list[dict[str, float]], list[dict[str, Any]]]:
+    """The baselines' fitness per run, and the trials of the baselines and of every gain set found."""
     base = WalkParams.preset(PRESET)
     baselines = {ZERO: (0.0, 0.0, 0.0), PRESET_GAINS: (base.k1, base.k2, base.k3)}
     baseline_fitness = [_baseline_fitness(c, o.seed, baselines) for o in outcomes]
@@ -141,19 +157,9 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         model=c.model,
         physics=c.physics,
         dt=c.dt,
+        executor=evaluator,
     )
-    out = Path(c.out)
-    write_csv(out / TRIALS_CSV, rows)
-    write_csv(
-        out / optruns.RUNS_CSV,
-        [
-            optruns.run_row(o, kx=c.kx, ky=c.ky, population=c.population, **f)
-            for o, f in zip(outcomes, baseline_fitness, strict=True)
-        ],
-    )
-    write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
-    write_config(out / CONFIG_JSON, c)
-    return report_from_csv(out)
+    return baseline_fitness, rows
 
 
 def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
