@@ -53,7 +53,7 @@ def test_default_output_directory_is_runs_gait(tmp_path: Path, monkeypatch: pyte
 
 
 def test_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["gait", "--dt", "-1", "--out", str(tmp_path)]) == 1
+    assert main(["gait", "--dt", "-1", "--out", str(tmp_path)]) == 2
     assert "`dt`" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exc:
         main(["gait", "--preset", "sec9"])

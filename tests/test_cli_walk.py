@@ -123,7 +123,7 @@ def test_bad_arguments_exit_non_zero_with_one_line(
     files["unknown_field"].write_text(json.dumps({**fields, "wings": 2}))
     files["bad_value"].write_text(json.dumps({**fields, "a_tau": -1.0}))
     argv = [a.format(**files) for a in argv]
-    assert main(["walk", *argv]) == 1
+    assert main(["walk", *argv]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("cpgwalk walk: error: "), err
     assert message in err
@@ -142,7 +142,7 @@ def test_malformed_command_lines_are_usage_errors(argv: list[str], capsys: pytes
 @pytest.mark.slow
 def test_unreachable_viewer_is_a_one_line_error(capsys: pytest.CaptureFixture[str]) -> None:
     # Rerun gives up on a gRPC connection after about 6 s, then waits 5 s more on shutdown.
-    assert main(["walk", *TINY, "--connect", "rerun+http://127.0.0.1:9/proxy"]) == 1
+    assert main(["walk", *TINY, "--connect", "rerun+http://127.0.0.1:9/proxy"]) == 2
     err = capsys.readouterr().err
     assert "cpgwalk walk: error: the recording did not reach the viewer" in err
     assert "Traceback" not in err

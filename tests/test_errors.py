@@ -51,6 +51,6 @@ def test_errors_are_cpgwalk_errors_with_their_builtin_base(
 
 
 def test_the_cli_prints_a_cpgwalk_error_as_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["walk", "--params", "walk", "--model", str(tmp_path / "none.urdf"), "--out", str(tmp_path)]) == 1
+    assert main(["walk", "--params", "walk", "--model", str(tmp_path / "none.urdf"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("cpgwalk walk: error: ") and "none.urdf" in err, err

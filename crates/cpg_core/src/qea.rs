@@ -45,7 +45,7 @@ mod options;
 pub mod qbit;
 pub mod serde_float;
 
-pub use driver::{QeaResult, StopReason, minimize, thread_pool};
+pub use driver::{MAX_THREADS, QeaResult, StopReason, minimize, thread_pool};
 pub use encoding::Encoding;
 pub use migration::Solution;
 pub use optimizer::{Best, GenerationRecord, Qea};

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use crate::episode::{EpisodeOptions, run_episode};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::RobotModel;
 use crate::params::WalkParams;
 use crate::rollout::Rollout;
@@ -24,10 +24,7 @@ pub struct EpisodeSpec {
 
 /// Runs `specs` on `threads` threads (0 = all cores), results in the order of `specs`.
 pub fn run_episodes(model: &Arc<RobotModel>, specs: &[EpisodeSpec], threads: usize) -> Result<Vec<Result<Rollout>>> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::invalid("threads", threads, format!("cannot start the thread pool: {e}")))?;
+    let pool = cpg_core::qea::thread_pool(Some(threads))?;
     Ok(pool.install(|| {
         specs
             .par_iter()

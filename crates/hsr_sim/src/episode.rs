@@ -164,6 +164,10 @@ impl Perturbations {
 /// Largest step target of an episode.
 pub const MAX_STEPS: u32 = 100_000;
 
+/// The most control ticks an episode may last (22 h at the paper's 8 ms): every loop of an episode is
+/// bounded before it starts.
+pub const MAX_TICKS: usize = 10_000_000;
+
 /// How an episode runs and ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpisodeOptions {
@@ -301,6 +305,17 @@ impl EpisodeOptions {
             ));
         }
         ensure_positive("max_time", self.max_time)?;
+        if self.max_time / self.sim.control_period > MAX_TICKS as f64 {
+            return Err(Error::invalid(
+                "max_time",
+                self.max_time,
+                format!(
+                    "is {:.3e} control ticks of {} s: at most {MAX_TICKS}",
+                    self.max_time / self.sim.control_period,
+                    self.sim.control_period
+                ),
+            ));
+        }
         if !(self.fall_height > 0.0 && self.fall_height < 1.0) {
             return Err(Error::invalid("fall_height", self.fall_height, "must be in (0, 1)"));
         }

@@ -143,6 +143,17 @@ impl WalkParams {
     /// commanded speed 2 stride / period (two steps per period), m/s. Measured on the network alone
     /// (no feedback) over 10 periods after a 10-period transient, at step `dt` (s).
     pub fn commanded_gait(&self, dt: f64) -> Result<CommandedGait> {
+        if !(crate::world::MIN_DT..=crate::sim::MAX_CONTROL_PERIOD).contains(&dt) {
+            return Err(crate::Error::invalid(
+                "control_period",
+                dt,
+                format!(
+                    "must be in [{}, {}] s",
+                    crate::world::MIN_DT,
+                    crate::sim::MAX_CONTROL_PERIOD
+                ),
+            ));
+        }
         let mut net = self.network()?;
         let rough = 8.0 * self.a_tau * 0.105 + 0.1;
         let n_warm = (10.0 * rough / dt) as usize;

@@ -59,11 +59,22 @@ impl Default for SimParams {
     }
 }
 
+/// The longest control period, s (the paper's is 8 ms): with [`crate::world::MIN_DT`] it bounds the physics
+/// steps of one tick.
+pub const MAX_CONTROL_PERIOD: f64 = 1.0;
+
 impl SimParams {
     /// Checks every field; returns the number of physics steps per control period.
     pub fn validate(&self) -> Result<usize> {
         self.world.validate()?;
         ensure_positive("control_period", self.control_period)?;
+        if self.control_period > MAX_CONTROL_PERIOD {
+            return Err(Error::invalid(
+                "control_period",
+                self.control_period,
+                format!("must be at most {MAX_CONTROL_PERIOD} s"),
+            ));
+        }
         let n = (self.control_period / self.world.dt).round();
         if n < 1.0 || (n * self.world.dt - self.control_period).abs() > 1e-9 * self.control_period.max(1.0) {
             return Err(Error::invalid(

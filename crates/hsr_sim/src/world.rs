@@ -142,8 +142,12 @@ impl WorldParams {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         ensure_positive("dt", self.dt)?;
-        if self.dt > 0.05 {
-            return Err(crate::Error::invalid("dt", self.dt, "must be <= 0.05 s"));
+        if !(MIN_DT..=0.05).contains(&self.dt) {
+            return Err(crate::Error::invalid(
+                "dt",
+                self.dt,
+                format!("must be in [{MIN_DT}, 0.05] s"),
+            ));
         }
         if !(1..=64).contains(&self.solver_iterations) {
             return Err(crate::Error::invalid(
@@ -164,6 +168,10 @@ impl WorldParams {
         Ok(())
     }
 }
+
+/// The smallest physics step, s: a hundred times finer than the `accurate` profile's, and a bound on the
+/// steps a simulated second can take.
+pub const MIN_DT: f64 = 1e-5;
 
 /// Index of a revolute joint's angle in rapier's spatial DOF layout (3 linear, then 3 angular).
 const ANG_X_DOF: usize = 3;

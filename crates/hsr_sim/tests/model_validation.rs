@@ -140,3 +140,27 @@ fn a_user_urdf_with_the_same_names_loads() {
     .unwrap_err();
     assert!(e.to_string().contains("legs"), "asymmetric legs refused: {e}");
 }
+
+#[test]
+fn deeply_nested_xml_is_refused_before_parsing() {
+    // A million nested elements would overflow the parser's stack (a crash, not an error).
+    let depth = 1_000_000;
+    let text = format!(
+        "<robot name=\"r\">{}{}</robot>",
+        "<a>".repeat(depth),
+        "</a>".repeat(depth)
+    );
+    let e = load(&text).unwrap_err().to_string();
+    assert!(e.contains("nested deeper than 64"), "{e}");
+    // Comments and quoted `>` do not count as nesting: the real model still loads with them.
+    let deep_comment = format!("<!-- {} -->", "<a>".repeat(100));
+    let decorated = HSR9_URDF.replacen("<robot ", "<robot note=\"a > b\" ", 1).replacen(
+        "</robot>",
+        &format!("{deep_comment}</robot>"),
+        1,
+    );
+    assert!(load(&decorated).is_ok());
+    let flat = format!("<robot name=\"r\">{}</robot>", "<a/>".repeat(depth));
+    let e = load(&flat).unwrap_err().to_string();
+    assert!(!e.contains("nested deeper"), "{e}");
+}

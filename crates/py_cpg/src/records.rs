@@ -620,8 +620,15 @@ impl PyOptimizeResult {
     /// returns the path.
     fn save(&self, path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
         let text = self.to_json(Some(2))? + "\n";
-        std::fs::write(&path, text)
-            .map_err(|e| FileError::new_err(format!("cannot write `{}`: {e}", path.display())))?;
+        // Atomically: a temporary file in the same folder, renamed, so an interrupted write leaves the
+        // previous file or the new one, never half of it.
+        let mut tmp = path.clone().into_os_string();
+        tmp.push(".tmp");
+        let tmp = std::path::PathBuf::from(tmp);
+        let fail =
+            |p: &std::path::Path, e: std::io::Error| FileError::new_err(format!("cannot write `{}`: {e}", p.display()));
+        std::fs::write(&tmp, text).map_err(|e| fail(&tmp, e))?;
+        std::fs::rename(&tmp, &path).map_err(|e| fail(&path, e))?;
         Ok(path)
     }
 

@@ -1,7 +1,8 @@
 """The ``cpgwalk`` command line: one module per command, the shared flags and helpers in ``_common``.
 
 Argument errors exit with argparse's status 2; every :class:`~cpgwalk.CpgwalkError` (and a file-system or
-connection error) ends the command with one line ``cpgwalk <command>: error: <message>`` and status 1.
+connection error) ends the command with one line ``cpgwalk <command>: error: <message>`` and status 2, the
+status of argparse's own argument errors.
 """
 
 from __future__ import annotations
@@ -48,4 +49,4 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(handler(args) or 0)
     except (CpgwalkError, OSError) as exc:
         print(f"cpgwalk {args.command}: error: {_common.message(exc)}", file=sys.stderr)
-        return 1
+        return 2

@@ -34,7 +34,7 @@ OUT_RULE = (
 
 class CliError(CpgwalkError):
     """A mistake only the command line can see (a flag's syntax, a parameter file's layout); reported like every
-    other :class:`~cpgwalk.CpgwalkError`, as one line with exit status 1."""
+    other :class:`~cpgwalk.CpgwalkError`, as one line with exit status 2."""
 
 
 def message(exc: BaseException) -> str:
@@ -135,8 +135,22 @@ def add_out(parser: argparse.ArgumentParser | Any, command: str, *, what: str = 
     )
 
 
-def prepare_out(out: Path) -> Path:
-    """Creates ``out`` (and its parents) before a long run, so that a bad path fails first."""
+def prepare_out(out: Path, results: tuple[str, ...] = (), *, force: bool = False, resume: bool = False) -> Path:
+    """Creates ``out`` (and its parents) before a long run, so that a bad path fails first.
+
+    A folder that already holds one of ``results`` (the files of a finished or interrupted run) is refused
+    unless the run continues it (``resume``) or ``force`` says to replace them: a second run never silently
+    overwrites the first.
+
+    Raises:
+        CliError: ``out`` holds results and neither ``resume`` nor ``force`` is set.
+    """
+    found = [r for r in results if (out / r).exists()]
+    if found and not (force or resume):
+        raise CliError(
+            f"--out {out} already holds a run ({', '.join(found)}): choose another --out, or pass --force to "
+            "replace it" + (" (or --resume its checkpoint.json to continue it)" if "checkpoint.json" in found else "")
+        )
     out.mkdir(parents=True, exist_ok=True)
     return out
 

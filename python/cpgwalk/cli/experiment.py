@@ -6,6 +6,7 @@ import argparse
 import dataclasses
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 from . import _common
@@ -30,6 +31,8 @@ _OPTIMIZATION_FLAGS = (
     ("--kx", "kx", float, "weight kx of the inverse speed in eq. (15)"),
 )
 _METAVARS = {"runs": "R", "generations": "G", "population": "P", "kx": "KX"}
+#: The files of an experiment in ``--out``: a folder holding one of them is not written over without ``--force``.
+RESULTS = ("trials.csv", "summary.md")
 #: Flags copied into the Config field of the same name when given.
 _CONFIG_FLAGS = ("trials", "out", "threads", "seed", "max_time", "physics", "dt")
 #: Flags of some experiments only, copied likewise when given.
@@ -119,6 +122,7 @@ def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:
     what = "re-evaluation episodes of each gait found" if optimizes else "episodes per condition"
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"{what} (default: {defaults.trials})")
     _common.add_out(q, f"experiment-{name}")
+    q.add_argument("--force", action="store_true", help="replace the results already in --out (default: refuse)")
     _common.add_threads(q, what="simulation threads (the results do not depend on it)")
     _common.add_ray(q)
     q.add_argument("--seed", type=int, default=None, metavar="S", help=f"first seed (default: {defaults.seed})")
@@ -177,6 +181,7 @@ def run(args: argparse.Namespace) -> int:
     from ..experiments import get
 
     config = config_from(args)
+    _common.prepare_out(Path(config.out), RESULTS, force=args.force)
     t0 = time.perf_counter()
     result = get(args.experiment).run(config, log=_log, executor=_common.executor_of(args))
     print(result.text())

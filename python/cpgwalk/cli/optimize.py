@@ -28,6 +28,8 @@ EPILOG = """examples:
   cpgwalk walk --params runs/a/best.json --spawn      # watch the best gait
 Ctrl-C stops between generations and writes the best so far (a generation is population x K episodes).
 """
+#: The files of a run in ``--out``: a folder holding one of them is not written over without ``--force``.
+RESULTS = ("best.json", "checkpoint.json", "history.csv")
 #: Columns of ``history.csv``: the optimizer's history record, one row per generation.
 HISTORY_COLUMNS = ("generation", "best", "mean", "worst", "nfev", "wall_time_s")
 
@@ -119,6 +121,12 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="write DIR/checkpoint.json after every generation (default: on)",
     )
     o.add_argument("--resume", type=Path, default=None, metavar="CHECKPOINT", help="continue from a checkpoint")
+    o.add_argument(
+        "--force",
+        action="store_true",
+        help="replace the run already in --out (without it, an --out that holds best.json or checkpoint.json is "
+        "refused)",
+    )
     o.add_argument("--quiet", action="store_true", help="no progress display")
     add_sink_args(p, default_save=None)
     p.set_defaults(handler=run)
@@ -134,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
     base = _common.load_params(args.params)
     bounds = _parse_bounds(args.bounds)
     names = None if args.names is None else [n.strip() for n in args.names.split(",") if n.strip()]
-    out = _common.prepare_out(args.out)
+    out = _common.prepare_out(args.out, RESULTS, force=args.force, resume=args.resume is not None)
     rec = _common.open_recording(args, APP_ID, viz.make_optimization_blueprint)
     bar = None if args.quiet else ProgressLine(args.generations, sys.stderr)
 

@@ -57,8 +57,21 @@ pub struct QeaResult {
     pub resolution: Vec<f64>,
 }
 
+/// The most worker threads a pool may have: more than any machine this runs on has cores, few enough that
+/// a mistyped count cannot start a hundred thousand OS threads.
+pub const MAX_THREADS: usize = 1024;
+
 /// A rayon pool with `threads` workers (`None` or `Some(0)` = one per core).
 pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    if let Some(t) = threads
+        && t > MAX_THREADS
+    {
+        return Err(Error::invalid(
+            "threads",
+            t,
+            format!("must be at most {MAX_THREADS} (0 or None: one per core)"),
+        ));
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

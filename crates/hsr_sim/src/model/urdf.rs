@@ -38,11 +38,65 @@ const TOL: f64 = 1e-6;
 /// Parses and validates URDF text; `source` names it in errors and in [`RobotModel::source`]. Relative
 /// mesh paths are looked up in `mesh_dir` (the URDF's folder), not at all if it is `None`.
 pub fn from_urdf_str(text: &str, source: &str, mesh_dir: Option<&Path>, servo: &ServoConfig) -> Result<RobotModel> {
+    check_nesting(text, MAX_NESTING).map_err(|reason| Error::Read {
+        path: source.to_string(),
+        reason,
+    })?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Read {
         path: source.to_string(),
         reason: e.to_string(),
     })?;
     from_robot(&robot, source, mesh_dir, servo)
+}
+
+/// The deepest element nesting a model file may have. A URDF nests 3 levels (robot, link, visual,
+/// geometry, box: 5); the XML parser recurses once per level, so a crafted file nested a million deep
+/// would overflow the stack: it is refused first.
+pub const MAX_NESTING: usize = 64;
+
+/// Checks that no element of the XML `text` is nested deeper than `max` (comments, CDATA, processing
+/// instructions and declarations skipped; quoted attribute values may hold `>`).
+fn check_nesting(text: &str, max: usize) -> std::result::Result<(), String> {
+    let b = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    let skip_to = |from: usize, end: &str| text[from..].find(end).map_or(b.len(), |k| from + k + end.len());
+    while let Some(k) = text[i..].find('<') {
+        let at = i + k;
+        let rest = &text[at..];
+        if rest.starts_with("<!--") {
+            i = skip_to(at, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_to(at, "]]>");
+        } else if rest.starts_with("<?") {
+            i = skip_to(at, "?>");
+        } else if rest.starts_with("<!") {
+            i = skip_to(at, ">");
+        } else {
+            // A start, end or empty tag: find its `>` outside quotes.
+            let mut j = at + 1;
+            let mut quote: Option<u8> = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if rest.starts_with("</") {
+                depth = depth.saturating_sub(1);
+            } else if j < b.len() && b[j - 1] != b'/' {
+                depth += 1;
+                if depth > max {
+                    return Err(format!("elements are nested deeper than {max} levels (a URDF needs 5)"));
+                }
+            }
+            i = (j + 1).min(b.len());
+        }
+    }
+    Ok(())
 }
 
 fn pose(p: &urdf_rs::Pose, what: &str) -> Result<Isometry3<f64>> {

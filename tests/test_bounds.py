@@ -1,0 +1,60 @@
+"""Inputs that used to crash or hang the process (issue 11's hostile-input findings) are refused at once
+with an error naming the argument: a deeply nested model file, loop lengths from extreme time steps and
+periods, absurd thread counts; and a second run into a finished run's folder does not overwrite it."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+
+import cpgwalk
+from cpgwalk.cli import main
+from cpgwalk.exceptions import InvalidParameterError, ModelError
+
+URDF = Path(__file__).resolve().parents[1] / "assets" / "hsr9" / "hsr9.urdf"
+
+
+def test_a_deeply_nested_model_is_refused_not_a_crash():
+    depth = 200_000
+    text = f'<robot name="r">{"<a>" * depth}{"</a>" * depth}</robot>'
+    with pytest.raises(ModelError, match="nested deeper than 64"):
+        cpgwalk.Model.from_string(text)
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: cpgwalk.WalkParams.preset("walk").commanded_gait(control_period=1e-300), "control_period"),
+        (lambda: cpgwalk.WalkParams.preset("walk").commanded_gait(control_period=5e-324), "control_period"),
+        (lambda: cpgwalk.WalkParams.preset("walk").commanded_gait(control_period=1e-7), "control_period"),
+        (lambda: cpgwalk.walk("walk", options=cpgwalk.EpisodeOptions(control_period=1e300)), "control_period"),
+        (lambda: cpgwalk.walk("walk", options=cpgwalk.EpisodeOptions(dt=1e-300)), "dt"),
+        (lambda: cpgwalk.walk("walk", max_time=1e12), "max_time"),
+        (lambda: cpgwalk.Simulation(dt=1e-300), "dt"),
+        (lambda: cpgwalk.Simulation(control_period=1e300), "control_period"),
+        (lambda: cpgwalk.walk_many(["walk"], [0], threads=100_000), "threads"),
+        (lambda: cpgwalk.walking_objective([[4, 5, 0.9, 20, 1.4, -0.1, -0.05, -0.4]], threads=100_000), "threads"),
+    ],
+)
+def test_loop_lengths_and_thread_counts_are_bounded_first(call, name):
+    t0 = time.perf_counter()
+    with pytest.raises(InvalidParameterError, match=name):
+        call()
+    assert time.perf_counter() - t0 < 5.0  # refused before any work
+
+
+def test_a_finished_run_is_not_overwritten(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["optimize", "--generations", "1", "--population", "2", "--steps", "2", "--max-time", "2", "--quiet"]
+    assert main([*args, "--out", str(out)]) == 0
+    before = (out / "best.json").read_text()
+    capsys.readouterr()
+    assert main([*args, "--seed", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "already holds a run" in err and "--force" in err and len(err.splitlines()) == 1
+    assert (out / "best.json").read_text() == before
+    assert main([*args, "--seed", "1", "--out", str(out), "--force"]) == 0
+    assert (out / "best.json").read_text() != before
+    assert not list(out.glob("*.tmp"))  # written through a temporary file, renamed
