@@ -7,6 +7,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import cpgwalk
@@ -58,3 +59,26 @@ def test_a_finished_run_is_not_overwritten(tmp_path, capsys):
     assert main([*args, "--seed", "1", "--out", str(out), "--force"]) == 0
     assert (out / "best.json").read_text() != before
     assert not list(out.glob("*.tmp"))  # written through a temporary file, renamed
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: cpgwalk.leg_ik([0.01, float("nan"), -0.2], "left"),
+        lambda: cpgwalk.leg_fk([0.0, float("inf"), 0.0, 0.0, 0.0, 0.0], "left"),
+        lambda: cpgwalk.walk("walk", steps=1, max_time=0.5, options=cpgwalk.EpisodeOptions(no_step_time=float("nan"))),
+        lambda: cpgwalk.walk("walk", steps=1, max_time=0.5, options=cpgwalk.EpisodeOptions(falling_tilt=float("nan"))),
+        lambda: cpgwalk.Simulation().step([float("nan")] * 12),
+    ],
+)
+def test_non_finite_inputs_are_refused(call):
+    with pytest.raises(InvalidParameterError, match=r"finite|nan|NaN|> 0"):
+        call()
+
+
+@pytest.mark.filterwarnings("error")
+def test_complex_arrays_are_refused_not_cast():
+    with pytest.raises(cpgwalk.ParameterTypeError, match="complex"):
+        cpgwalk.leg_ik(np.array([0.01, 0.03, -0.2]) + 0j, "left")
+    with pytest.raises(cpgwalk.ParameterTypeError, match="ankle_pos"):
+        cpgwalk.leg_ik(["a", "b", "c"], "left")

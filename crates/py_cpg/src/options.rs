@@ -126,6 +126,8 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
                 no_step_time: o.get("no_step_time", d.no_step_time)?,
                 falling_tilt: o.get("falling_tilt", d.falling_tilt)?,
             };
+            // Checked whether or not early ends are on: a NaN is an error even where it is not used.
+            stop.validate().map_err(sim_err)?;
             on.then_some(stop)
         },
     };
