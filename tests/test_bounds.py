@@ -82,3 +82,9 @@ def test_complex_arrays_are_refused_not_cast():
         cpgwalk.leg_ik(np.array([0.01, 0.03, -0.2]) + 0j, "left")
     with pytest.raises(cpgwalk.ParameterTypeError, match="ankle_pos"):
         cpgwalk.leg_ik(["a", "b", "c"], "left")
+
+
+def test_fractional_seeds_are_refused_not_truncated():
+    with pytest.raises(InvalidParameterError, match=r"seeds\[1\]"):
+        cpgwalk.walk_many(["walk", "walk"], [0, 1.5])
+    assert len(cpgwalk.walk_many(["walk"], [np.int64(2)], steps=1, max_time=0.5)) == 1

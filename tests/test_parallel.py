@@ -237,3 +237,20 @@ def test_actors_that_cannot_be_placed_fail_instead_of_hanging(local_ray):
         pytest.raises(cpgwalk.SimulationError, match="did not start"),
     ):
         cpgwalk.optimize(executor=ev, **RUN)
+
+
+def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_path, on_threads):
+    cp = tmp_path / "checkpoint.json"
+    run = RUN | {"generations": 4}
+    full = cpgwalk.optimize(threads=2, **run)
+
+    def interrupt(record) -> None:
+        # Ctrl-C while the workers simulate generation 2: the driver waits in Python then.
+        if record.generation == 1:
+            threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
+
+    with ProcessPoolExecutor(2) as pool, pytest.raises(KeyboardInterrupt):
+        cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt, **run)
+    with ProcessPoolExecutor(2) as pool:
+        resumed = cpgwalk.optimize(executor=pool, resume=cp, **run)
+    same_result(full, resumed)

@@ -11,6 +11,7 @@ paper's centimetres (``cpg_core::generator``, the one place they are converted).
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -18,7 +19,7 @@ from typing import Any
 
 from . import _core
 from ._core import Rollout
-from .exceptions import ParameterTypeError
+from .exceptions import InvalidParameterError, ParameterTypeError
 
 #: The walking parameter presets (:meth:`WalkParams.preset`).
 PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
@@ -176,6 +177,13 @@ def walk(
     return _core.walk(_params(params), _options(options, steps, max_time, overrides), seed, _model(model))
 
 
+def _seed(s: Any, i: int) -> int:
+    """Seed ``i`` of a list: an integer >= 0 (a float such as 1.5 is refused, not truncated)."""
+    if isinstance(s, bool) or not isinstance(s, numbers.Integral) or int(s) < 0:
+        raise InvalidParameterError(f"invalid parameter `seeds[{i}]` = {s!r}: must be an integer >= 0")
+    return int(s)
+
+
 def walk_many(
     params: Sequence[WalkParams | str],
     seeds: Sequence[int],
@@ -200,7 +208,7 @@ def walk_many(
     overrides.setdefault("record_links", False)
     ps = [_params(p) for p in params]
     opts = _options(options, steps, max_time, overrides)
-    ss = [int(s) for s in seeds]
+    ss = [_seed(s, i) for i, s in enumerate(seeds)]
     m = _model(model)
     evaluator, close = evaluator_for(executor)
     if evaluator is None:
