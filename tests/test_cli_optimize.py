@@ -118,3 +118,37 @@ def test_reevaluate_reports_the_result_on_fresh_episodes(tmp_path: Path, capsys:
     assert len(best["reevaluation"]["episodes"]) == 2
     line = next(x for x in printed.splitlines() if x.startswith("re-evaluated on 2 fresh episodes (accurate)"))
     assert f"fall rate {best['reevaluation']['fall_rate']:.2f}" in line
+
+
+def test_a_run_killed_at_any_moment_resumes_to_the_same_result(tmp_path: Path) -> None:
+    """SIGKILL at several moments (within generations, and possibly while a checkpoint is written): the
+    checkpoint left is always whole, and resuming from it ends at the uninterrupted run's best.json."""
+    import os
+    import signal
+    import time
+
+    args = ["optimize", "--generations", "6", "--population", "4", *SHORT, "--quiet", "--rescore-top", "0"]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    out = tmp_path / "b"
+    cp = out / "checkpoint.json"
+    cmd = [sys.executable, "-m", "cpgwalk", *args, "--out", str(out)]
+    kills = 0
+    for delay in (2.0, 2.6, 3.2, None):
+        resume = ["--resume", str(cp)] if cp.exists() else ["--force"]
+        proc = subprocess.Popen([*cmd, *resume], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        if delay is None:
+            assert proc.wait(timeout=300) == 0
+            break
+        time.sleep(delay)
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait()
+            kills += 1
+        if cp.exists():
+            json.loads(cp.read_text())  # never half written
+        assert not (out / "best.json").exists() or json.loads((out / "best.json").read_text())
+    assert kills >= 1
+    a, b = (json.loads((tmp_path / d / "best.json").read_text()) for d in "ab")
+    # What this process simulated (search_stats) counts from the last resume; everything else is the run's.
+    a.pop("search_stats"), b.pop("search_stats")
+    assert a == b

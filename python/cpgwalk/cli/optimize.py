@@ -320,13 +320,16 @@ def _clock(seconds: float) -> str:
 
 
 def write_history_csv(history: Any, path: Path) -> Path:
-    """One row per generation, the columns of :data:`HISTORY_COLUMNS` (floats at full precision)."""
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    """One row per generation, the columns of :data:`HISTORY_COLUMNS` (floats at full precision), written to
+    a temporary file and renamed (a run killed while writing leaves no half file)."""
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(HISTORY_COLUMNS)
         cols = [np.asarray(getattr(history, c)).tolist() for c in HISTORY_COLUMNS]
         for row in zip(*cols, strict=True):
             w.writerow([repr(v) if isinstance(v, float) else v for v in row])
+    tmp.replace(path)
     return path
 
 
