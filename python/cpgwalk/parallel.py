@@ -67,24 +67,26 @@ BUILTIN_MODEL = "builtin:hsr9"
 #: An evaluator: ``(setup, x (n, D), seeds (n,)) -> dict`` of ``cpgwalk._core.score_episodes``.
 Evaluate = Callable[[dict, np.ndarray, Sequence[int]], dict]
 
-_models: dict[str, Any] = {}
+_models: dict[tuple[str, int | None], Any] = {}
 _models_lock = threading.Lock()
 
 
 def worker_model(source: str) -> Any:
-    """The model of ``source`` (a URDF path or :data:`BUILTIN_MODEL`), loaded once per worker process."""
+    """The model of ``source`` (a URDF path or :data:`BUILTIN_MODEL`), loaded once per worker process and
+    again when the file changes."""
+    if source.startswith("<"):
+        raise ModelError(
+            f"model {source!r} was built from a string, which workers cannot load: save it to a file and pass its path"
+        )
+    try:
+        stamp = None if source == BUILTIN_MODEL else os.stat(source).st_mtime_ns
+    except OSError:
+        stamp = None  # the loader below raises its own error (MissingFileError naming the file)
+    key = (source, stamp)
     with _models_lock:
-        if source not in _models:
-            if source == BUILTIN_MODEL:
-                _models[source] = _core.Model()
-            elif source.startswith("<"):
-                raise ModelError(
-                    f"model {source!r} was built from a string, which workers cannot load: save it to a file and "
-                    "pass its path"
-                )
-            else:
-                _models[source] = _core.Model(source)
-        return _models[source]
+        if key not in _models:
+            _models[key] = _core.Model() if source == BUILTIN_MODEL else _core.Model(source)
+        return _models[key]
 
 
 def score_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
@@ -120,6 +122,15 @@ def _chunks(n: int, workers: int, per_worker: int = 4) -> list[slice]:
 
 def _merge(parts: Sequence[dict]) -> dict:
     """One answer from the answers of consecutive sub-batches."""
+    if not parts:
+        return {
+            "seed": [],
+            "fitness": np.zeros(0),
+            "end_reason": [],
+            "ticks": [],
+            "metrics": np.zeros((0, 14)),
+            "error": [],
+        }
     return {
         "seed": [s for p in parts for s in p["seed"]],
         "fitness": np.concatenate([np.asarray(p["fitness"], dtype=np.float64) for p in parts]),
