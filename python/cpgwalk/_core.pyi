@@ -1088,3 +1088,9 @@ def score_episodes(
 
 def model_fingerprint(model: Model) -> int:
     """The fingerprint a worker's model must match: everything an episode reads, the source path excluded."""
+
+def _metrics_from_values(values: list[float]) -> Metrics:
+    """The unpickler of :class:`Metrics` (its 14 values in ``Metrics`` order)."""
+
+def _rollout_from_fields(d: dict[str, Any]) -> Rollout:
+    """The unpickler of :class:`Rollout` (the fields of ``Rollout.__reduce__``, arrays made read-only)."""

@@ -19,8 +19,10 @@ no CPU). The load average is recorded before and after.
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import statistics
+import sys
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -111,7 +113,13 @@ class _Capture:
 
 
 def measure(population: int = 20, rounds: int = 3, cost_scale: float = 0.25, seed: int = 0) -> dict[str, Any]:
-    """Runs both parts; returns every timing (s) and the derived ratios."""
+    """Runs both parts; returns every timing (s) and the derived ratios. Ray's own console messages go to
+    stderr, so that stdout holds only the report (or its JSON)."""
+    with contextlib.redirect_stdout(sys.stderr):
+        return _measure(population, rounds, cost_scale, seed)
+
+
+def _measure(population: int, rounds: int, cost_scale: float, seed: int) -> dict[str, Any]:
     ray = _ray()
     bounds = [DEFAULT_BOUNDS[n] for n in DEFAULT_NAMES]
     x = np.asarray(QEA(bounds, population=population, seed=seed).ask())
