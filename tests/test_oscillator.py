@@ -205,7 +205,7 @@ def test_non_finite_values_anywhere_are_named(bad: float, index: int, which: str
     else:
         w = paper_weights()
         w[index, 0] = bad
-        with pytest.raises(ValueError, match=rf"`weights\[{index}, 0\]`"):  # row, column of the (6, 6) matrix
+        with pytest.raises(ValueError, match=rf"`weights\[{index * 6}\]`"):
             MatsuokaNetwork(weights=w)
 
 

@@ -249,8 +249,15 @@ def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_p
         if record.generation == 1:
             threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
 
-    with ProcessPoolExecutor(2) as pool, pytest.raises(KeyboardInterrupt):
-        cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt, **run)
+    # A Ctrl-C that lands while the workers simulate raises KeyboardInterrupt; one that lands between
+    # generations stops the run cleanly (stop_reason "stopped"). Either way the checkpoint resumes.
+    with ProcessPoolExecutor(2) as pool:
+        try:
+            stopped = cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt, **run)
+        except KeyboardInterrupt:
+            pass
+        else:
+            assert stopped.stop_reason == "stopped"
     with ProcessPoolExecutor(2) as pool:
         resumed = cpgwalk.optimize(executor=pool, resume=cp, **run)
     same_result(full, resumed)

@@ -7,7 +7,7 @@
 //! - wrong number of dimensions or wrong length: `ValueError` with the core's shape message
 //!   "wrong shape for `name`: expected (6,), got (5,)";
 //! - complex values: `TypeError` naming the dtype;
-//! - non-finite values: `ValueError` naming the first bad element.
+//! - non-finite values, when the caller asks ([`finite`]): `ValueError` naming the first bad element.
 //!
 //! Outputs: [`pyarray1`], [`pyarray2`], [`pyarray3`] move a `Vec<f64>` into a new NumPy array without copying.
 #![allow(dead_code)] // Shared by every binding file: not each helper is used by each build stage.
@@ -56,11 +56,11 @@ pub fn shape_err(name: &str, expected: &str, actual: &[usize]) -> PyErr {
     core_err(Error::shape(name, expected, shape_str(actual)))
 }
 
-/// Copies any array-like of finite real numbers into an [`Array`] of `f64` (any number of dimensions).
+/// Copies any array-like of real numbers into an [`Array`] of `f64` (any number of dimensions).
 ///
-/// Refused, naming `name`: anything NumPy does not read as numbers, complex values (NumPy's cast would drop
-/// the imaginary part with only a warning), and NaN or infinity (every array input of cpgwalk is a state,
-/// a weight, a force, an angle or a bound, all finite by definition).
+/// Refused, naming `name`: anything NumPy does not read as numbers, and complex values (NumPy's cast would
+/// drop the imaginary part with only a warning). Finiteness is each caller's check ([`finite`]), where the
+/// message can name the element in the caller's terms (`x[1, a_tau]`, `joint_targets` row 3).
 pub fn array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Array> {
     let not_real =
         |detail: String| crate::errors::wrong_type(format!("`{name}` must be an array of real numbers ({detail})"));
@@ -76,22 +76,6 @@ pub fn array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Array> {
     let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = a.extract().map_err(|e: PyErr| not_real(e.to_string()))?;
     let shape = arr.shape().to_vec();
     let data: Vec<f64> = arr.as_array().iter().copied().collect();
-    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
-        // The element's index in the array's own shape: `x[3]`, `ankle_pos[1, 2]`.
-        let mut rest = i;
-        let mut index: Vec<String> = shape
-            .iter()
-            .rev()
-            .map(|&d| {
-                let k = rest % d.max(1);
-                rest /= d.max(1);
-                k.to_string()
-            })
-            .collect();
-        index.reverse();
-        let what = format!("{name}[{}]", index.join(", "));
-        return Err(core_err(Error::invalid(what, data[i], "must be finite")));
-    }
     Ok(Array { data, shape })
 }
 
