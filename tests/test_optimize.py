@@ -147,7 +147,7 @@ def test_stop_after_k_generations_and_resume_gives_the_uninterrupted_result(tmp_
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery")
-def test_ctrl_c_stops_cleanly_with_the_best_so_far() -> None:
+def test_ctrl_c_stops_cleanly_with_the_best_so_far(python_ctrl_c: None) -> None:
     # The interrupt comes from the run's own progress (after generation 1), not a wall-clock timer, so a
     # loaded machine cannot let the whole run finish first.
     def interrupt_after_generation_1(p: cpgwalk.GenerationRecord) -> None:
@@ -271,3 +271,12 @@ def test_the_result_is_re_evaluated_on_fresh_seeds(tmp_path: Path) -> None:
     assert [e["seed"] for e in saved["reevaluation"]["episodes"]] == fresh
     # Off by default.
     assert optimize(**SHORT | {"rescore_top": 0}).reevaluation_fun is None
+
+
+@pytest.fixture
+def python_ctrl_c():
+    """Python's own Ctrl-C handler for the test: a test runner started in the background by a
+    non-interactive shell inherits SIGINT ignored, and then no KeyboardInterrupt is ever raised."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)

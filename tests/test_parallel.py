@@ -239,7 +239,7 @@ def test_actors_that_cannot_be_placed_fail_instead_of_hanging(local_ray):
         cpgwalk.optimize(executor=ev, **RUN)
 
 
-def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_path, on_threads):
+def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_path, on_threads, python_ctrl_c):
     cp = tmp_path / "checkpoint.json"
     run = RUN | {"generations": 4}
     full = cpgwalk.optimize(threads=2, **run)
@@ -261,3 +261,12 @@ def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_p
     with ProcessPoolExecutor(2) as pool:
         resumed = cpgwalk.optimize(executor=pool, resume=cp, **run)
     same_result(full, resumed)
+
+
+@pytest.fixture
+def python_ctrl_c():
+    """Python's own Ctrl-C handler for the test: a test runner started in the background by a
+    non-interactive shell inherits SIGINT ignored, and then no KeyboardInterrupt is ever raised."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
