@@ -98,18 +98,8 @@ def _setup(x: np.ndarray) -> dict:
         seen.update(setup)
         return _core.score_episodes(setup, xs, list(seeds), _core.Model(), threads=1)
 
-    walking_objective(x[:1], executor=_Capture(capture))
+    walking_objective(x[:1], executor=capture)
     return seen
-
-
-class _Capture:
-    """An evaluator that hands its calls to a function (to capture the set-up the driver sends)."""
-
-    def __init__(self, f: Any) -> None:
-        self.f = f
-
-    def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
-        return self.f(setup, x, seeds)
 
 
 def measure(population: int = 20, rounds: int = 3, cost_scale: float = 0.25, seed: int = 0) -> dict[str, Any]:

@@ -35,18 +35,19 @@ impl EndReason {
         }
     }
 
+    /// Every end reason, in declaration order.
+    pub const ALL: [EndReason; 6] = [
+        EndReason::Steps,
+        EndReason::Fall,
+        EndReason::TimeLimit,
+        EndReason::NumericalFailure,
+        EndReason::Stalled,
+        EndReason::Falling,
+    ];
+
     /// The end reason named `name` ([`Self::as_str`]); `None` for any other text.
     pub fn parse(name: &str) -> Option<Self> {
-        [
-            EndReason::Steps,
-            EndReason::Fall,
-            EndReason::TimeLimit,
-            EndReason::NumericalFailure,
-            EndReason::Stalled,
-            EndReason::Falling,
-        ]
-        .into_iter()
-        .find(|e| e.as_str() == name)
+        Self::ALL.into_iter().find(|e| e.as_str() == name)
     }
 }
 

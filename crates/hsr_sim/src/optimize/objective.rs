@@ -71,14 +71,7 @@ struct Counters {
 }
 
 /// Every end reason, in the order of [`EpisodeStats::ends`].
-pub const END_REASONS: [EndReason; 6] = [
-    EndReason::Steps,
-    EndReason::Fall,
-    EndReason::TimeLimit,
-    EndReason::NumericalFailure,
-    EndReason::Stalled,
-    EndReason::Falling,
-];
+pub const END_REASONS: [EndReason; 6] = EndReason::ALL;
 
 /// A snapshot of what an objective has simulated ([`WalkingObjective::stats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
