@@ -62,6 +62,89 @@ pub struct Push {
     pub force: [f64; 3],
 }
 
+/// Random pushes on the torso, drawn from the episode's seed: each at a time uniform in `window`, in a
+/// horizontal direction uniform in [0, 2 pi) (ground frame), of an impulse uniform in
+/// `impulse` x [1 - `impulse_spread`, 1 + `impulse_spread`], applied as a constant force for `duration`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RandomPushes {
+    /// How many pushes.
+    pub count: u32,
+    /// Impulse of a push, N s.
+    pub impulse: f64,
+    /// Relative spread of the impulse.
+    pub impulse_spread: f64,
+    /// Duration of a push, s.
+    pub duration: f64,
+    /// Times a push may start, `[from, to]` s.
+    pub window: [f64; 2],
+}
+
+impl Default for RandomPushes {
+    /// One push of 0.5 N s over 0.1 s (5 N) between 2 and 6 s: while the `walk` preset walks (its
+    /// 15 steps end after about 8 s).
+    fn default() -> Self {
+        RandomPushes {
+            count: 1,
+            impulse: 0.5,
+            impulse_spread: 0.0,
+            duration: 0.1,
+            window: [2.0, 6.0],
+        }
+    }
+}
+
+/// The most random pushes of an episode.
+pub const MAX_RANDOM_PUSHES: u32 = 1000;
+
+impl RandomPushes {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        if self.count > MAX_RANDOM_PUSHES {
+            return Err(Error::invalid(
+                "push_count",
+                self.count,
+                format!("must be at most {MAX_RANDOM_PUSHES}"),
+            ));
+        }
+        ensure_non_negative("push_impulse", self.impulse)?;
+        if !(0.0..=1.0).contains(&self.impulse_spread) {
+            return Err(Error::invalid(
+                "push_impulse_spread",
+                self.impulse_spread,
+                "must be in [0, 1]",
+            ));
+        }
+        ensure_positive("push_duration", self.duration)?;
+        let [a, b] = self.window;
+        ensure_non_negative("push_window[0]", a)?;
+        ensure_non_negative("push_window[1]", b)?;
+        if a > b {
+            return Err(Error::invalid("push_window", format!("[{a}, {b}]"), "needs from <= to"));
+        }
+        Ok(())
+    }
+
+    /// The pushes of `seed`, by time.
+    pub fn draw(&self, seed: u64) -> Vec<Push> {
+        let mut rng = Random::new(seed, 6);
+        let mut out: Vec<Push> = (0..self.count)
+            .map(|_| {
+                let time = self.window[0] + (self.window[1] - self.window[0]) * rng.uniform();
+                let angle = std::f64::consts::TAU * rng.uniform();
+                let j = self.impulse * (1.0 + self.impulse_spread * rng.symmetric());
+                let f = j / self.duration;
+                Push {
+                    time,
+                    duration: self.duration,
+                    force: [f * angle.cos(), f * angle.sin(), 0.0],
+                }
+            })
+            .collect();
+        out.sort_by(|a, b| a.time.total_cmp(&b.time));
+        out
+    }
+}
+
 /// Early termination of episodes that cannot end well (see the module docs). The optimizer's
 /// objective uses [`EarlyStop::default`]; a plain episode runs to its end.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,8 +177,10 @@ impl EarlyStop {
     }
 }
 
-/// The random differences between episodes of one set-up, drawn from each episode's seed: a named set,
-/// so that experiments, robust fitness and re-evaluation speak of the same thing.
+/// The differences between an episode and the nominal robot on flat ground, each drawn from the episode's
+/// seed where it is random: a named set, so that experiments, robust fitness and re-evaluation speak of the
+/// same thing. Every field is also an option of its own ([`EpisodeOptions`], the Python `EpisodeOptions`
+/// and the CLI), which overrides the set's value: sets compose with single perturbations.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbations {
     /// Amplitude of the uniform change of each oscillator inner state u_i at the start.
@@ -104,24 +189,67 @@ pub struct Perturbations {
     pub sensor_noise: f64,
     /// The ground friction is multiplied by a uniform draw in [1 - j, 1 + j].
     pub friction_jitter: f64,
+    /// Probability that a sensor reading is lost in a tick.
+    pub sensor_dropout: f64,
+    /// Sensor delay, s.
+    pub sensor_delay: f64,
+    /// Roughness of the uneven ground, m (0: flat).
+    pub roughness: f64,
+    /// Ground slope `[pitch, roll]`, rad.
+    pub slope: [f64; 2],
+    /// Payload on the torso, kg.
+    pub payload: f64,
+    /// Relative spread of the servo gains kp.
+    pub kp_spread: f64,
+    /// Relative spread of the servo torque limits.
+    pub strength_spread: f64,
+    /// Random pushes on the torso.
+    pub random_pushes: Option<RandomPushes>,
 }
 
 impl Perturbations {
-    /// The named sets: `nominal` (the defaults of an episode: only the oscillator's start varies, by 0.01)
-    /// and `trials` (the trials of Figs. 3-5: u_i + U(-0.05, 0.05), 0.5 N sensor noise against the
-    /// robot's 37.8 N, friction x U(0.8, 1.2)).
-    pub const NAMES: [&'static str; 2] = ["nominal", "trials"];
+    /// The named sets: `nominal` (the defaults of an episode: only the oscillator's start varies, by 0.01),
+    /// `trials` (the trials of Figs. 3-5: u_i + U(-0.05, 0.05), 0.5 N sensor noise against the robot's
+    /// 37.8 N, friction x U(0.8, 1.2)) and `field` (`trials` outside the lab: 5 mm rough ground, servos
+    /// spread by 10 % in gain and strength, one sensor reading in a hundred lost, readings one control
+    /// period late, and one random push of 0.2 N s between 2 and 6 s).
+    pub const NAMES: [&'static str; 3] = ["nominal", "trials", "field"];
     /// `nominal`: the defaults of [`EpisodeOptions`].
     pub const NOMINAL: Perturbations = Perturbations {
         init_perturbation: 0.01,
         sensor_noise: 0.0,
         friction_jitter: 0.0,
+        sensor_dropout: 0.0,
+        sensor_delay: 0.0,
+        roughness: 0.0,
+        slope: [0.0, 0.0],
+        payload: 0.0,
+        kp_spread: 0.0,
+        strength_spread: 0.0,
+        random_pushes: None,
     };
     /// `trials`: the trials of the experiments.
     pub const TRIALS: Perturbations = Perturbations {
         init_perturbation: 0.05,
         sensor_noise: 0.5,
         friction_jitter: 0.2,
+        ..Self::NOMINAL
+    };
+    /// `field`: the trials outside the lab.
+    pub const FIELD: Perturbations = Perturbations {
+        sensor_dropout: 0.01,
+        sensor_delay: 0.008,
+        roughness: 0.005,
+        kp_spread: 0.1,
+        strength_spread: 0.1,
+        random_pushes: Some(RandomPushes {
+            count: 1,
+            impulse: 0.2,
+            impulse_spread: 0.0,
+            duration: 0.1,
+            window: [2.0, 6.0],
+        }),
+        ..Self::TRIALS
     };
 
     /// The set called `name`; the error lists the names.
@@ -129,6 +257,7 @@ impl Perturbations {
         match name {
             "nominal" => Ok(Self::NOMINAL),
             "trials" => Ok(Self::TRIALS),
+            "field" => Ok(Self::FIELD),
             _ => Err(Error::invalid(
                 "perturbations",
                 format!("{name:?}"),
@@ -139,18 +268,36 @@ impl Perturbations {
 
     /// The perturbations of `options`.
     pub fn of(options: &EpisodeOptions) -> Self {
+        let s = &options.sim;
         Perturbations {
             init_perturbation: options.init_perturbation,
-            sensor_noise: options.sim.sensor_noise,
-            friction_jitter: options.sim.friction_jitter,
+            sensor_noise: s.sensor_noise,
+            friction_jitter: s.friction_jitter,
+            sensor_dropout: s.sensor_dropout,
+            sensor_delay: s.sensor_delay,
+            roughness: s.roughness,
+            slope: s.world.slope,
+            payload: s.world.payload,
+            kp_spread: s.kp_spread,
+            strength_spread: s.strength_spread,
+            random_pushes: options.random_pushes,
         }
     }
 
     /// `options` with these perturbations.
     pub fn apply(&self, options: &mut EpisodeOptions) {
         options.init_perturbation = self.init_perturbation;
-        options.sim.sensor_noise = self.sensor_noise;
-        options.sim.friction_jitter = self.friction_jitter;
+        let s = &mut options.sim;
+        s.sensor_noise = self.sensor_noise;
+        s.friction_jitter = self.friction_jitter;
+        s.sensor_dropout = self.sensor_dropout;
+        s.sensor_delay = self.sensor_delay;
+        s.roughness = self.roughness;
+        s.world.slope = self.slope;
+        s.world.payload = self.payload;
+        s.kp_spread = self.kp_spread;
+        s.strength_spread = self.strength_spread;
+        options.random_pushes = self.random_pushes;
     }
 
     /// The name of the set these perturbations are, if any.
@@ -192,6 +339,8 @@ pub struct EpisodeOptions {
     pub init_perturbation: f64,
     /// Scheduled pushes.
     pub pushes: Vec<Push>,
+    /// Random pushes from the seed, on top of the scheduled ones.
+    pub random_pushes: Option<RandomPushes>,
     /// Record every link's pose at every tick (large); the other arrays are always recorded.
     pub record_links: bool,
     /// End hopeless episodes early (`None`: run every episode to its end).
@@ -207,6 +356,7 @@ impl EpisodeOptions {
         let w = &self.sim.world;
         let early = self.early_stop;
         let stop = early.unwrap_or_default();
+        let rp = self.random_pushes;
         let pushes: Vec<serde_json::Value> = self
             .pushes
             .iter()
@@ -261,9 +411,31 @@ impl EpisodeOptions {
             "no_step_time": stop.no_step_time,
             "falling_tilt": stop.falling_tilt,
         });
-        match v {
-            serde_json::Value::Object(m) => m,
-            _ => unreachable!("a JSON object literal"),
+        // The perturbations added with the survival curves (one literal would pass serde_json's recursion
+        // limit).
+        let more = serde_json::json!({
+            "sensor_dropout": self.sim.sensor_dropout,
+            "sensor_delay": self.sim.sensor_delay,
+            "fsr_time_constant": self.sim.fsr.time_constant,
+            "fsr_saturation": self.sim.fsr.saturation,
+            "roughness": self.sim.roughness,
+            "slope_pitch": w.slope[0],
+            "slope_roll": w.slope[1],
+            "payload": w.payload,
+            "kp_spread": self.sim.kp_spread,
+            "strength_spread": self.sim.strength_spread,
+            "push_count": rp.map_or(0, |p| p.count),
+            "push_impulse": rp.unwrap_or_default().impulse,
+            "push_impulse_spread": rp.unwrap_or_default().impulse_spread,
+            "push_duration": rp.unwrap_or_default().duration,
+            "push_window": rp.unwrap_or_default().window,
+        });
+        match (v, more) {
+            (serde_json::Value::Object(mut m), serde_json::Value::Object(extra)) => {
+                m.extend(extra);
+                m
+            }
+            _ => unreachable!("JSON object literals"),
         }
     }
 }
@@ -281,6 +453,7 @@ impl Default for EpisodeOptions {
             touchdown: Touchdown::default(),
             init_perturbation: Perturbations::NOMINAL.init_perturbation,
             pushes: Vec::new(),
+            random_pushes: None,
             record_links: true,
             early_stop: None,
         }
@@ -335,6 +508,9 @@ impl EpisodeOptions {
             ensure_non_negative(&format!("pushes[{i}].time"), p.time)?;
             ensure_non_negative(&format!("pushes[{i}].duration"), p.duration)?;
             cpg_core::error::ensure_all_finite(&format!("pushes[{i}].force"), &p.force)?;
+        }
+        if let Some(rp) = &self.random_pushes {
+            rp.validate()?;
         }
         if let Some(e) = &self.early_stop {
             e.validate()?;
@@ -400,7 +576,14 @@ pub fn run_episode(
         None
     };
     let mut ctl = CpgController::new(model, params, options.startup, initial_u)?;
-    let weight = model.total_mass() * 9.81;
+    // Touchdown thresholds are fractions of the weight the feet carry: the robot's and its payload's.
+    let weight = (model.total_mass() + sp.world.payload) * 9.81;
+    let up_true = sp.world.up();
+    let mut pushes = options.pushes.clone();
+    if let Some(rp) = &options.random_pushes {
+        pushes.extend(rp.draw(seed));
+    }
+    pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
 
     let start = sim.world().root_pose();
     let p0 = start.translation.vector;
@@ -418,6 +601,15 @@ pub fn run_episode(
         link_names: model.links.iter().map(|l| l.name.clone()).collect(),
         model_path: model.source.clone(),
         t1_limit: (n_max as f64 * dt - options.startup.stand_time).max(0.0),
+        conditions: crate::rollout::Conditions {
+            drawn: Some(sim.drawn().clone()),
+            slope: sp.world.slope,
+            payload: sp.world.payload,
+            initial_u: initial_u.unwrap_or_else(|| {
+                let (u, _) = cpg_core::oscillator::default_initial_state(6);
+                std::array::from_fn(|i| u[i])
+            }),
+        },
         ..Default::default()
     };
     let mut feet = [FootState {
@@ -446,8 +638,7 @@ pub fn run_episode(
         };
         // Pushes active during this tick.
         let t_now = sim.time();
-        let push: Vector3<f64> = options
-            .pushes
+        let push: Vector3<f64> = pushes
             .iter()
             .filter(|p| t_now >= p.time && t_now < p.time + p.duration)
             .map(|p| Vector3::from(p.force))
@@ -516,9 +707,9 @@ pub fn run_episode(
                 }
             }
         }
-        // End conditions.
+        // End conditions (the tilt from the true vertical, which a slope tilts away from the ground's z).
         let up = pose.rotation * Vector3::z();
-        let tilt = up.z.clamp(-1.0, 1.0).acos();
+        let tilt = up.dot(&up_true).clamp(-1.0, 1.0).acos();
         if p.z < options.fall_height * z0 || tilt > options.fall_tilt {
             end = EndReason::Fall;
             break;
@@ -574,5 +765,6 @@ pub fn run_episode(
         torque_limited_steps: sim.world().torque_limited_steps(),
     };
     r.end_reason = Some(end);
+    r.pushes = pushes;
     Ok(r)
 }

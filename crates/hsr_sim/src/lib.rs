@@ -3,7 +3,8 @@
 //! - [`model`]: the robot (URDF + servo config), validated.
 //! - [`world`]: the rapier world (multibody robot, servos as joint motors, sole sensors, ground); the only
 //!   module that uses rapier.
-//! - [`sim`]: the simulation at control rate (servo targets in, sensor readings out).
+//! - [`sim`]: the simulation at control rate (servo targets in, sensor readings out); [`terrain`]: uneven
+//!   ground.
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
@@ -24,6 +25,7 @@ pub mod profile;
 pub mod random;
 pub mod rollout;
 pub mod sim;
+pub mod terrain;
 pub mod world;
 
 pub use error::{Error, Result};

@@ -218,6 +218,23 @@ pub struct Rollout {
     /// T1 of an episode that runs to its time limit, s: the horizon a [`EndReason::Stalled`] episode is
     /// scored at.
     pub t1_limit: f64,
+    /// Every push that acted on the torso: the scheduled ones, then the random ones, by time.
+    pub pushes: Vec<crate::episode::Push>,
+    /// The conditions the episode ran in (what its seed drew, and the ground).
+    pub conditions: Conditions,
+}
+
+/// The conditions of an episode: everything its perturbations set or drew from its seed.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Conditions {
+    /// The draws of the simulation's reset (friction, servo factors, terrain); `None` before a run.
+    pub drawn: Option<crate::sim::Drawn>,
+    /// Ground slope `[pitch, roll]`, rad.
+    pub slope: [f64; 2],
+    /// Payload on the torso, kg.
+    pub payload: f64,
+    /// The oscillator's initial inner states u_i.
+    pub initial_u: [f64; 6],
 }
 
 impl Rollout {

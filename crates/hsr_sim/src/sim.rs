@@ -12,12 +12,23 @@
 //! every extra iteration costs about as much as the whole step. 1 ms is the lead of the rapier notes
 //! (per-sensor forces jumped at dt >= 2 ms in their test).
 //!
-//! # Sole forces
-//! A reading is the mean normal force of each sensor over the control period just simulated (the
-//! contact impulses of every physics step of the period summed and divided by the period), plus
-//! optional Gaussian noise (clipped at 0 N). Averaging over the period is what a sampled, low-pass
-//! filtered FSR reports, and it removes the step-to-step redistribution between sensors of a rigid
-//! four-point foot.
+//! # Sole forces: the FSR model
+//! Each sole sensor is a force sensing resistor read once per control period. Its reading is built in
+//! this order, each stage a field of [`SimParams`]:
+//! 1. the contact's normal force at every physics step (the sum of the sensor's contact impulses / dt);
+//! 2. a first-order response with time constant `fsr_time_constant` (backward Euler at the physics dt):
+//!    the sensor's compliant pad and its conditioning filter. A rigid contact hands the whole touchdown
+//!    impulse to one 4 mm sphere within a step or two; a real sole spreads it over milliseconds;
+//! 3. saturation at `fsr_saturation` N (the sensor's range);
+//! 4. the mean over the control period (an ADC oversampling and averaging between two control ticks:
+//!    this removes the step-to-step redistribution between the sensors of a rigid four-point foot);
+//! 5. Gaussian noise of `sensor_noise` N (clipped at 0 N);
+//! 6. dropout: with probability `sensor_dropout` per sensor and tick the reading is lost and reads 0 N;
+//! 7. delay: the controller receives the reading of `sensor_delay` s earlier (whole control periods).
+//!
+//! With a time constant of 0, no saturation, no noise, dropout or delay ([`Fsr::IDEAL`]) a reading is the
+//! mean contact force over the period, exactly. [`Fsr::default`] is the physical choice; its docs give the
+//! numbers.
 
 use std::sync::Arc;
 
@@ -25,7 +36,10 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::RobotModel;
+use std::collections::VecDeque;
+
 use crate::random::Random;
+use crate::terrain::Terrain;
 use crate::world::{World, WorldParams};
 
 /// Settings of a [`Simulation`].
@@ -44,6 +58,76 @@ pub struct SimParams {
     /// Relative ground-friction perturbation: the friction is scaled by a uniform factor in
     /// [1 - jitter, 1 + jitter] drawn from the seed at each reset (0 = none).
     pub friction_jitter: f64,
+    /// The sole sensors' response (module docs).
+    pub fsr: Fsr,
+    /// Probability that a sensor's reading is lost in a tick (reads 0 N), from the seed.
+    pub sensor_dropout: f64,
+    /// Delay of the sensor readings, s: a whole number of control periods.
+    pub sensor_delay: f64,
+    /// Uneven ground: the roughness of a [`Terrain`] drawn from the seed at each reset, m (0 = flat).
+    pub roughness: f64,
+    /// Spread of the servo gains: servo k's kp is scaled by a uniform draw in [1 - s, 1 + s] at each reset.
+    pub kp_spread: f64,
+    /// Spread of the servo strengths: servo k's torque limit is scaled by a uniform draw in [1 - s, 1 + s].
+    pub strength_spread: f64,
+}
+
+/// The sole sensors' response: a first-order response, then saturation (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fsr {
+    /// Time constant, s (0 = the contact force itself).
+    pub time_constant: f64,
+    /// Largest reading, N (0 = none: JSON, where the settings of a run are kept, has no infinity).
+    pub saturation: f64,
+}
+
+impl Fsr {
+    /// The ideal sensor: the mean contact force over the control period.
+    pub const IDEAL: Fsr = Fsr {
+        time_constant: 0.0,
+        saturation: 0.0,
+    };
+
+    /// Checks both fields.
+    pub fn validate(&self) -> Result<()> {
+        ensure_non_negative("fsr_time_constant", self.time_constant)?;
+        if self.time_constant > 1.0 {
+            return Err(Error::invalid(
+                "fsr_time_constant",
+                self.time_constant,
+                "must be at most 1 s",
+            ));
+        }
+        ensure_non_negative("fsr_saturation", self.saturation)?;
+        Ok(())
+    }
+
+    /// The saturation as a bound (infinite for none).
+    pub fn bound(&self) -> f64 {
+        if self.saturation > 0.0 {
+            self.saturation
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+impl Default for Fsr {
+    /// A 10 ms first-order response saturating at 30 N.
+    ///
+    /// Why: the rigid contact of the ideal sensor reads up to 51 N on one sphere in the tick of a `walk`
+    /// touchdown (seed 1), more than the robot's 37.8 N weight, where MuJoCo's soft contact (its default
+    /// 20 ms contact time constant) peaks at 25 N on the same robot. A sole pad and an FSR's conditioning
+    /// filter respond in milliseconds, not within one 1 ms physics step: with 10 ms the same touchdown
+    /// peaks at 23 N, the standing readings are unchanged (a constant passes a first-order filter), and the
+    /// `walk` preset's 15 steps and speed stay within 3 % of the ideal sensor's. 30 N is the range of a
+    /// sensor sized for this robot (80 % of its weight on one corner); it binds only at impacts.
+    fn default() -> Self {
+        Fsr {
+            time_constant: 0.010,
+            saturation: 30.0,
+        }
+    }
 }
 
 impl Default for SimParams {
@@ -55,9 +139,18 @@ impl Default for SimParams {
             fixed_base_lift: 0.10,
             sensor_noise: 0.0,
             friction_jitter: 0.0,
+            fsr: Fsr::default(),
+            sensor_dropout: 0.0,
+            sensor_delay: 0.0,
+            roughness: 0.0,
+            kp_spread: 0.0,
+            strength_spread: 0.0,
         }
     }
 }
+
+/// The longest sensor delay, s.
+pub const MAX_SENSOR_DELAY: f64 = 1.0;
 
 /// The longest control period, s (the paper's is 8 ms): with [`crate::world::MIN_DT`] it bounds the physics
 /// steps of one tick.
@@ -93,8 +186,60 @@ impl SimParams {
                 "must be in [0, 1)",
             ));
         }
+        self.fsr.validate()?;
+        if !(0.0..=1.0).contains(&self.sensor_dropout) {
+            return Err(Error::invalid(
+                "sensor_dropout",
+                self.sensor_dropout,
+                "must be in [0, 1]",
+            ));
+        }
+        ensure_non_negative("sensor_delay", self.sensor_delay)?;
+        let ticks = (self.sensor_delay / self.control_period).round();
+        if self.sensor_delay > MAX_SENSOR_DELAY
+            || (ticks * self.control_period - self.sensor_delay).abs() > 1e-9 * self.control_period.max(1.0)
+        {
+            return Err(Error::invalid(
+                "sensor_delay",
+                self.sensor_delay,
+                format!(
+                    "must be a whole number of control periods ({} s) up to {MAX_SENSOR_DELAY} s",
+                    self.control_period
+                ),
+            ));
+        }
+        if !(0.0..=crate::terrain::MAX_ROUGHNESS_M).contains(&self.roughness) {
+            return Err(Error::invalid(
+                "roughness",
+                self.roughness,
+                format!("must be in [0, {}] m", crate::terrain::MAX_ROUGHNESS_M),
+            ));
+        }
+        for (name, v) in [("kp_spread", self.kp_spread), ("strength_spread", self.strength_spread)] {
+            if !(0.0..1.0).contains(&v) {
+                return Err(Error::invalid(name, v, "must be in [0, 1)"));
+            }
+        }
         Ok(n as usize)
     }
+
+    /// Control periods of sensor delay.
+    pub fn delay_ticks(&self) -> usize {
+        (self.sensor_delay / self.control_period).round() as usize
+    }
+}
+
+/// What one reset drew from its seed (and the ground it made): the record of an episode's conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drawn {
+    /// The ground friction coefficient.
+    pub friction: f64,
+    /// Servo k's kp factor.
+    pub kp_scale: [f64; 12],
+    /// Servo k's torque-limit factor.
+    pub strength_scale: [f64; 12],
+    /// The uneven ground, if any.
+    pub terrain: Option<Terrain>,
 }
 
 /// What the robot senses after a control period.
@@ -122,7 +267,13 @@ pub struct Simulation {
     substeps: usize,
     world: World,
     noise: Random,
+    dropout: Random,
+    /// The FSR stage-2 state, N.
+    fsr_state: [[f64; 4]; 2],
+    /// Readings not yet delivered (the newest last), for the delay.
+    pending: VecDeque<[[f64; 4]; 2]>,
     forces: [[f64; 4]; 2],
+    drawn: Drawn,
     ticks: u64,
 }
 
@@ -130,19 +281,34 @@ impl Simulation {
     /// A simulation of `model` standing on its nominal posture (reset with seed 0).
     pub fn new(model: Arc<RobotModel>, params: SimParams) -> Result<Self> {
         let substeps = params.validate()?;
-        let world = Self::build(&model, &params, 0)?;
-        Ok(Simulation {
+        let (world, drawn) = Self::build(&model, &params, 0)?;
+        let mut sim = Simulation {
             model,
             params,
             substeps,
             world,
             noise: Random::new(0, 1),
+            dropout: Random::new(0, 7),
+            fsr_state: [[0.0; 4]; 2],
+            pending: VecDeque::new(),
             forces: [[0.0; 4]; 2],
+            drawn,
             ticks: 0,
-        })
+        };
+        sim.settle_sensors();
+        Ok(sim)
     }
 
-    fn build(model: &RobotModel, params: &SimParams, seed: u64) -> Result<World> {
+    /// Empties the sensor state; the first step then starts the FSR response at the contact force of its
+    /// first physics step (the robot has stood still before t = 0, so a filtered reading does not report
+    /// the feet as lifting off at the start), and the delay line with the first reading.
+    fn settle_sensors(&mut self) {
+        self.fsr_state = [[0.0; 4]; 2];
+        self.pending.clear();
+        self.forces = [[0.0; 4]; 2];
+    }
+
+    fn build(model: &RobotModel, params: &SimParams, seed: u64) -> Result<(World, Drawn)> {
         let q0 = model.legs.crouch(params.stand_height, "stand_height")?;
         let lift = if params.world.fixed_base {
             params.fixed_base_lift
@@ -157,15 +323,39 @@ impl Simulation {
         if params.friction_jitter > 0.0 {
             wp.ground_friction *= 1.0 + params.friction_jitter * Random::new(seed, 2).symmetric();
         }
-        World::new(model, &wp, &root, &q0)
+        let terrain = if params.roughness > 0.0 {
+            Some(Terrain::rough(params.roughness, seed)?)
+        } else {
+            None
+        };
+        let mut world = World::with_terrain(model, &wp, &root, &q0, terrain.as_ref())?;
+        let mut servo = Random::new(seed, 5);
+        let kp_scale: [f64; 12] = std::array::from_fn(|_| 1.0 + params.kp_spread * servo.symmetric());
+        let strength_scale: [f64; 12] = std::array::from_fn(|_| 1.0 + params.strength_spread * servo.symmetric());
+        if params.kp_spread > 0.0 || params.strength_spread > 0.0 {
+            world.scale_servos(&kp_scale, &strength_scale)?;
+        }
+        let drawn = Drawn {
+            friction: wp.ground_friction,
+            kp_scale,
+            strength_scale,
+            terrain,
+        };
+        Ok((world, drawn))
+    }
+
+    /// What the last reset drew from its seed.
+    pub fn drawn(&self) -> &Drawn {
+        &self.drawn
     }
 
     /// Back to the nominal standing posture at t = 0; `seed` drives the sensor noise and the friction
     /// perturbation (if configured).
     pub fn reset(&mut self, seed: u64) -> Result<()> {
-        self.world = Self::build(&self.model, &self.params, seed)?;
+        (self.world, self.drawn) = Self::build(&self.model, &self.params, seed)?;
         self.noise = Random::new(seed, 1);
-        self.forces = [[0.0; 4]; 2];
+        self.dropout = Random::new(seed, 7);
+        self.settle_sensors();
         self.ticks = 0;
         Ok(())
     }
@@ -183,24 +373,46 @@ impl Simulation {
         });
         self.world.set_targets(&clamped);
         let mut sum = [[0.0; 4]; 2];
-        for _ in 0..self.substeps {
+        let fsr = self.params.fsr;
+        let cap = fsr.bound();
+        // Backward Euler of tau y' = f - y: y += a (f - y), a = dt / (tau + dt) (a = 1: y = f).
+        let a = self.world.dt() / (fsr.time_constant + self.world.dt());
+        for i in 0..self.substeps {
             self.world.step();
             let f = self.world.sensor_forces();
-            for (s, fa) in sum.iter_mut().zip(f) {
-                for (x, y) in s.iter_mut().zip(fa) {
-                    *x += y;
+            if self.ticks == 0 && i == 0 {
+                self.fsr_state = f;
+            }
+            for ((s, y), fa) in sum.iter_mut().zip(self.fsr_state.iter_mut()).zip(f) {
+                for ((x, yk), fk) in s.iter_mut().zip(y.iter_mut()).zip(fa) {
+                    *yk += a * (fk - *yk);
+                    *x += yk.min(cap);
                 }
             }
         }
         let n = self.substeps as f64;
         let sigma = self.params.sensor_noise;
+        let p_drop = self.params.sensor_dropout;
         for s in sum.iter_mut().flatten() {
             *s /= n;
             if sigma > 0.0 {
                 *s = (*s + sigma * self.noise.normal()).max(0.0);
             }
+            if p_drop > 0.0 && self.dropout.uniform() < p_drop {
+                *s = 0.0;
+            }
         }
-        self.forces = sum;
+        let delay = self.params.delay_ticks();
+        if delay == 0 {
+            self.forces = sum;
+        } else {
+            // Until `delay` readings exist the controller keeps the first one: the robot stood still.
+            if self.pending.is_empty() {
+                self.pending.extend(std::iter::repeat_n(sum, delay));
+            }
+            self.pending.push_back(sum);
+            self.forces = self.pending.pop_front().expect("the delay line is never empty");
+        }
         self.ticks += 1;
         let (_, finite) = self.world.health();
         if !finite {

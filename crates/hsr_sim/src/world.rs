@@ -17,6 +17,7 @@ use rapier3d_f64::prelude::*;
 
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::{ContactClass, RobotModel, Shape, TorqueModel};
+use crate::terrain::Terrain;
 
 /// How the servos' position loops are solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -121,6 +122,12 @@ pub struct WorldParams {
     pub servo_solver: ServoSolver,
     /// Which colliders take part in contacts.
     pub collisions: Collisions,
+    /// Ground slope, rad: `[pitch, roll]`, pitch > 0 uphill along +x, roll > 0 rising towards +y. The world
+    /// frame stays the ground's (z is the ground normal) and gravity tilts instead: on an infinite plane
+    /// the two are the same physics, and every position the episode measures stays along the ground.
+    pub slope: [f64; 2],
+    /// A payload on the torso, kg: a point mass at the torso's centre of mass.
+    pub payload: f64,
 }
 
 impl Default for WorldParams {
@@ -134,9 +141,17 @@ impl Default for WorldParams {
             fixed_base: false,
             servo_solver: ServoSolver::Motor,
             collisions: Collisions::All,
+            slope: [0.0, 0.0],
+            payload: 0.0,
         }
     }
 }
+
+/// The steepest ground slope, rad (30 degrees: far beyond what a small humanoid walks up).
+pub const MAX_SLOPE: f64 = std::f64::consts::FRAC_PI_6;
+
+/// The heaviest payload, kg (twice the robot's 3.9 kg).
+pub const MAX_PAYLOAD: f64 = 8.0;
 
 impl WorldParams {
     /// Checks every field.
@@ -165,7 +180,35 @@ impl WorldParams {
         }
         ensure_non_negative("ground_friction", self.ground_friction)?;
         ensure_non_negative("gravity", self.gravity)?;
+        for (name, a) in ["slope_pitch", "slope_roll"].into_iter().zip(self.slope) {
+            if a.is_nan() || a.abs() > MAX_SLOPE {
+                return Err(crate::Error::invalid(
+                    name,
+                    a,
+                    format!("must be within +-{MAX_SLOPE} rad"),
+                ));
+            }
+        }
+        if !(0.0..=MAX_PAYLOAD).contains(&self.payload) {
+            return Err(crate::Error::invalid(
+                "payload",
+                self.payload,
+                format!("must be in [0, {MAX_PAYLOAD}] kg"),
+            ));
+        }
         Ok(())
+    }
+
+    /// The direction "up" against gravity, in the world (ground) frame: z tilted by the slope.
+    pub fn up(&self) -> Vector3<f64> {
+        self.ground_rotation().inverse() * Vector3::z()
+    }
+
+    /// The rotation from the ground frame to a level frame (pitch about -y, then roll about x).
+    pub fn ground_rotation(&self) -> UnitQuaternion<f64> {
+        let [pitch, roll] = self.slope;
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -pitch)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll)
     }
 }
 
@@ -260,10 +303,21 @@ impl World {
     /// Builds the world with the robot's root (pelvis) at `root_pose` and joint angles `q0` (rad); the
     /// servo targets start at `q0`.
     pub fn new(model: &RobotModel, params: &WorldParams, root_pose: &Isometry3<f64>, q0: &[f64; 12]) -> Result<Self> {
+        Self::with_terrain(model, params, root_pose, q0, None)
+    }
+
+    /// [`Self::new`] on `terrain` instead of the flat ground (`None`: flat).
+    pub fn with_terrain(
+        model: &RobotModel,
+        params: &WorldParams,
+        root_pose: &Isometry3<f64>,
+        q0: &[f64; 12],
+        terrain: Option<&Terrain>,
+    ) -> Result<Self> {
         params.validate()?;
         cpg_core::error::ensure_all_finite("q0", q0)?;
         let mut pw = PhysicsWorld::new();
-        pw.gravity = Vector::new(0.0, 0.0, -params.gravity);
+        pw.gravity = to_vec(&(-params.gravity * params.up()));
         let ip = &mut pw.integration_parameters;
         ip.dt = params.dt;
         ip.num_solver_iterations = params.solver_iterations;
@@ -276,8 +330,24 @@ impl World {
         ip.normalized_prediction_distance = 0.002 + params.dt * 0.5;
 
         let ground_body = pw.bodies.insert(RigidBodyBuilder::fixed());
+        let ground_shape = match terrain {
+            None => ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z)),
+            Some(t) => {
+                // parry's height field is y-up over its x-z plane, centred on its origin, rows along z:
+                // the cyclic rotation (x, y, z) -> (y, z, x) puts its rows along world x, its columns
+                // along world y and its heights along world z, so its vertex (i, j) is terrain (ix, iy).
+                let (sx, sy) = ((t.nx - 1) as f64 * t.cell, (t.ny - 1) as f64 * t.cell);
+                let heights = rapier3d_f64::geometry::Array2::new(t.nx, t.ny, t.heights.clone());
+                let r = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+                    Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
+                ));
+                let centre = Translation3::new(t.origin[0] + 0.5 * sx, t.origin[1] + 0.5 * sy, 0.0);
+                ColliderBuilder::heightfield(heights, Vector::new(sy, 1.0, sx))
+                    .position(to_pose(&Isometry3::from_parts(centre, r)))
+            }
+        };
         let ground = pw.colliders.insert_with_parent(
-            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
+            ground_shape
                 .friction(params.ground_friction)
                 .restitution(0.0)
                 .collision_groups(InteractionGroups::new(
@@ -302,7 +372,9 @@ impl World {
             } else {
                 RigidBodyBuilder::dynamic()
             };
-            let mprops = MassProperties::with_inertia_matrix(to_vec(&b.com), b.mass, to_mat(&b.inertia));
+            // The payload is a point mass at the torso's centre of mass: mass only, no inertia about it.
+            let mass = b.mass + if i == 0 { params.payload } else { 0.0 };
+            let mprops = MassProperties::with_inertia_matrix(to_vec(&b.com), mass, to_mat(&b.inertia));
             let rb = builder
                 .pose(to_pose(&(root_pose * poses[i])))
                 .additional_mass_properties(mprops)
@@ -460,6 +532,38 @@ impl World {
         }
     }
 
+    /// Scales servo k's gain kp by `kp[k]` and its torque limit by `strength[k]` (the spread between
+    /// servos of one robot); kd is unchanged. Factors must be positive and finite.
+    pub fn scale_servos(&mut self, kp: &[f64; 12], strength: &[f64; 12]) -> Result<()> {
+        for (name, f) in [("kp_scale", kp), ("strength_scale", strength)] {
+            for (k, x) in f.iter().enumerate() {
+                ensure_positive(&format!("{name}[{k}]"), *x)?;
+            }
+        }
+        for k in 0..12 {
+            self.servos[k].kp *= kp[k];
+            self.servos[k].effort *= strength[k];
+        }
+        let (links, servos, targets) = (self.link_of_joint, self.servos, self.targets);
+        let qd = self.joint_velocities();
+        let mb = self
+            .pw
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+            .expect("robot multibody");
+        for k in 0..12 {
+            let s = &servos[k];
+            let link = mb.link_mut(links[k]).expect("link exists");
+            link.joint
+                .data
+                .set_motor_position(JointAxis::AngX, targets[k], s.kp, s.kd);
+            link.joint
+                .data
+                .set_motor_max_force(JointAxis::AngX, s.model.max_torque(s.effort, s.velocity, qd[k]));
+        }
+        Ok(())
+    }
+
     /// The current servo targets, rad.
     pub fn targets(&self) -> [f64; 12] {
         self.targets
@@ -610,6 +714,20 @@ impl World {
     /// Removes external forces.
     pub fn clear_forces(&mut self) {
         self.pw.bodies[self.bodies[0]].reset_forces(true);
+    }
+
+    /// The ground's height at (x, y), m, from a ray cast down on the ground collider (what the contacts see;
+    /// `None` off a height field's edge).
+    pub fn ground_height(&self, x: f64, y: f64) -> Option<f64> {
+        let c = &self.pw.colliders[self.ground];
+        let top = 1.0;
+        let cast = |x: f64, y: f64| {
+            let ray = Ray::new(Vector::new(x, y, top), Vector::new(0.0, 0.0, -1.0));
+            c.shape().cast_ray(c.position(), &ray, 2.0, true).map(|t| top - t)
+        };
+        // parry's height-field ray cast misses a vertical ray exactly on a cell's edge line (it walks the
+        // cells the ray crosses, and a vertical ray crosses none): 1 nm off the line it hits.
+        cast(x, y).or_else(|| cast(x + 1e-9, y + 1e-9))
     }
 
     /// The largest absolute generalized velocity (m/s or rad/s), and whether every coordinate and

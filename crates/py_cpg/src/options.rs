@@ -48,16 +48,39 @@ impl<'a, 'py> Opts<'a, 'py> {
     }
 }
 
-/// The named perturbation sets: name -> `init_perturbation`, `sensor_noise` N, `friction_jitter`.
+/// The options a perturbation set gives (the names of [`EpisodeOptions::settings`]).
+pub const PERTURBATION_KEYS: [&str; 16] = [
+    "init_perturbation",
+    "sensor_noise",
+    "friction_jitter",
+    "sensor_dropout",
+    "sensor_delay",
+    "roughness",
+    "slope_pitch",
+    "slope_roll",
+    "payload",
+    "kp_spread",
+    "strength_spread",
+    "push_count",
+    "push_impulse",
+    "push_impulse_spread",
+    "push_duration",
+    "push_window",
+];
+
+/// The named perturbation sets: name -> the value of each of [`PERTURBATION_KEYS`] (SI units).
 #[pyfunction]
 pub fn perturbation_sets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let out = PyDict::new(py);
     for name in Perturbations::NAMES {
         let p = Perturbations::named(name).map_err(sim_err)?;
+        let mut e = EpisodeOptions::default();
+        p.apply(&mut e);
+        let settings = e.settings();
         let d = PyDict::new(py);
-        d.set_item("init_perturbation", p.init_perturbation)?;
-        d.set_item("sensor_noise", p.sensor_noise)?;
-        d.set_item("friction_jitter", p.friction_jitter)?;
+        for key in PERTURBATION_KEYS {
+            d.set_item(key, crate::records::json_to_py(py, &settings[key])?)?;
+        }
         out.set_item(name, d)?;
     }
     Ok(out)
@@ -83,6 +106,18 @@ pub fn sim_params_from(o: &mut Opts<'_, '_>, base: SimParams) -> PyResult<SimPar
     s.control_period = o.get("control_period", d.control_period)?;
     s.sensor_noise = o.get("sensor_noise", d.sensor_noise)?;
     s.friction_jitter = o.get("friction_jitter", d.friction_jitter)?;
+    s.sensor_dropout = o.get("sensor_dropout", d.sensor_dropout)?;
+    s.sensor_delay = o.get("sensor_delay", d.sensor_delay)?;
+    s.fsr.time_constant = o.get("fsr_time_constant", d.fsr.time_constant)?;
+    s.fsr.saturation = o.get("fsr_saturation", d.fsr.saturation)?;
+    s.roughness = o.get("roughness", d.roughness)?;
+    s.kp_spread = o.get("kp_spread", d.kp_spread)?;
+    s.strength_spread = o.get("strength_spread", d.strength_spread)?;
+    s.world.slope = [
+        o.get("slope_pitch", d.world.slope[0])?,
+        o.get("slope_roll", d.world.slope[1])?,
+    ];
+    s.world.payload = o.get("payload", d.world.payload)?;
     Ok(s)
 }
 
@@ -118,6 +153,26 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
             .into_iter()
             .map(|(time, duration, force)| Push { time, duration, force })
             .collect(),
+        random_pushes: {
+            let d = e.random_pushes.unwrap_or_default();
+            let count: i64 = o.get("push_count", i64::from(e.random_pushes.map_or(0, |p| p.count)))?;
+            let rp = hsr_sim::episode::RandomPushes {
+                count: u32::try_from(count).map_err(|_| {
+                    sim_err(hsr_sim::Error::invalid(
+                        "push_count",
+                        count,
+                        "must be an integer in 0..=1000",
+                    ))
+                })?,
+                impulse: o.get("push_impulse", d.impulse)?,
+                impulse_spread: o.get("push_impulse_spread", d.impulse_spread)?,
+                duration: o.get("push_duration", d.duration)?,
+                window: o.get("push_window", d.window)?,
+            };
+            // Checked whether or not a push is drawn, as the early-stop options.
+            rp.validate().map_err(sim_err)?;
+            (rp.count > 0).then_some(rp)
+        },
         record_links: o.get("record_links", e.record_links)?,
         early_stop: {
             let on: bool = o.get("early_stop", false)?;

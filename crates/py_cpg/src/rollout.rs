@@ -5,7 +5,7 @@
 //! `[x, y, z, qx, qy, qz, qw]` (m, unit quaternion). Pelvis frame: the torso/pelvis link's frame.
 
 use hsr_sim::model::LEG_JOINT_NAMES;
-use hsr_sim::rollout::Rollout;
+use hsr_sim::rollout::{Conditions, Rollout};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -33,7 +33,11 @@ fn flat<const N: usize>(rows: &[[f64; N]]) -> Vec<f64> {
 /// in the order of `link_names` (empty unless recorded); `perr` (T,) lateral error of the hip centre
 /// from the walking line, m, + left; `step_times` (S,) s, `step_feet` (S,) 0 left / 1 right,
 /// `step_positions` (S, 3) m of the detected touchdowns. `end_reason`: "steps", "fall", "time_limit",
-/// "numerical_failure", or with early ends "stalled" / "falling".
+/// "numerical_failure", or with early ends "stalled" / "falling". `pushes` (P, 5) every push planned on
+/// the torso, `[time s, duration s, fx, fy, fz N]` (ground frame; those after the end did not act).
+/// `conditions`: what the episode's perturbations set or drew (`friction`, `slope` [pitch, roll] rad,
+/// `payload` kg, `kp_scale` and `strength_scale` per servo, `initial_u`, `roughness` m); `terrain`: `None`
+/// on flat ground, else `origin` (x, y) m of vertex (0, 0), `cell` m and `heights` (ny, nx) m.
 #[pyclass(name = "Rollout", module = "cpgwalk._core", frozen, get_all)]
 pub struct PyRollout {
     time: Py<PyAny>,
@@ -51,6 +55,9 @@ pub struct PyRollout {
     step_feet: Py<PyAny>,
     step_positions: Py<PyAny>,
     perr: Py<PyAny>,
+    pushes: Py<PyAny>,
+    conditions: Py<PyAny>,
+    terrain: Py<PyAny>,
     /// Why the episode ended.
     end_reason: String,
     /// Scalar metrics.
@@ -63,7 +70,7 @@ pub struct PyRollout {
 
 impl PyRollout {
     /// The array (and name list) fields by name.
-    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 15] {
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 18] {
         [
             ("time", &self.time),
             ("oscillator", &self.oscillator),
@@ -80,6 +87,9 @@ impl PyRollout {
             ("step_feet", &self.step_feet),
             ("step_positions", &self.step_positions),
             ("perr", &self.perr),
+            ("pushes", &self.pushes),
+            ("conditions", &self.conditions),
+            ("terrain", &self.terrain),
         ]
     }
 
@@ -100,6 +110,9 @@ impl PyRollout {
             step_feet: self.step_feet.clone_ref(py),
             step_positions: self.step_positions.clone_ref(py),
             perr: self.perr.clone_ref(py),
+            pushes: self.pushes.clone_ref(py),
+            conditions: self.conditions.clone_ref(py),
+            terrain: self.terrain.clone_ref(py),
             end_reason: self.end_reason.clone(),
             metrics: self.metrics.clone_ref(py),
             model_path: self.model_path.clone(),
@@ -131,6 +144,17 @@ impl PyRollout {
             step_feet: frozen(PyArray1::from_vec(py, r.steps.iter().map(|e| e.foot as i64).collect()))?,
             step_positions: frozen(conv::pyarray2(py, positions, s, 3)?)?,
             perr: frozen(conv::pyarray1(py, r.perr))?,
+            pushes: frozen(conv::pyarray2(
+                py,
+                r.pushes
+                    .iter()
+                    .flat_map(|p| [p.time, p.duration, p.force[0], p.force[1], p.force[2]])
+                    .collect(),
+                r.pushes.len(),
+                5,
+            )?)?,
+            conditions: conditions_dict(py, &r.conditions)?,
+            terrain: terrain_dict(py, &r.conditions)?,
             end_reason: r.end_reason.map_or("time_limit", |e| e.as_str()).to_string(),
             metrics: Py::new(py, PyMetrics::of(&r.metrics))?,
             model_path: r.model_path,
@@ -170,6 +194,9 @@ impl PyRollout {
                 "step_feet" => &mut r.step_feet,
                 "step_positions" => &mut r.step_positions,
                 "perr" => &mut r.perr,
+                "pushes" => &mut r.pushes,
+                "conditions" => &mut r.conditions,
+                "terrain" => &mut r.terrain,
                 "end_reason" => {
                     r.end_reason = v.extract()?;
                     continue;
@@ -209,6 +236,37 @@ impl PyRollout {
     }
 }
 
+/// `Rollout.conditions`: a dict of plain floats and lists.
+fn conditions_dict(py: Python<'_>, c: &Conditions) -> PyResult<Py<PyAny>> {
+    let d = PyDict::new(py);
+    let drawn = c.drawn.clone().unwrap_or(hsr_sim::sim::Drawn {
+        friction: f64::NAN,
+        kp_scale: [1.0; 12],
+        strength_scale: [1.0; 12],
+        terrain: None,
+    });
+    d.set_item("friction", drawn.friction)?;
+    d.set_item("slope", c.slope.to_vec())?;
+    d.set_item("payload", c.payload)?;
+    d.set_item("kp_scale", drawn.kp_scale.to_vec())?;
+    d.set_item("strength_scale", drawn.strength_scale.to_vec())?;
+    d.set_item("initial_u", c.initial_u.to_vec())?;
+    d.set_item("roughness", drawn.terrain.as_ref().map_or(0.0, |t| t.roughness))?;
+    Ok(d.into_any().unbind())
+}
+
+/// `Rollout.terrain`: `None`, or the height field as a dict with a read-only (ny, nx) array.
+fn terrain_dict(py: Python<'_>, c: &Conditions) -> PyResult<Py<PyAny>> {
+    let Some(t) = c.drawn.as_ref().and_then(|d| d.terrain.as_ref()) else {
+        return Ok(py.None());
+    };
+    let d = PyDict::new(py);
+    d.set_item("origin", t.origin.to_vec())?;
+    d.set_item("cell", t.cell)?;
+    d.set_item("heights", frozen(conv::pyarray2(py, t.heights.clone(), t.ny, t.nx)?)?)?;
+    Ok(d.into_any().unbind())
+}
+
 /// The unpickler of `Rollout`: the fields of `Rollout.__reduce__`, arrays read-only again.
 #[pyfunction]
 fn _rollout_from_fields(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<PyRollout> {
@@ -238,6 +296,9 @@ fn _rollout_from_fields(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<PyRol
         step_feet: array("step_feet")?,
         step_positions: array("step_positions")?,
         perr: array("perr")?,
+        pushes: array("pushes")?,
+        conditions: list("conditions")?,
+        terrain: list("terrain")?,
         end_reason: field("end_reason")?.extract()?,
         metrics: field("metrics")?.cast_into::<PyMetrics>()?.unbind(),
         model_path: field("model_path")?.extract()?,
