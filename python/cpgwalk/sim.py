@@ -31,9 +31,12 @@ PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
 #: default, ``fast`` the optimizer's search (README "Physics profiles" has their speed and deviation).
 PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
 
-#: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> ``init_perturbation``,
-#: ``sensor_noise`` N, ``friction_jitter``. ``nominal`` is an episode's default; ``trials`` the random
-#: differences between the experiments' trials (Figs. 3-5), for robust fitness and re-evaluation too.
+#: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> the value of each
+#: perturbation option it sets (``init_perturbation``, ``sensor_noise`` N, ``friction_jitter``, ``roughness`` m,
+#: ``slope_pitch`` rad, ``push_count``, ...; options given alongside override them). ``nominal`` is an
+#: episode's default; ``trials`` the random differences between the experiments' trials (Figs. 3-5), for robust
+#: fitness and re-evaluation too; ``field`` the trials outside the lab (rough ground, servo spread, sensor
+#: dropout and delay, a random push).
 PERTURBATIONS: dict[str, dict[str, float]] = dict(_core.perturbation_sets())
 
 WalkParams = _core.WalkParams
@@ -52,14 +55,32 @@ class EpisodeOptions:
         stabilization_iterations: rapier stabilization iterations per step [the profile's].
         servo_solver: ``"motor"`` or ``"implicit"`` [the profile's].
         collisions: ``"all"`` or ``"feet"`` [the profile's].
-        perturbations: A named set of :data:`PERTURBATIONS` ["nominal"]: the defaults of
-            ``init_perturbation``, ``sensor_noise`` and ``friction_jitter``, which override it if given.
+        perturbations: A named set of :data:`PERTURBATIONS` ["nominal"]: the defaults of the perturbation
+            options below (``init_perturbation`` ... ``push_window``), which override it if given.
         friction: Ground friction coefficient [1.0].
         gravity: Gravity, m/s^2 [9.81].
         sensor_noise: Standard deviation of the noise on each sole-force reading, N [0].
         friction_jitter: Relative random change of the friction per episode, from the seed [0].
         init_perturbation: Amplitude of the random change of the oscillator's initial state, from the seed
             [0.01].
+        sensor_dropout: Probability that a sole-sensor reading is lost in a tick (reads 0 N), from the seed [0].
+        sensor_delay: Delay of the sole-sensor readings, s, a whole number of control periods [0].
+        fsr_time_constant: First-order response of the sole sensors, s [0.010; 0: the contact force itself].
+        fsr_saturation: Largest sole-sensor reading, N [30; 0: none]. README "Sole sensors" says
+            why these defaults.
+        roughness: Uneven ground: the height range of a seeded height field, m (0.005 = 5 mm) [0: flat].
+        slope_pitch: Ground slope, rad, > 0 uphill along the walking direction +x [0].
+        slope_roll: Ground slope, rad, > 0 rising to the robot's left (+y) [0].
+        payload: A mass on the torso at its centre of mass, kg [0].
+        kp_spread: Each servo's gain kp is scaled by U(1 - s, 1 + s), from the seed [0].
+        strength_spread: Each servo's torque limit is scaled by U(1 - s, 1 + s), from the seed [0].
+        push_count: Random pushes on the torso, from the seed [0]: each at a time uniform in ``push_window``,
+            in a horizontal direction uniform in [0, 360) degrees, of impulse ``push_impulse`` N s
+            x U(1 - ``push_impulse_spread``, 1 + ``push_impulse_spread``), for ``push_duration`` s.
+        push_impulse: See ``push_count``, N s [0.5].
+        push_impulse_spread: See ``push_count`` [0].
+        push_duration: See ``push_count``, s [0.1].
+        push_window: See ``push_count``, ``(from, to)`` s [(2, 6)].
         stand_time: Standing time before the oscillator starts, s [0.5].
         ramp_time: Time over which the amplitudes ramp in, s [1.0].
         fall_height: Fall below this fraction of the starting torso height [0.6].
@@ -92,6 +113,21 @@ class EpisodeOptions:
     sensor_noise: float | None = None
     friction_jitter: float | None = None
     init_perturbation: float | None = None
+    sensor_dropout: float | None = None
+    sensor_delay: float | None = None
+    fsr_time_constant: float | None = None
+    fsr_saturation: float | None = None
+    roughness: float | None = None
+    slope_pitch: float | None = None
+    slope_roll: float | None = None
+    payload: float | None = None
+    kp_spread: float | None = None
+    strength_spread: float | None = None
+    push_count: int | None = None
+    push_impulse: float | None = None
+    push_impulse_spread: float | None = None
+    push_duration: float | None = None
+    push_window: tuple[float, float] | None = None
     stand_time: float | None = None
     ramp_time: float | None = None
     fall_height: float | None = None

@@ -90,6 +90,88 @@ def add_physics(
     )
 
 
+#: The perturbation flags: (flag, EpisodeOptions field, type, metavar, factor to SI, help). The CLI takes
+#: slopes in degrees and roughness in millimetres (the units a reader of a robot's spec sheet uses); the
+#: options are SI.
+PERTURBATION_FLAGS: tuple[tuple[str, str, type, str, float, str], ...] = (
+    (
+        "--push-impulse",
+        "push_impulse",
+        float,
+        "NS",
+        1.0,
+        "random pushes on the torso of this impulse, N s (one push if --push-count is not given)",
+    ),
+    ("--push-count", "push_count", int, "N", 1.0, "random pushes per episode, in random directions at random times"),
+    (
+        "--push-window",
+        "push_window",
+        float,
+        "S",
+        1.0,
+        "two numbers: when a random push may start, from and to, s (default: 2 6)",
+    ),
+    (
+        "--slope",
+        "slope_pitch",
+        float,
+        "DEG",
+        math.pi / 180.0,
+        "ground slope along the walking direction, degrees, > 0 uphill",
+    ),
+    (
+        "--slope-roll",
+        "slope_roll",
+        float,
+        "DEG",
+        math.pi / 180.0,
+        "ground slope across it, degrees, > 0 rising to the left",
+    ),
+    ("--roughness", "roughness", float, "MM", 1e-3, "uneven ground: the height range of a seeded height field, mm"),
+    ("--payload", "payload", float, "KG", 1.0, "a mass on the torso, kg"),
+    ("--friction-jitter", "friction_jitter", float, "J", 1.0, "ground friction x U(1 - J, 1 + J)"),
+    ("--sensor-noise", "sensor_noise", float, "N", 1.0, "Gaussian noise on each sole-sensor reading, N s.d."),
+    ("--sensor-delay", "sensor_delay", float, "S", 1.0, "sole-sensor delay, s (whole control periods)"),
+    ("--sensor-dropout", "sensor_dropout", float, "P", 1.0, "probability that a sensor reading is lost in a tick"),
+    ("--kp-spread", "kp_spread", float, "S", 1.0, "servo gains x U(1 - S, 1 + S), per servo"),
+    ("--strength-spread", "strength_spread", float, "S", 1.0, "servo torque limits x U(1 - S, 1 + S), per servo"),
+)
+
+
+def add_perturbations(parser: argparse.ArgumentParser | Any, *, default: str | None = None) -> None:
+    """``--perturbations NAME`` and one flag per perturbation (:data:`PERTURBATION_FLAGS`), which override the
+    set's values; every random one is drawn from the episode's seed."""
+    from ..sim import PERTURBATIONS
+
+    parser.add_argument(
+        "--perturbations",
+        default=None,
+        metavar="NAME",
+        help=f"a named perturbation set: {', '.join(PERTURBATIONS)} (default: {default or 'nominal'})",
+    )
+    for flag, _, kind, metavar, _, text in PERTURBATION_FLAGS:
+        nargs = 2 if flag == "--push-window" else None
+        parser.add_argument(flag, type=kind, nargs=nargs, default=None, metavar=metavar, help=text)
+
+
+def perturbation_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The EpisodeOptions fields the perturbation flags set, in SI (``--push-impulse`` alone means one push)."""
+    out: dict[str, Any] = {}
+    for flag, field, _, _, factor, _ in PERTURBATION_FLAGS:
+        value = getattr(args, flag[2:].replace("-", "_"), None)
+        if value is None:
+            continue
+        if isinstance(value, list):
+            out[field] = tuple(float(v) * factor for v in value)
+        elif isinstance(value, int) and not isinstance(value, bool) and factor == 1.0:
+            out[field] = value
+        else:
+            out[field] = float(value) * factor
+    if "push_impulse" in out and "push_count" not in out:
+        out["push_count"] = 1
+    return out
+
+
 def add_threads(parser: argparse.ArgumentParser | Any, *, what: str = "worker threads") -> None:
     """``--threads N``: 0 or absent is every core, as everywhere in cpgwalk."""
     parser.add_argument(

@@ -111,7 +111,25 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                 default=None,
                 help=f"episode seeds of the search (see cpgwalk optimize; default: {defaults.seed_schedule})",
             )
-        elif "ky" in fields:
+        if "push_levels" in fields:
+            q.add_argument(
+                "--gaits",
+                nargs="+",
+                default=None,
+                metavar="GAIT",
+                help=f"presets or parameter files (best.json) (default: {' '.join(defaults.gaits)})",
+            )
+            for axis, unit in (("push", "N s"), ("slope", "degrees, > 0 uphill"), ("roughness", "mm")):
+                levels = " ".join(f"{v:g}" for v in getattr(defaults, f"{axis}_levels"))
+                q.add_argument(
+                    f"--{axis}-levels",
+                    type=float,
+                    nargs="+",
+                    default=None,
+                    metavar="L",
+                    help=f"levels of the {axis} sweep, {unit} (default: {levels})",
+                )
+        if "ky" in fields and "seed_schedule" not in fields:
             q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {defaults.ky:g})")
         q.set_defaults(handler=run)
     return p
@@ -134,6 +152,8 @@ def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:
         help=f"episode time limit, s (default: {defaults.max_time})",
     )
     _common.add_model(q)
+    if hasattr(defaults, "perturbations"):
+        _common.add_perturbations(q, default="trials")
     rescored = " and of the re-scoring of each optimization's best (the search runs on fast)" if optimizes else ""
     _common.add_physics(q, default=None, what=f"the trials{rescored}", dt_what="the trials")
 
@@ -161,6 +181,16 @@ def config_from(args: argparse.Namespace) -> Any:
     ky = getattr(args, "ky", None)
     if ky is not None:
         changes["kys" if isinstance(ky, list) else "ky"] = tuple(ky) if isinstance(ky, list) else ky
+    for key in ("gaits", "push_levels", "slope_levels", "roughness_levels"):
+        value = getattr(args, key, None)
+        if value is not None:
+            changes[key] = tuple(value)
+    overrides = _common.perturbation_overrides(args)
+    named = getattr(args, "perturbations", None)
+    if named is not None or overrides:
+        from ..experiments.common import Perturbations
+
+        changes["perturbations"] = Perturbations.named(named or "trials", **overrides)
     box = getattr(args, "search_box", None)
     if box is not None:
         changes["search_box"] = box or None

@@ -25,6 +25,7 @@ EPILOG = f"""examples:
   cpgwalk walk                              # default gait; records {_common.default_out("walk")}/{RECORDING}
   cpgwalk walk --params best.json --spawn   # an optimizer result, straight into a viewer
   cpgwalk walk --params sec3.1 --no-lateral --json   # a preset without the lateral hip trajectory, as JSON
+  cpgwalk walk --push-impulse 1.5 --roughness 5      # a random 1.5 N s push on 5 mm rough ground
 """
 
 
@@ -59,12 +60,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     p.add_argument("--max-time", type=float, default=None, metavar="S", help="simulated time limit, s (default: 20)")
     _common.add_model(p)
     _common.add_physics(p, default=None, what="the episode")
-    p.add_argument(
-        "--perturbations",
-        default=None,
-        metavar="NAME",
-        help="a named perturbation set (cpgwalk.PERTURBATIONS: nominal, trials; default: nominal)",
-    )
+    _common.add_perturbations(p)
     p.add_argument("--no-feedback", action="store_true", help="open loop: switch off the sole-force feedback")
     p.add_argument("--no-lateral", action="store_true", help="switch off the lateral hip trajectory (eq. 8)")
     p.add_argument("--json", action="store_true", help="print the result as JSON instead of a table")
@@ -86,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         viz.check_sink_args(args)
     overrides = {
         k: getattr(args, k) for k in ("max_time", "physics", "dt", "perturbations") if getattr(args, k) is not None
-    }
+    } | _common.perturbation_overrides(args)
     model = None if args.model is None else os.fspath(args.model)
 
     t0 = time.perf_counter()

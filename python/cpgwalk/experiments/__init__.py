@@ -1,5 +1,6 @@
 """The paper's experiments (Figs. 3-5, Sec. 3.4) as functions, each writing a trial CSV, a figure and a summary.
 
+The paper's experiments, and ``robustness`` (survival curves under pushes, slopes and rough ground).
 Each experiment is one module with a ``Config`` dataclass, ``run(config) -> Result`` and ``report(out_dir)``
 (which rewrites the figure and summary from the CSVs alone). :data:`EXPERIMENTS` lists them for the
 ``cpgwalk experiment`` command.
@@ -17,7 +18,7 @@ from types import ModuleType
 from typing import Any
 
 from ..exceptions import InvalidParameterError
-from . import fig3, fig4, fig5, sec34
+from . import fig3, fig4, fig5, robustness, sec34
 from .common import Log, Perturbations, Result
 
 __all__ = ["EXPERIMENTS", "Experiment", "Perturbations", "Result", "get"]
@@ -44,7 +45,9 @@ class Experiment:
 
 
 #: The experiments, by name, in the paper's order.
-EXPERIMENTS: dict[str, Experiment] = {m.NAME: Experiment(m.NAME, m.SUMMARY, m) for m in (fig3, fig4, fig5, sec34)}
+EXPERIMENTS: dict[str, Experiment] = {
+    m.NAME: Experiment(m.NAME, m.SUMMARY, m) for m in (fig3, fig4, fig5, sec34, robustness)
+}
 
 
 def get(name: str) -> Experiment:

@@ -41,28 +41,71 @@ PARAM_COLUMNS = ("ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "
 DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg")
 
 
+_TRIALS = PERTURBATIONS["trials"]
+
+
 @dataclass(frozen=True)
 class Perturbations:
-    """The random differences between trials, drawn from each trial's seed by the simulation.
+    """The differences between trials and the nominal robot on flat ground, drawn from each trial's seed by the
+    simulation where random (the options of the same names of :class:`~cpgwalk.sim.EpisodeOptions`, which
+    documents each). The defaults are the ``trials`` set of :data:`~cpgwalk.sim.PERTURBATIONS`;
+    :meth:`named` gives another set.
 
     Attributes:
         init_perturbation: Amplitude of the uniform change of each oscillator inner state u_i at the start.
         sensor_noise: Standard deviation of the Gaussian noise on every sole-sensor reading, N (the robot
             weighs 37.8 N, about 4.7 N per sensor when standing).
         friction_jitter: The ground friction (1.0) is multiplied by a uniform draw in [1 - j, 1 + j].
+        sensor_dropout: Probability that a sensor reading is lost in a tick.
+        sensor_delay: Sensor delay, s.
+        roughness: Height range of the uneven ground, m.
+        slope_pitch: Ground slope along the walking direction, rad (> 0 uphill).
+        slope_roll: Ground slope across it, rad (> 0 rising to the left).
+        payload: Mass on the torso, kg.
+        kp_spread: Relative spread of the servo gains.
+        strength_spread: Relative spread of the servo torque limits.
+        push_count: Random pushes per episode.
+        push_impulse: Impulse of each, N s.
+        push_impulse_spread: Its relative spread.
+        push_duration: Duration of each, s.
+        push_window: When they may start, ``(from, to)`` s.
     """
 
-    init_perturbation: float = PERTURBATIONS["trials"]["init_perturbation"]
-    sensor_noise: float = PERTURBATIONS["trials"]["sensor_noise"]
-    friction_jitter: float = PERTURBATIONS["trials"]["friction_jitter"]
+    init_perturbation: float = _TRIALS["init_perturbation"]
+    sensor_noise: float = _TRIALS["sensor_noise"]
+    friction_jitter: float = _TRIALS["friction_jitter"]
+    sensor_dropout: float = _TRIALS["sensor_dropout"]
+    sensor_delay: float = _TRIALS["sensor_delay"]
+    roughness: float = _TRIALS["roughness"]
+    slope_pitch: float = _TRIALS["slope_pitch"]
+    slope_roll: float = _TRIALS["slope_roll"]
+    payload: float = _TRIALS["payload"]
+    kp_spread: float = _TRIALS["kp_spread"]
+    strength_spread: float = _TRIALS["strength_spread"]
+    push_count: int = _TRIALS["push_count"]
+    push_impulse: float = _TRIALS["push_impulse"]
+    push_impulse_spread: float = _TRIALS["push_impulse_spread"]
+    push_duration: float = _TRIALS["push_duration"]
+    push_window: tuple[float, float] = tuple(_TRIALS["push_window"])  # type: ignore[assignment]
+
+    @classmethod
+    def named(cls, name: str, **changes: Any) -> Perturbations:
+        """The set ``name`` of :data:`~cpgwalk.sim.PERTURBATIONS`, with ``changes``."""
+        if name not in PERTURBATIONS:
+            raise InvalidParameterError(f"unknown perturbation set {name!r}: one of {', '.join(PERTURBATIONS)}")
+        values = dict(PERTURBATIONS[name])
+        values["push_window"] = tuple(values["push_window"])
+        return cls(**(values | changes))
 
     def options(self) -> EpisodeOptions:
         """The episode options that apply these perturbations."""
-        return EpisodeOptions(
-            init_perturbation=self.init_perturbation,
-            sensor_noise=self.sensor_noise,
-            friction_jitter=self.friction_jitter,
-        )
+        return EpisodeOptions(**dataclasses.asdict(self))
+
+    def columns(self) -> dict[str, Any]:
+        """The trial CSV's columns of these perturbations (``push_window`` as two columns)."""
+        d = dataclasses.asdict(self)
+        lo, hi = d.pop("push_window")
+        return d | {"push_window_from": lo, "push_window_to": hi}
 
 
 @dataclass(frozen=True)
@@ -147,7 +190,7 @@ def run_trials(
         }
         row |= m
         row |= {k: getattr(c.params, k) for k in PARAM_COLUMNS}
-        row |= dataclasses.asdict(perturbations) | {"max_steps": steps, "max_time": max_time}
+        row |= perturbations.columns() | {"max_steps": steps, "max_time": max_time}
         row |= {"model": model or "", "physics": physics or "", "dt": "" if dt is None else dt}
         rows.append(row)
     return rows
@@ -335,9 +378,48 @@ def flag_if(flag: str, value: float, default: float) -> str:
 
 
 def setup_flags(row: Mapping[str, str]) -> str:
-    """`` --model M --physics P --dt S`` for a reproduce command line: the simulation set-up a trial row records
-    where it is not the core's default (``""`` for a CSV written before these columns)."""
-    return "".join(f" --{k} {row[k]}" for k in ("model", "physics", "dt") if row.get(k))
+    """`` --model M --physics P --dt S`` and the perturbation flags for a reproduce command line: the set-up a
+    trial row records where it is not the default (``""`` for a CSV written before these columns)."""
+    return "".join(f" --{k} {row[k]}" for k in ("model", "physics", "dt") if row.get(k)) + perturbation_flags(row)
+
+
+#: The perturbations beyond the ``trials`` set, as (column, CLI flag, CLI units per SI unit, text).
+EXTRA_PERTURBATIONS = (
+    ("push_impulse", "--push-impulse", 1.0, "random pushes of {} N s"),
+    ("push_count", "--push-count", 1.0, "{} per episode"),
+    ("slope_pitch", "--slope", 180.0 / math.pi, "ground slope {} degrees"),
+    ("slope_roll", "--slope-roll", 180.0 / math.pi, "ground roll {} degrees"),
+    ("roughness", "--roughness", 1e3, "rough ground of {} mm"),
+    ("payload", "--payload", 1.0, "a payload of {} kg"),
+    ("sensor_delay", "--sensor-delay", 1.0, "sensor delay {} s"),
+    ("sensor_dropout", "--sensor-dropout", 1.0, "sensor dropout {}"),
+    ("kp_spread", "--kp-spread", 1.0, "servo kp spread {}"),
+    ("strength_spread", "--strength-spread", 1.0, "servo strength spread {}"),
+)
+
+
+def _extra(row: Mapping[str, Any]) -> list[tuple[str, float, str]]:
+    """The extra perturbations a row has (a push only with a count), in CLI units."""
+    out = []
+    pushes = float(row.get("push_count") or 0) > 0
+    for col, flag, unit, text in EXTRA_PERTURBATIONS:
+        v = float(row.get(col) or 0.0)
+        default = 1.0 if col == "push_count" else 0.0
+        if col.startswith("push") and not pushes:
+            continue
+        if v != default:
+            out.append((flag, v * unit, text))
+    return out
+
+
+def perturbation_flags(row: Mapping[str, Any]) -> str:
+    """The CLI flags of the perturbations beyond the ``trials`` set that a trial row records."""
+    return "".join(f" {flag} {v:g}" for flag, v, _ in _extra(row))
+
+
+def perturbation_text(row: Mapping[str, Any]) -> str:
+    """The perturbations beyond the ``trials`` set, in words (``""`` if none)."""
+    return "; ".join(text.format(f"{v:g}") for _, v, text in _extra(row))
 
 
 def decimals(*values: float) -> int:

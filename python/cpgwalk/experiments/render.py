@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import Verdict, column, fmt_ci, fmt_num, select, unique
+from .common import Verdict, column, fmt_ci, fmt_num, perturbation_text, select, unique
 from .stats import MeanCI
 
 #: Bar colours, one per condition label in first-seen order (colour-blind safe, Okabe-Ito).
@@ -162,7 +162,7 @@ def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> li
         f"draws: initial oscillator state u_i + U(-{float(r0['init_perturbation']):g}, "
         f"{float(r0['init_perturbation']):g}); Gaussian noise of {float(r0['sensor_noise']):g} N s.d. on each "
         f"sole-sensor reading; ground friction x U({1 - float(r0['friction_jitter']):g}, "
-        f"{1 + float(r0['friction_jitter']):g})."
+        f"{1 + float(r0['friction_jitter']):g})." + (f" Also: {extra}." if (extra := perturbation_text(r0)) else "")
     )
     lines.append(
         f"An episode ends after {int(float(r0['max_steps']))} steps (touchdowns), a fall, or "

@@ -143,3 +143,30 @@ def paired_difference(
     df = 0 if d.sd == 0.0 else d.n - 1
     lo, hi = (d.mean, d.mean) if df == 0 else (d.lo, d.hi)
     return Difference(mean_ci(x, level), mean_ci(y, level), d.mean, lo, hi, df, True)
+
+
+def wilson_interval(successes: int, n: int, level: float = LEVEL) -> tuple[float, float]:
+    """The Wilson score interval of a proportion ``successes / n`` at ``level`` (the normal quantile: 1.96 at
+    95 %); unlike the Wald interval it stays within [0, 1] and is not empty at 0 or n successes."""
+    if n <= 0:
+        return (math.nan, math.nan)
+    z = _normal_quantile(0.5 + level / 2)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    lo = 0.0 if successes == 0 else max(0.0, centre - half)
+    hi = 1.0 if successes == n else min(1.0, centre + half)
+    return (lo, hi)
+
+
+def _normal_quantile(q: float) -> float:
+    """The standard normal quantile, by bisection of ``math.erf`` (exact to 1e-12)."""
+    lo, hi = -10.0, 10.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if 0.5 * (1 + math.erf(mid / math.sqrt(2))) < q:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
