@@ -125,7 +125,10 @@ def test_blueprint_views_the_logged_entities() -> None:
             views.append(str(node.origin))
 
     walk(bp.root_container)
-    assert {"/world", "/plots/sole_forces", "/plots/cpg", "/plots/ankles", "/plots/hip"} <= set(views)
+    expected = {"/world", "/plots/foot_forces", "/plots/cpg", "/plots/perr", "/plots/hip/PCOHY", "/events"}
+    expected |= {f"/plots/ankles/{c}" for c in ("PLX", "PRX", "PLZ", "PRZ")}
+    expected |= {f"/plots/sole_forces/{foot}" for foot in ("left", "right")}
+    assert expected <= set(views)
 
 
 def test_cpgwalk_imports_without_rerun() -> None:

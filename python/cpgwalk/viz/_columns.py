@@ -52,3 +52,13 @@ def arrow_columns(rr: Any, origins: NDArray[np.float64], vectors: NDArray[np.flo
             offsets=offsets,
         ),
     ]
+
+
+def translation_columns(rr: Any, positions: NDArray[np.float64]) -> list[Any]:
+    """A ``Transform3D`` translation column, one row per position of a (T, 3) array (no rotation)."""
+    return [
+        rr.ComponentColumn(
+            rr.Transform3D.descriptor_translation(),
+            rr.components.Translation3DBatch(np.ascontiguousarray(positions, dtype=np.float64)),
+        )
+    ]

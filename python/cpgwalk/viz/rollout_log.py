@@ -9,20 +9,29 @@ on these paths):
 - ``/world/robot/<link>``: the link's world pose per tick (``Transform3D``); its shapes from the model file's
   ``<visual>`` elements under ``/world/robot/<link>/visual/...`` (static, in the link frame). Links the model
   draws nothing for are not logged, nor any link of an episode run with ``record_links=False``.
-- ``/world/torso``: the pelvis/torso pose per tick (the 3D view's tracking target); ``/world/torso_path``: its
-  whole path (static line strip); ``/world/footsteps``: the sole centre at each touchdown so far.
+- ``/world/torso``: the pelvis/torso pose per tick; ``/world/torso_position``: its position alone (no rotation),
+  the anchor of arrows drawn at the torso; ``/world/torso_path``: the path walked so far,
+  one line strip per row every ``PATH_STEP_S`` (the path up to that time); ``/world/footsteps``: the sole centre
+  at each touchdown so far.
+- ``/world/camera_target``: what the 3D view's eye follows (see :mod:`cpgwalk.viz.camera`): the torso's
+  smoothed ground position per tick, with an invisible box that sets the viewing distance.
 - ``/world/sole_forces/<foot>``: the four sole forces of each foot as arrows from the sensor positions along the
   sole normal (``FORCE_ARROW_M_PER_N`` metres per newton).
-- ``/plots/sole_forces/<foot>``: that foot's four sole forces, N (one series per corner).
-- ``/plots/cpg``: the Matsuoka outputs, series o1 .. o6.
-- ``/plots/ankles/x`` and ``/plots/ankles/z``: commanded vs measured ankle displacement, m (PLX, PRX and PLZ,
-  PRZ); ``/plots/hip/PCOHY``: commanded vs measured lateral hip offset, m (see :func:`measured_pattern`).
+- ``/plots/sole_forces/<foot>``: that foot's four sole forces (FSRs), N (one series per corner);
+  ``/plots/foot_forces``: the sum of each foot's four, N (series left, right).
+- ``/plots/cpg``: the Matsuoka outputs, series o1 .. o6 (dimensionless).
+- ``/plots/ankles/<PLX|PRX|PLZ|PRZ>`` and ``/plots/hip/PCOHY``: each pattern column commanded vs measured, m
+  (see :func:`measured_pattern`).
 - ``/plots/perr``: Perr, the hip centre's lateral offset from the walking line, m (the fitness's lateral term).
-- ``/plots/joints/target`` and ``/plots/joints/measured``: the 12 servo targets and measured angles, rad.
+- ``/plots/joints/<kind>``: one joint kind of both legs (``hip_pitch``, ``knee``, ...; the side prefix ``l_`` /
+  ``r_`` of the joint names stripped), target vs measured, degrees: series "left target", "left measured",
+  "right target", "right measured".
+- ``/events``: touchdowns and the episode's end (``TextLog``); ``/metrics``: the metrics table (static markdown).
 
 Related signals share one entity (a multi-series ``Scalars``), which keeps the number of ``send_columns`` calls,
-and so the logging time, small.
-- ``/events``: touchdowns and the episode's end (``TextLog``); ``/metrics``: the metrics table (static markdown).
+and so the logging time, small. The series' colours are fixed (``SERIES_COLORS``): left blue, right red, the
+hip green; a command or target pale and thin, the measured signal saturated and thicker. The default
+blueprint's plot titles say so, so the plots need no legend over their data.
 """
 
 from __future__ import annotations
@@ -35,7 +44,8 @@ from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
 from ..rollout import COMMANDED_COLUMNS, FEET, SENSOR_CORNERS, Rollout
-from ._columns import arrow_columns, pose_columns, scalar_columns
+from . import camera
+from ._columns import arrow_columns, pose_columns, scalar_columns, translation_columns
 from ._rerun import import_rerun, resolve_recording
 from .model_shapes import ModelShapes, VisualShape, load_model_shapes
 
@@ -44,14 +54,39 @@ TIMELINE = "sim_time"
 WORLD = "/world"
 ROBOT = "/world/robot"
 TORSO = "/world/torso"
+TORSO_POSITION = "/world/torso_position"
+TORSO_PATH = "/world/torso_path"
+GROUND = "/world/ground"
 SOLE_ARROWS = "/world/sole_forces"
 PLOTS = "/plots"
-#: Length of a sole-force arrow per newton of normal force, m/N (10 N, about a quarter body weight: 4 cm).
-FORCE_ARROW_M_PER_N = 0.004
+#: Length of a sole-force arrow per newton of normal force, m/N: standing, each of the eight sensors carries
+#: about a eighth of the 37.8 N body weight, a 4.7 cm arrow; a heel strike of 30 N, 30 cm.
+FORCE_ARROW_M_PER_N = 0.01
+#: Shaft radius of the sole-force arrows, m (the head scales with it).
+FORCE_ARROW_RADIUS_M = 0.004
+#: The torso path gets a new row (the path so far) every this many seconds of simulated time ...
+PATH_STEP_S = 0.04
+#: ... and holds at most this many vertices (the step grows for long episodes, so the file grows linearly).
+PATH_MAX_VERTICES = 500
 #: Foot colours (RGB) shared by arrows, footsteps and force plots: left blue, right red.
 FOOT_COLORS = ((66, 133, 244), (219, 68, 55))
+#: Series colours (RGB): ``FOOT_COLORS`` and the hip's green, each measured (saturated) and commanded (pale).
+HIP_COLOR = (46, 160, 67)
+PERR_COLOR = (150, 90, 210)
+#: Line widths of a command or target and of the measured signal, UI points.
+COMMANDED_WIDTH, MEASURED_WIDTH = 1.5, 2.5
+#: Joint kinds of the built-in model, as ``/plots/joints/<kind>`` names them (side prefix stripped), in the
+#: order the blueprint shows them: sagittal (pitch), frontal (roll), transverse (yaw).
+JOINT_KINDS = ("hip_pitch", "knee", "ankle_pitch", "hip_roll", "ankle_roll", "hip_yaw")
 #: End reasons that are failures, logged at warning level.
 _BAD_ENDS = {"fall": "WARN", "falling": "WARN", "numerical_failure": "ERROR"}
+_SIDES = {"l_": 0, "r_": 1, "left_": 0, "right_": 1}
+
+
+def pale(rgb: tuple[int, int, int], amount: float = 0.55) -> tuple[int, int, int]:
+    """``rgb`` mixed with white: the colour of a command or target beside its measured signal."""
+    r, g, b = (round(c + (255 - c) * amount) for c in rgb)
+    return (r, g, b)
 
 
 def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelShapes | None = None) -> None:
@@ -78,6 +113,7 @@ def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelS
     _log_ground(rr, rec, rollout)
     _log_links(rr, rec, rollout, shapes, time)
     _log_torso(rr, rec, rollout, time)
+    _log_camera_target(rr, rec, rollout, shapes, time)
     _log_sole_forces(rr, rec, rollout, shapes, time)
     _log_series(rr, rec, rollout, time)
     _log_steps_and_events(rr, rec, rollout)
@@ -123,14 +159,16 @@ def _log_ground(rr: Any, rec: Any, r: Rollout) -> None:
     xy = r.torso_pose[:, :2][np.all(np.isfinite(r.torso_pose[:, :2]), axis=1)]
     lo, hi = (xy.min(axis=0), xy.max(axis=0)) if len(xy) else (np.zeros(2), np.zeros(2))
     centre = (lo + hi) / 2
-    half = (hi - lo) / 2 + 0.5
+    half = (hi - lo) / 2 + 1.0  # past the edges of the view around the robot at either end of the walk
     ground = rr.Boxes3D(
-        centers=[[centre[0], centre[1], -0.005]],
+        centers=[[centre[0], centre[1], -0.006]],
         half_sizes=[[half[0], half[1], 0.005]],
         colors=[(120, 124, 128)],
         fill_mode="solid",
     )
-    rr.log(f"{WORLD}/ground", ground, static=True, recording=rec)
+    # The top face sits 1 mm below z = 0, under the view's 10 cm grid lines (drawn on z = 0), which show scale
+    # and, as the eye follows the robot, the motion.
+    rr.log(GROUND, ground, static=True, recording=rec)
 
 
 def _log_links(rr: Any, rec: Any, r: Rollout, shapes: ModelShapes, time: Any) -> None:
@@ -195,26 +233,109 @@ def _log_torso(rr: Any, rec: Any, r: Rollout, time: Any) -> None:
     pose = r.torso_pose
     rr.send_columns(TORSO, indexes=[time], columns=pose_columns(rr, pose), recording=rec)
     rr.log(TORSO, rr.TransformAxes3D(0.08), static=True, recording=rec)
-    path = pose[:, :3][np.all(np.isfinite(pose[:, :3]), axis=1)]
-    rr.log(
-        f"{WORLD}/torso_path",
-        rr.LineStrips3D([path], colors=[(250, 200, 60)], radii=[0.002]),
-        static=True,
-        recording=rec,
+    rr.send_columns(TORSO_POSITION, indexes=[time], columns=translation_columns(rr, pose[:, :3]), recording=rec)
+    rows, strips = torso_path_rows(r)
+    if len(rows):
+        cols = rr.LineStrips3D.columns(strips=strips).partition(np.ones(len(strips), dtype=np.int32))
+        path_time = rr.TimeColumn(TIMELINE, duration=np.asarray(r.time, dtype=np.float64)[rows])
+        rr.send_columns(TORSO_PATH, indexes=[path_time], columns=cols, recording=rec)
+    rr.log(TORSO_PATH, rr.LineStrips3D.from_fields(colors=[(250, 200, 60)], radii=[0.002]), static=True, recording=rec)
+
+
+def torso_path_rows(r: Rollout) -> tuple[NDArray[np.int64], list[NDArray[np.float64]]]:
+    """The torso path as it grows: the ticks that get a row, and each row's strip (the path up to that tick).
+
+    Vertices are taken every ``PATH_STEP_S`` (at most ``PATH_MAX_VERTICES`` of them) and a row is sent at each
+    of those ticks and at the last, so the strip at time t ends at the torso's position at t (to within one
+    step). Non-finite positions are left out.
+    """
+    pos = np.asarray(r.torso_pose[:, :3], dtype=np.float64)
+    n = len(pos)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64), []
+    dt = float(np.median(np.diff(r.time))) if n > 1 else PATH_STEP_S
+    step = max(1, round(PATH_STEP_S / dt) if dt > 0 else 1, -(-n // PATH_MAX_VERTICES))
+    ticks = np.unique(np.append(np.arange(0, n, step), n - 1))
+    vertices = pos[ticks]
+    finite = np.all(np.isfinite(vertices), axis=1)
+    strips = [vertices[: k + 1][finite[: k + 1]] for k in range(len(ticks))]
+    return ticks.astype(np.int64), strips
+
+
+def robot_height(r: Rollout, shapes: ModelShapes) -> float:
+    """Height of the top of the robot's drawn shapes above the ground at the first tick, m.
+
+    Each visual counts with its bounding sphere (a slight overestimate for boxes); a rollout without link poses
+    falls back to twice the torso's height, and one without ticks to hsr9's standing height.
+    """
+    if r.n_ticks == 0:
+        return camera.DEFAULT_ROBOT_HEIGHT_M
+    top = 2.0 * float(r.torso_pose[0, 2]) if np.isfinite(r.torso_pose[0, 2]) else camera.DEFAULT_ROBOT_HEIGHT_M
+    if _has_link_poses(r):
+        index = {name: i for i, name in enumerate(r.link_names)}
+        tops = []
+        for link, visuals in shapes.visuals.items():
+            i = index.get(link)
+            if i is None:
+                continue
+            pose = r.link_poses[0, i]
+            for v in visuals:
+                centre = pose[:3] + quat_rotate(pose[3:], np.asarray(v.xyz))
+                tops.append(centre[2] + _extent(v))
+        if tops and np.isfinite(max(tops)):
+            top = max(tops)
+    return float(top) if top > 0 else camera.DEFAULT_ROBOT_HEIGHT_M
+
+
+def _extent(v: VisualShape) -> float:
+    """Radius of a visual's bounding sphere about its origin, m (0 for a mesh, whose size the file holds)."""
+    if v.kind == "box":
+        return 0.5 * float(np.linalg.norm(v.size))
+    if v.kind == "cylinder":
+        return float(np.hypot(v.size[0], v.size[1] / 2))
+    if v.kind == "sphere":
+        return float(v.size[0])
+    return 0.0
+
+
+def _log_camera_target(rr: Any, rec: Any, r: Rollout, shapes: ModelShapes, time: Any) -> None:
+    positions = camera.follow_path(r.time, r.torso_pose[:, :2])
+    rr.send_columns(camera.CAMERA_TARGET, indexes=[time], columns=translation_columns(rr, positions), recording=rec)
+    height = robot_height(r, shapes)
+    h = camera.target_half_size(height)
+    # A fully transparent box: extent for the eye's distance and look target, and nothing drawn (a zero-width
+    # wireframe still draws one-pixel lines). The blueprint makes it non-interactive, so it is never hovered.
+    box = rr.Boxes3D(
+        centers=[camera.look_target(height)], half_sizes=[[h, h, h]], colors=[(0, 0, 0, 0)], fill_mode="solid"
     )
+    rr.log(camera.CAMERA_TARGET, box, static=True, recording=rec)
 
 
 def _log_sole_forces(rr: Any, rec: Any, r: Rollout, shapes: ModelShapes, time: Any) -> None:
     arrows = sole_force_arrows(r, shapes)
+    corner_colors = _corner_colors()
     for f, foot in enumerate(FEET):
-        names = [f"{foot} {c}" for c in SENSOR_CORNERS]
-        _send_series(rr, rec, f"{PLOTS}/sole_forces/{foot}", time, r.sole_forces[:, f, :], names)
+        names = [f"{foot} {c.replace('_', '-')}" for c in SENSOR_CORNERS]
+        _send_series(rr, rec, f"{PLOTS}/sole_forces/{foot}", time, r.sole_forces[:, f, :], names, corner_colors)
         if arrows is None:
             continue
         cols = arrow_columns(rr, arrows[0][:, f], arrows[1][:, f])
         rr.send_columns(f"{SOLE_ARROWS}/{foot}", indexes=[time], columns=cols, recording=rec)
-        style = rr.Arrows3D.from_fields(colors=[FOOT_COLORS[f]], radii=[0.002])
+        style = rr.Arrows3D.from_fields(colors=[FOOT_COLORS[f]], radii=[FORCE_ARROW_RADIUS_M])
         rr.log(f"{SOLE_ARROWS}/{foot}", style, static=True, recording=rec)
+    totals = r.sole_forces.sum(axis=2)
+    _send_series(rr, rec, f"{PLOTS}/foot_forces", time, totals, [f"{foot} foot" for foot in FEET], list(FOOT_COLORS))
+
+
+def _corner_colors() -> list[tuple[int, int, int]]:
+    """Colours of the four sensor corners (``SENSOR_CORNERS`` order), the same on both feet: the sole's left
+    edge teal, its right edge orange; front dark, back pale."""
+    palette = {"left": (0, 150, 136), "right": (245, 124, 0)}
+    colors = []
+    for c in SENSOR_CORNERS:
+        base = palette["left" if c.endswith("left") else "right"]
+        colors.append(base if c.startswith("front") else pale(base, 0.5))
+    return colors
 
 
 def sole_force_arrows(r: Rollout, shapes: ModelShapes) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
@@ -243,25 +364,83 @@ def sole_force_arrows(r: Rollout, shapes: ModelShapes) -> tuple[NDArray[np.float
 
 def _log_series(rr: Any, rec: Any, r: Rollout, time: Any) -> None:
     names = [f"o{k + 1}" for k in range(r.oscillator.shape[1])]
-    _send_series(rr, rec, f"{PLOTS}/cpg", time, r.oscillator, names)
+    _send_series(rr, rec, f"{PLOTS}/cpg", time, r.oscillator, names, _cpg_colors(len(names)), [2.0] * len(names))
     measured = measured_pattern(r)
-    for axis, cols in (("x", (0, 1)), ("z", (2, 3))):
-        values = np.stack([a[:, k] for k in cols for a in (r.commanded, measured)], axis=1)
-        names = [f"{COMMANDED_COLUMNS[k]} {kind}" for k in cols for kind in ("commanded", "measured")]
-        _send_series(rr, rec, f"{PLOTS}/ankles/{axis}", time, values, names)
-    k = COMMANDED_COLUMNS.index("PCOHY")
-    values = np.stack([r.commanded[:, k], measured[:, k]], axis=1)
-    _send_series(rr, rec, f"{PLOTS}/hip/PCOHY", time, values, ["PCOHY commanded", "PCOHY measured"])
+    for k, column in enumerate(COMMANDED_COLUMNS):
+        values = np.stack([r.commanded[:, k], measured[:, k]], axis=1)
+        color = pattern_color(column)
+        entity = f"{PLOTS}/hip/{column}" if column == "PCOHY" else f"{PLOTS}/ankles/{column}"
+        _send_series(
+            rr,
+            rec,
+            entity,
+            time,
+            values,
+            [f"{column} commanded", f"{column} measured"],
+            [pale(color), color],
+            [COMMANDED_WIDTH, MEASURED_WIDTH],
+        )
     if r.perr is not None:
-        _send_series(rr, rec, f"{PLOTS}/perr", time, r.perr, ["Perr"])
-    _send_series(rr, rec, f"{PLOTS}/joints/target", time, r.joint_targets, [f"{j} target" for j in r.joint_names])
-    _send_series(rr, rec, f"{PLOTS}/joints/measured", time, r.joint_angles, [f"{j} measured" for j in r.joint_names])
+        _send_series(rr, rec, f"{PLOTS}/perr", time, r.perr, ["Perr"], [PERR_COLOR], [MEASURED_WIDTH])
+    for kind, joints in joint_groups(r.joint_names):
+        cols, names, colors, widths = [], [], [], []
+        for side, j in joints:
+            color = FOOT_COLORS[side] if side is not None else HIP_COLOR
+            label = "" if side is None else f"{FEET[side]} "
+            cols += [np.degrees(r.joint_targets[:, j]), np.degrees(r.joint_angles[:, j])]
+            names += [f"{label}target", f"{label}measured"]
+            colors += [pale(color), color]
+            widths += [COMMANDED_WIDTH, MEASURED_WIDTH]
+        _send_series(rr, rec, f"{PLOTS}/joints/{kind}", time, np.stack(cols, axis=1), names, colors, widths)
 
 
-def _send_series(rr: Any, rec: Any, entity: str, time: Any, values: NDArray[np.float64], names: list[str]) -> None:
+def pattern_color(column: str) -> tuple[int, int, int]:
+    """The measured colour of a pattern column: left ankle blue, right ankle red, the hip (PCOHY) green."""
+    if column.startswith("PL"):
+        return FOOT_COLORS[0]
+    if column.startswith("PR"):
+        return FOOT_COLORS[1]
+    return HIP_COLOR
+
+
+def _cpg_colors(n: int) -> list[tuple[int, int, int]]:
+    """o1..o6 in pairs that drive one trajectory each: o1, o2 (x) blue; o3, o4 (z) orange; o5, o6 (hip) green."""
+    pairs = [(25, 75, 185), (150, 195, 255), (200, 95, 0), (255, 200, 130), (20, 120, 45), (150, 225, 160)]
+    return [pairs[k % len(pairs)] for k in range(n)]
+
+
+def joint_groups(names: list[str]) -> list[tuple[str, list[tuple[int | None, int]]]]:
+    """The joints grouped by kind: ``[(kind, [(side, index), ...]), ...]``, side 0 left, 1 right, None neither.
+
+    The kind is the joint name without its side prefix (``l_``, ``r_``, ``left_``, ``right_``):
+    ``l_hip_pitch`` and ``r_hip_pitch`` make ``hip_pitch``. Kinds come in ``JOINT_KINDS`` order, then any others
+    in the order of ``names``; within a kind the left joint comes first.
+    """
+    groups: dict[str, list[tuple[int | None, int]]] = {}
+    for j, name in enumerate(names):
+        side, kind = None, name
+        for prefix, s in _SIDES.items():
+            if name.startswith(prefix) and len(name) > len(prefix):
+                side, kind = s, name[len(prefix) :]
+                break
+        groups.setdefault(kind, []).append((side, j))
+    order = [k for k in JOINT_KINDS if k in groups] + [k for k in groups if k not in JOINT_KINDS]
+    return [(k, sorted(groups[k], key=lambda sj: (sj[0] is None, sj[0] or 0))) for k in order]
+
+
+def _send_series(
+    rr: Any,
+    rec: Any,
+    entity: str,
+    time: Any,
+    values: NDArray[np.float64],
+    names: list[str],
+    colors: list[tuple[int, int, int]] | None = None,
+    widths: list[float] | None = None,
+) -> None:
     """One entity holding several named series: a (T, N) array in one ``send_columns`` call."""
     rr.send_columns(entity, indexes=[time], columns=scalar_columns(rr, values), recording=rec)
-    rr.log(entity, rr.SeriesLines(names=names), static=True, recording=rec)
+    rr.log(entity, rr.SeriesLines(names=names, colors=colors, widths=widths), static=True, recording=rec)
 
 
 def _log_steps_and_events(rr: Any, rec: Any, r: Rollout) -> None:
@@ -273,7 +452,7 @@ def _log_steps_and_events(rr: Any, rec: Any, r: Rollout) -> None:
         cols = rr.Points3D.columns(positions=pos, colors=colors).partition(np.arange(1, s + 1))
         steps_time = rr.TimeColumn(TIMELINE, duration=np.asarray(r.step_times, dtype=np.float64))
         rr.send_columns(f"{WORLD}/footsteps", indexes=[steps_time], columns=cols, recording=rec)
-        rr.log(f"{WORLD}/footsteps", rr.Points3D.from_fields(radii=[0.008]), static=True, recording=rec)
+        rr.log(f"{WORLD}/footsteps", rr.Points3D.from_fields(radii=[0.01]), static=True, recording=rec)
     texts = [
         f"step {k + 1}: {FEET[int(foot)]} foot touchdown at x = {p[0]:.3f} m, y = {p[1]:.3f} m"
         for k, (foot, p) in enumerate(zip(r.step_feet, r.step_positions, strict=True))
