@@ -69,11 +69,16 @@ def _column(path: Path, entity: str, component: str) -> list[object]:
 
 
 def _static(path: Path, entity: str, component: str) -> object:
-    """The last static value of a component."""
+    """The static value of a component that the viewer shows: the latest written."""
     chunks = RrdReader(path).stream().filter(content=entity, is_static=True, components=component).to_chunks()
-    values = [v for chunk in chunks for v in chunk.to_record_batch().column(component).to_pylist()]
+    values = []
+    for chunk in chunks:
+        batch = chunk.to_record_batch()
+        values += zip(
+            batch.column("rerun.controls.RowId").to_pylist(), batch.column(component).to_pylist(), strict=True
+        )
     assert values, f"no static {component} on {entity}"
-    return values[-1]
+    return max(values, key=lambda rv: rv[0])[1]  # the latest write (row ids grow with time) is what Rerun shows
 
 
 def blueprint_components(path: Path) -> dict[str, dict[str, object]]:

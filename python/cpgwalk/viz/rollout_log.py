@@ -10,7 +10,7 @@ on these paths):
   ``<visual>`` elements under ``/world/robot/<link>/visual/...`` (static, in the link frame). Links the model
   draws nothing for are not logged, nor any link of an episode run with ``record_links=False``.
 - ``/world/torso``: the pelvis/torso pose per tick; ``/world/torso_position``: its position alone (no rotation),
-  the anchor of arrows drawn at the torso; ``/world/torso_path``: the path walked so far,
+  the anchor of the push arrows (:func:`~cpgwalk.viz.log_pushes`); ``/world/torso_path``: the path walked so far,
   one line strip per row every ``PATH_STEP_S`` (the path up to that time); ``/world/footsteps``: the sole centre
   at each touchdown so far.
 - ``/world/camera_target``: what the 3D view's eye follows (see :mod:`cpgwalk.viz.camera`): the torso's
@@ -27,6 +27,7 @@ on these paths):
   ``r_`` of the joint names stripped), target vs measured, degrees: series "left target", "left measured",
   "right target", "right measured".
 - ``/events``: touchdowns and the episode's end (``TextLog``); ``/metrics``: the metrics table (static markdown).
+- Pushes and terrain, when the rollout carries them: see :mod:`cpgwalk.viz.perturbation_log`.
 
 Related signals share one entity (a multi-series ``Scalars``), which keeps the number of ``send_columns`` calls,
 and so the logging time, small. The series' colours are fixed (``SERIES_COLORS``): left blue, right red, the
@@ -92,6 +93,9 @@ def pale(rgb: tuple[int, int, int], amount: float = 0.55) -> tuple[int, int, int
 def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelShapes | None = None) -> None:
     """Log a whole episode: robot, ground, sole forces, CPG, tracking, footsteps, events and metrics.
 
+    A rollout that carries applied pushes (a ``pushes`` attribute, (n, 5): time, duration, fx, fy, fz) has them
+    drawn too (:func:`~cpgwalk.viz.log_pushes`).
+
     Args:
         rollout: the episode, as :func:`cpgwalk.walk` returns it.
         rec: the ``rerun.RecordingStream`` to log to; None logs to the active recording.
@@ -120,6 +124,11 @@ def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelS
     rr.log(
         "/metrics", rr.TextDocument(metrics_markdown(rollout), media_type="text/markdown"), static=True, recording=rec
     )
+    pushes = getattr(rollout, "pushes", None)
+    if pushes is not None and np.size(pushes):
+        from .perturbation_log import log_pushes
+
+        log_pushes(rec, rollout.time, pushes)
 
 
 def _check_shapes(r: Rollout) -> None:
