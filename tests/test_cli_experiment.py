@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -25,7 +26,7 @@ def _outputs(out: Path) -> set[str]:
 def test_list(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["experiment", "--list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in lines] == ["fig3", "fig4", "fig5", "sec34"]
+    assert [line.split()[0] for line in lines] == ["fig3", "fig4", "fig5", "sec34", "robustness"]
 
 
 @pytest.mark.parametrize("name", ["fig3", "fig4"])
@@ -51,6 +52,41 @@ def test_simulation_set_up_reaches_the_trials_and_the_reproduce_line(
     row = read_csv(out / "trials.csv")[0]
     assert (row["model"], row["physics"], row["dt"]) == (str(HSR9), "fast", "0.002")
     assert f"--max-time 1 --model {HSR9} --physics fast --dt 0.002" in (out / "summary.md").read_text()
+
+
+def test_perturbation_flags_reach_the_trials_and_the_reproduce_line(tmp_path: Path) -> None:
+    out = tmp_path / "fig3"
+    flags = ["--push-impulse", "0.4", "--roughness", "5", "--slope", "-2"]
+    assert main(["experiment", "fig3", *SHORT, "--out", str(out), *flags]) == 0
+    row = read_csv(out / "trials.csv")[0]
+    assert float(row["push_impulse"]) == 0.4 and row["push_count"] == "1"
+    assert float(row["roughness"]) == 0.005 and float(row["slope_pitch"]) == pytest.approx(-2 * math.pi / 180)
+    assert float(row["sensor_noise"]) == 0.5, "the trials set stays underneath"
+    text = (out / "summary.md").read_text()
+    assert "--push-impulse 0.4 --slope -2 --roughness 5" in text
+    assert "random pushes of 0.4 N s" in text and "rough ground of 5 mm" in text
+
+
+def test_robustness_writes_curves_and_the_half_survival_levels(tmp_path: Path) -> None:
+    out = tmp_path / "rob"
+    argv = ["experiment", "robustness", "--trials", "2", "--max-time", "3", "--out", str(out), "--gaits", "walk"]
+    argv += ["--push-levels", "0", "4", "--slope-levels", "0", "-2", "--roughness-levels", "40"]
+    assert main(argv) == 0
+    assert {"trials.csv", "curves.csv", "figure.png", "summary.md", "config.json"} <= _outputs(out)
+    curves = read_csv(out / "curves.csv")
+    conds = {(r["condition"], r["axis"], float(r["level"])) for r in curves}
+    assert ("feedback off", "push", 4.0) in conds and ("lateral off", "slope", -2.0) in conds
+    assert len(curves) == 3 * 5
+    rows = read_csv(out / "trials.csv")
+    # A 4 N s push (40 N for 0.1 s, the robot weighs 37.8 N) knocks the gait over.
+    pushed = [r for r in rows if r["axis"] == "push" and float(r["level"]) == 4.0]
+    unpushed = [r for r in rows if r["axis"] == "push" and float(r["level"]) == 0.0]
+    assert sum(int(r["fell"]) for r in pushed) > sum(int(r["fell"]) for r in unpushed)
+    for r in curves:
+        lo, p, hi = float(r["fall_ci_lo"]), float(r["fall_probability"]), float(r["fall_ci_hi"])
+        assert 0.0 <= lo <= p <= hi <= 1.0
+    text = (out / "summary.md").read_text()
+    assert "half the trials fall" in text and "--push-levels 0 4" in text
 
 
 def test_fig5_command(tmp_path: Path) -> None:
@@ -95,6 +131,9 @@ def test_help(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
         (["experiment", "fig5", "--ky", "200", "100"], "kys must be at least two distinct values"),
         (["experiment", "fig3", "--max-time", "-1", "--trials", "2"], "max_time"),
         (["experiment"], "name an experiment"),
+        (["experiment", "fig3", "--roughness", "500", "--trials", "2"], "roughness"),
+        (["experiment", "fig3", "--perturbations", "storm", "--trials", "2"], "storm"),
+        (["experiment", "robustness", "--gaits", "nowhere.json", "--trials", "2"], "nowhere.json"),
     ],
 )
 def test_bad_arguments_exit_1_with_one_line(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:

@@ -146,3 +146,33 @@ def test_unreachable_viewer_is_a_one_line_error(capsys: pytest.CaptureFixture[st
     err = capsys.readouterr().err
     assert "cpgwalk walk: error: the recording did not reach the viewer" in err
     assert "Traceback" not in err
+
+
+def test_perturbation_flags_are_simulated_recorded_and_drawn(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "pushed.rrd"
+    argv = ["walk", "--steps", "3", "--max-time", "2.5", "--save", str(path), "--json"]
+    argv += [
+        "--push-impulse",
+        "0.5",
+        "--push-window",
+        "1.0",
+        "1.5",
+        "--roughness",
+        "8",
+        "--slope",
+        "1",
+        "--payload",
+        "0.3",
+    ]
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    (push,) = result["pushes"]
+    assert 1.0 <= push["time_s"] < 1.5 and push["duration_s"] == 0.1
+    assert abs(push["fx_n"] ** 2 + push["fy_n"] ** 2 - 25.0) < 1e-9, "0.5 N s over 0.1 s: 5 N"
+    c = result["conditions"]
+    assert c["roughness"] == 0.008 and c["payload"] == 0.3 and abs(c["slope"][0] - 0.0174533) < 1e-6
+    static = {chunk.entity_path for chunk in RrdReader(path).store().stream().filter(is_static=True).to_chunks()}
+    assert "/world/terrain" in static
+    assert _entity_rows(path).get("/world/torso_position/pushes", 0) >= 1

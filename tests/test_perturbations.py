@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pytest
 
 import cpgwalk
@@ -9,12 +12,17 @@ from cpgwalk.experiments.common import Perturbations
 
 
 def test_the_named_sets_are_the_documented_values() -> None:
-    assert set(cpgwalk.PERTURBATIONS) == {"nominal", "trials"}
-    assert cpgwalk.PERTURBATIONS["trials"] == {"init_perturbation": 0.05, "sensor_noise": 0.5, "friction_jitter": 0.2}
+    assert set(cpgwalk.PERTURBATIONS) == {"nominal", "trials", "field"}
+    trials = cpgwalk.PERTURBATIONS["trials"]
+    assert (trials["init_perturbation"], trials["sensor_noise"], trials["friction_jitter"]) == (0.05, 0.5, 0.2)
+    assert trials["roughness"] == 0.0 and trials["push_count"] == 0
     assert cpgwalk.PERTURBATIONS["nominal"]["sensor_noise"] == 0.0
-    # The experiments' trials are the named set.
-    p = Perturbations()
-    assert (p.init_perturbation, p.sensor_noise, p.friction_jitter) == tuple(cpgwalk.PERTURBATIONS["trials"].values())
+    field = cpgwalk.PERTURBATIONS["field"]
+    assert (field["roughness"], field["push_count"], field["sensor_delay"]) == (0.005, 1, 0.008)
+    # The experiments' trials are the named set, every field of it.
+    p = dataclasses.asdict(Perturbations())
+    assert p | {"push_window": list(p["push_window"])} == trials
+    assert Perturbations.named("field").roughness == 0.005
 
 
 def test_a_named_set_is_its_fields_and_a_field_overrides_it() -> None:
@@ -47,3 +55,75 @@ def test_a_run_records_its_set_and_the_record_rebuilds_it() -> None:
 def test_an_unknown_set_is_named() -> None:
     with pytest.raises(cpgwalk.InvalidParameterError, match=r"`perturbations`.*nominal"):
         cpgwalk.walk("walk", perturbations="storm", steps=1)
+
+
+def test_each_perturbation_is_drawn_from_the_seed_and_recorded_in_the_rollout() -> None:
+    kw = {
+        "steps": 4,
+        "max_time": 3.0,
+        "perturbations": "field",
+        "push_count": 2,
+        "push_impulse": 0.3,
+        "push_window": (1.0, 2.5),
+        "payload": 0.2,
+        "slope_pitch": -0.02,
+    }
+    a, b, c = (cpgwalk.walk("walk", seed=s, **kw) for s in (3, 3, 4))
+    assert a.metrics == b.metrics and np.array_equal(a.pushes, b.pushes)
+    assert a.pushes.shape == (2, 5) and not np.array_equal(a.pushes, c.pushes)
+    assert np.all((a.pushes[:, 0] >= 1.0) & (a.pushes[:, 0] < 2.5))
+    impulse = np.hypot(a.pushes[:, 2], a.pushes[:, 3]) * a.pushes[:, 1]
+    np.testing.assert_allclose(impulse, 0.3)
+    assert a.conditions["slope"] == [-0.02, 0.0] and a.conditions["payload"] == 0.2
+    assert a.conditions["kp_scale"] != c.conditions["kp_scale"]
+    assert all(0.9 <= k <= 1.1 for k in a.conditions["kp_scale"])
+    t = a.terrain
+    assert t is not None and t["heights"].shape == (61, 81) and t["cell"] == 0.05
+    assert np.abs(t["heights"]).max() <= 0.0025 + 1e-12
+    assert not np.array_equal(t["heights"], c.terrain["heights"])
+    assert cpgwalk.walk("walk", steps=2, max_time=1.0).terrain is None
+
+
+def test_a_rollout_with_its_perturbations_pickles() -> None:
+    import pickle
+
+    r = cpgwalk.walk("walk", seed=1, steps=2, max_time=1.0, roughness=0.01, push_count=1, push_window=(0.2, 0.5))
+    s = pickle.loads(pickle.dumps(r))
+    assert np.array_equal(s.pushes, r.pushes) and s.conditions == r.conditions
+    assert np.array_equal(s.terrain["heights"], r.terrain["heights"])
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "name"),
+    [
+        ("roughness", 0.2, "roughness"),
+        ("slope_pitch", 1.0, "slope_pitch"),
+        ("payload", -1.0, "payload"),
+        ("sensor_delay", 0.005, "sensor_delay"),
+        ("sensor_dropout", 1.5, "sensor_dropout"),
+        ("kp_spread", 1.0, "kp_spread"),
+        ("push_impulse", float("nan"), "push_impulse"),
+        ("push_count", -1, "push_count"),
+        ("push_window", (3.0, 1.0), "push_window"),
+        ("fsr_time_constant", -0.1, "fsr_time_constant"),
+        ("fsr_saturation", float("inf"), "fsr_saturation"),
+    ],
+)
+def test_a_bad_perturbation_is_refused_by_name(option: str, value: object, name: str) -> None:
+    with pytest.raises(cpgwalk.InvalidParameterError, match=name):
+        cpgwalk.walk("walk", steps=1, max_time=0.5, **{option: value})
+
+
+def test_the_fsr_model_caps_and_smooths_the_readings() -> None:
+    ideal = cpgwalk.walk("walk", seed=1, fsr_time_constant=0.0, fsr_saturation=0.0, max_time=4.0)
+    real = cpgwalk.walk("walk", seed=1, max_time=4.0)
+    assert ideal.sole_forces.max() > 40.0, "the rigid contact's touchdown spike"
+    assert real.sole_forces.max() <= 30.0
+    # Standing still, a first-order response passes the constant load through unchanged.
+    loads = []
+    for options in ({"fsr_time_constant": 0.0, "fsr_saturation": 0.0}, {}):
+        sim = cpgwalk.Simulation(**options)
+        q = sim.stand_posture()
+        loads.append([sim.step(q).sole_forces.sum() for _ in range(125)][-1])
+    assert loads[1] == pytest.approx(loads[0], rel=1e-6)
+    assert loads[0] == pytest.approx(cpgwalk.Model().total_mass * 9.81, rel=1e-4)

@@ -852,6 +852,9 @@ class Rollout:
     step_feet: NDArray[np.int64]
     step_positions: NDArray[np.float64]
     perr: NDArray[np.float64]
+    pushes: NDArray[np.float64]
+    conditions: dict[str, Any]
+    terrain: dict[str, Any] | None
     end_reason: str
     metrics: Metrics
     model_path: str
@@ -970,8 +973,8 @@ def optimize_defaults() -> dict[str, Any]:
     """``names`` (every optimizable name), ``default`` (the paper's eight) and ``bounds`` (name -> default
     ``(lo, hi)``, cm for ax, ay, az, zc)."""
 
-def perturbation_sets() -> dict[str, dict[str, float]]:
-    """The named perturbation sets: name -> ``init_perturbation``, ``sensor_noise`` N, ``friction_jitter``."""
+def perturbation_sets() -> dict[str, dict[str, Any]]:
+    """The named perturbation sets: name -> the value of each perturbation option (SI units)."""
 
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,

@@ -11,7 +11,7 @@ use hsr_sim::model::RobotModel;
 use hsr_sim::optimize::{ParamName, SearchSpace, WalkingObjective, optimize};
 use hsr_sim::params::WalkParams;
 use hsr_sim::rollout::EndReason;
-use optimize_support::{objective, objective_in, options};
+use optimize_support::{objective, options};
 
 #[test]
 fn bad_options_are_named() {
@@ -75,7 +75,25 @@ fn a_blown_up_simulation_scores_the_numerical_failure_penalty() {
         &model,
     )
     .unwrap();
-    let obj = objective_in(model, space, 3, 3.0, 1, 0);
+    // The feedback acts from the end of the standing phase (0.5 s) on and the state overflows about 0.3 s
+    // later, about when the robot, kicked by the first overflowing commands, may also fall: which comes
+    // first depends on the sensor's response. With the ideal sensor (the readings the gains multiply jump
+    // at once) the overflow comes first at every seed; the test is of how a numerical failure is scored.
+    let episode = EpisodeOptions {
+        max_steps: 3,
+        max_time: 3.0,
+        record_links: false,
+        sim: hsr_sim::sim::SimParams {
+            fsr: hsr_sim::sim::Fsr::IDEAL,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let weights = FitnessWeights {
+        target_steps: 3,
+        ..Default::default()
+    };
+    let obj = WalkingObjective::new(model, space, weights, episode, 1, 0).unwrap();
     let r = optimize(&obj, &options(3, 2, 0, Some(2)), None, None, |_| {}).unwrap();
     let w = obj.weights();
     let ep = &r.best.episodes[0];

@@ -16,6 +16,8 @@ if TYPE_CHECKING:
 
 #: The recording's file name in ``--out`` when no sink flag is given.
 RECORDING = "walk.rrd"
+#: The keys of a push in ``--json`` (the columns of ``Rollout.pushes``).
+PUSH_KEYS = ("time_s", "duration_s", "fx_n", "fy_n", "fz_n")
 #: Rerun application id of walk recordings.
 APP_ID = "cpgwalk_walk"
 DESCRIPTION = (
@@ -122,6 +124,8 @@ def result_dict(rollout: Rollout, params: WalkParams, args: argparse.Namespace) 
         "sim_time_s": float(rollout.time[-1]) if rollout.n_ticks else 0.0,
         "step_times_s": [float(t) for t in rollout.step_times],
         "metrics": _common.metrics_dict(rollout.metrics),
+        "pushes": [dict(zip(PUSH_KEYS, map(float, p), strict=True)) for p in rollout.pushes],
+        "conditions": rollout.conditions,
         "recording": _recording_target(args),
     }
 

@@ -94,7 +94,8 @@ def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelS
     """Log a whole episode: robot, ground, sole forces, CPG, tracking, footsteps, events and metrics.
 
     A rollout that carries applied pushes (a ``pushes`` attribute, (n, 5): time, duration, fx, fy, fz) has them
-    drawn too (:func:`~cpgwalk.viz.log_pushes`).
+    drawn too (:func:`~cpgwalk.viz.log_pushes`), and uneven ground (``terrain``) as a mesh in place of the flat
+    ground (:func:`~cpgwalk.viz.log_terrain`).
 
     Args:
         rollout: the episode, as :func:`cpgwalk.walk` returns it.
@@ -125,10 +126,19 @@ def log_rollout(rollout: Rollout, rec: Any = None, *, model: str | Path | ModelS
         "/metrics", rr.TextDocument(metrics_markdown(rollout), media_type="text/markdown"), static=True, recording=rec
     )
     pushes = getattr(rollout, "pushes", None)
+    if pushes is not None and np.size(pushes) and rollout.n_ticks:
+        # Planned pushes after the episode's end never acted.
+        pushes = np.asarray(pushes)[np.asarray(pushes)[:, 0] <= rollout.time[-1]]
     if pushes is not None and np.size(pushes):
         from .perturbation_log import log_pushes
 
         log_pushes(rec, rollout.time, pushes)
+    terrain = getattr(rollout, "terrain", None)
+    if terrain is not None:
+        from .perturbation_log import log_terrain
+
+        # The rollout's heights are (ny, nx), row-major over y; log_terrain takes heights[ix, iy].
+        log_terrain(rec, np.asarray(terrain["heights"]).T, float(terrain["cell"]), terrain["origin"])
 
 
 def _check_shapes(r: Rollout) -> None:
