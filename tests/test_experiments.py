@@ -108,11 +108,11 @@ def test_numbers_keep_four_significant_digits() -> None:
     assert common.fmt_ci(mean_ci([0.004, 0.005, 0.006])) == "0.005000 ± 0.002484"
 
 
-def test_registry_lists_the_four_experiments() -> None:
-    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34"]
+def test_registry_lists_the_papers_experiments_and_the_survival_curves() -> None:
+    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness"]
     for name, e in experiments.EXPERIMENTS.items():
         assert e.name == name and e.summary and callable(e.run)
-    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34"):
+    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness"):
         experiments.get("fig6")
 
 
@@ -222,3 +222,25 @@ def test_sec34_optimizes_only_the_gains(tmp_path: Path) -> None:
     assert len(zero) == 2 and all(float(r[k]) == 0.0 for r in zero for k in ("k1", "k2", "k3"))
     assert math.isfinite(float(runs[0]["fitness_zero"])) and math.isfinite(float(runs[0]["fitness_preset"]))
     assert "stably" in result.summary
+
+
+def test_wilson_intervals_are_the_textbook_values() -> None:
+    from cpgwalk.experiments.stats import wilson_interval
+
+    lo, hi = wilson_interval(5, 10)
+    assert (round(lo, 4), round(hi, 4)) == (0.2366, 0.7634)
+    assert wilson_interval(0, 20) == (0.0, pytest.approx(0.1611, abs=1e-4))
+    assert wilson_interval(20, 20)[1] == 1.0
+
+
+def test_the_half_survival_level_is_interpolated_between_levels() -> None:
+    from cpgwalk.experiments.robustness import Point, half_survival
+
+    def pt(level: float, falls: int) -> Point:
+        return Point("g", "as is", "push", level, 10, falls, 0.0, 1.0, 10.0, 9.0, 11.0)
+
+    assert half_survival([pt(0, 0), pt(1, 2), pt(2, 8)]) == "1.5"
+    assert half_survival([pt(0, 0), pt(1, 2)]) == "> 1"
+    assert half_survival([pt(0, 6), pt(1, 9)]) == "<= 0"
+    assert half_survival([pt(-2, 9), pt(0, 0), pt(1, 0)], -1) == "-1.11"
+    assert half_survival([pt(0, 0), pt(1, 0)], -1) == "n/a"

@@ -90,8 +90,8 @@ class Config:
 
     gaits: tuple[str, ...] = ("walk", "sec3.2")
     push_levels: tuple[float, ...] = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)
-    slope_levels: tuple[float, ...] = (-6.0, -3.0, 0.0, 1.0, 2.0, 3.0)
-    roughness_levels: tuple[float, ...] = (0.0, 5.0, 10.0, 20.0, 30.0)
+    slope_levels: tuple[float, ...] = (-4.0, 0.0, 1.0, 2.0, 3.0)
+    roughness_levels: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0)
     trials: int = 20
     seed: int = 0
     threads: int | None = None
@@ -161,27 +161,34 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     _check(c)
     conds = conditions(c.gaits)
     rows: list[dict[str, Any]] = []
+    # Level 0 of every axis is the same set-up: simulated once, its rows written under each axis.
+    done: dict[Perturbations, list[dict[str, Any]]] = {}
     for axis, levels in c.levels().items():
         name, unit, _, _ = AXES[axis]
         for level in levels:
             changes: dict[str, Any] = {name: float(level) / unit}
             if axis == "push":
                 changes |= {"push_count": 1 if level > 0 else 0, "push_duration": 0.1, "push_window": (2.0, 6.0)}
-            batch = run_trials(
-                NAME,
-                conds,
-                trials=c.trials,
-                seed=c.seed,
-                threads=c.threads,
-                steps=c.steps,
-                max_time=c.max_time,
-                perturbations=dataclasses.replace(c.perturbations, **changes),
-                log=None,
-                model=c.model,
-                physics=c.physics,
-                dt=c.dt,
-                executor=executor,
-            )
+            perturbations = dataclasses.replace(c.perturbations, **changes)
+            if perturbations.push_count == 0:
+                perturbations = dataclasses.replace(perturbations, push_impulse=c.perturbations.push_impulse)
+            if perturbations not in done:
+                done[perturbations] = run_trials(
+                    NAME,
+                    conds,
+                    trials=c.trials,
+                    seed=c.seed,
+                    threads=c.threads,
+                    steps=c.steps,
+                    max_time=c.max_time,
+                    perturbations=perturbations,
+                    log=None,
+                    model=c.model,
+                    physics=c.physics,
+                    dt=c.dt,
+                    executor=executor,
+                )
+            batch = done[perturbations]
             rows += [r | {"axis": axis, "level": float(level)} for r in batch]
             if log is not None:
                 falls = sum(r["fell"] for r in batch)
