@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import cpgwalk
-from cpgwalk import DEFAULT_BOUNDS, DEFAULT_NAMES, optimize, walking_objective
+from cpgwalk import DEFAULT_BOUNDS, DEFAULT_NAMES, EpisodeOptions, optimize, walking_objective
 
 #: A short walking optimization: 3-step episodes of at most 3 s.
 SHORT: dict[str, Any] = {"population": 4, "generations": 3, "steps": 3, "max_time": 3.0, "seed": 5}
@@ -174,7 +174,9 @@ def test_a_short_walking_optimization_improves_over_its_first_generation() -> No
 def test_an_objective_failure_gets_the_documented_penalty() -> None:
     # Feedback gains that overflow the oscillator: every episode ends in a numerical failure.
     bounds = {k: (1e307, 1e308) for k in ("k1", "k2", "k3")}
-    # (On the accurate profile; on the fast one some of these thrash and fall before the state overflows.)
+    # (On the accurate profile and with the ideal sensor, whose readings reach the gains at once: on the fast
+    # profile, or with the FSR's 10 ms response, some of these thrash and fall before the state overflows.)
+    ideal = EpisodeOptions(fsr_time_constant=0.0, fsr_saturation=0.0)
     r = optimize(
         names=("k1", "k2", "k3"),
         bounds=bounds,
@@ -184,13 +186,20 @@ def test_an_objective_failure_gets_the_documented_penalty() -> None:
         max_time=3.0,
         physics="accurate",
         rescore_top=0,
+        options=ideal,
     )
     assert [e.end_reason for e in r.episodes] == ["numerical_failure"]
     # kx / 0.01 m/s + ky sum|Perr| + 2 BP (cpg_core::fitness)
     expected = 500.0 / 0.01 + 100.0 * r.metrics["perr_sum"] + 2 * 1e5
     assert r.fun == pytest.approx(expected, rel=1e-12)
     f = walking_objective(
-        np.full((2, 3), 5e307), names=("k1", "k2", "k3"), bounds=bounds, steps=3, max_time=3.0, physics="accurate"
+        np.full((2, 3), 5e307),
+        names=("k1", "k2", "k3"),
+        bounds=bounds,
+        steps=3,
+        max_time=3.0,
+        physics="accurate",
+        options=ideal,
     )
     assert np.all(f >= 500.0 / 0.01 + 2e5)
 
