@@ -105,6 +105,15 @@ def test_rollout_metrics_are_floats_by_attribute_and_key(walk_rollout) -> None:
     assert "steps" in m and "end_reason" not in m and len(m) == len(m.to_dict())
 
 
+def test_metrics_report_the_foot_clearance(walk_rollout) -> None:
+    # The smallest signed distance between the feet after the standing phase, m (negative: overlapping).
+    m = walk_rollout.metrics
+    assert "foot_clearance_min" in cpgwalk._core.METRIC_NAMES
+    assert m.foot_clearance_min == m["foot_clearance_min"] and isinstance(m.foot_clearance_min, float)
+    assert -0.01 < m.foot_clearance_min < 0.1
+    assert pickle.loads(pickle.dumps(m)).foot_clearance_min == m.foot_clearance_min
+
+
 def test_simulation_stands_at_a_height_in_metres() -> None:
     low, high = Simulation(stand_height=0.18), Simulation(stand_height=0.21)
     assert high.observe().torso_pose[2] - low.observe().torso_pose[2] == pytest.approx(0.03, abs=1e-6)

@@ -57,7 +57,7 @@ def sleep_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int], costs: Sequenc
         "fitness": np.zeros(n),
         "end_reason": ["steps"] * n,
         "ticks": [0] * n,
-        "metrics": np.zeros((n, 14)),
+        "metrics": np.zeros((n, len(_core.METRIC_NAMES))),
         "error": [None] * n,
         "x": x,
     }

@@ -128,7 +128,7 @@ def _merge(parts: Sequence[dict]) -> dict:
             "fitness": np.zeros(0),
             "end_reason": [],
             "ticks": [],
-            "metrics": np.zeros((0, 14)),
+            "metrics": np.zeros((0, len(_core.METRIC_NAMES))),
             "error": [],
         }
     return {
@@ -136,7 +136,9 @@ def _merge(parts: Sequence[dict]) -> dict:
         "fitness": np.concatenate([np.asarray(p["fitness"], dtype=np.float64) for p in parts]),
         "end_reason": [e for p in parts for e in p["end_reason"]],
         "ticks": [t for p in parts for t in p["ticks"]],
-        "metrics": np.concatenate([np.asarray(p["metrics"], dtype=np.float64).reshape(-1, 14) for p in parts]),
+        "metrics": np.concatenate(
+            [np.asarray(p["metrics"], dtype=np.float64).reshape(-1, len(_core.METRIC_NAMES)) for p in parts]
+        ),
         "error": [e for p in parts for e in p["error"]],
     }
 

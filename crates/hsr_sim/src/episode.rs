@@ -22,6 +22,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
+use crate::clearance::ClearanceTracker;
 use crate::controller::{CpgController, StartUp};
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::RobotModel;
@@ -435,6 +436,7 @@ pub fn run_episode(
     let walking_from = options.startup.stand_time + options.startup.ramp_time;
     let mut last_step_time = walking_from;
     let mut last_tilt = 0.0_f64;
+    let mut clearance = ClearanceTracker::new(model, &sim.world().body_poses(), options.startup.stand_time);
 
     for _ in 0..n_max {
         let tick = match ctl.tick(dt, &forces) {
@@ -480,6 +482,7 @@ pub fn run_episode(
             perr_sum += perr.abs();
         }
         perr_max = perr_max.max(perr.abs());
+        clearance.observe(model, obs.time, &sim.world().body_poses());
 
         r.time.push(obs.time);
         r.oscillator.push(tick.outputs);
@@ -572,6 +575,7 @@ pub fn run_episode(
         ik_reach_clamps: ctl.reach_clamps,
         ik_limit_clamps: ctl.limit_clamps,
         torque_limited_steps: sim.world().torque_limited_steps(),
+        foot_clearance_min: clearance.min(),
     };
     r.end_reason = Some(end);
     Ok(r)

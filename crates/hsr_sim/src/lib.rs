@@ -7,13 +7,14 @@
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
-//! - [`batch`]: many episodes in parallel.
+//! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
 //!
 //! Units: SI (m, s, rad, N). Frames: x forward, y left, z up; poses `[x, y, z, qx, qy, qz, qw]`.
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod clearance;
 pub mod controller;
 pub mod episode;
 pub mod error;

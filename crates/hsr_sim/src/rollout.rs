@@ -96,12 +96,18 @@ pub struct Metrics {
     /// ([`crate::world::World::torque_limited_steps`]). Where it is 0 the servos never saturated and
     /// the implicit servo solver of the `fast` profile solved every step as a spring.
     pub torque_limited_steps: u64,
+    /// The smallest signed distance between the two feet after the standing phase, m: negative when
+    /// they overlap, 0 touching ([`crate::clearance`]).
+    pub foot_clearance_min: f64,
 }
 
 impl Metrics {
+    /// Number of metrics.
+    pub const LEN: usize = 15;
+
     /// The metric names, in the order of [`Metrics::values`]: the keys of the Python `Metrics` record and
     /// of every JSON file that holds metrics.
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; Self::LEN] = [
         "steps",
         "T1",
         "distance",
@@ -116,10 +122,11 @@ impl Metrics {
         "ik_reach_clamps",
         "ik_limit_clamps",
         "torque_limited_steps",
+        "foot_clearance_min",
     ];
 
     /// The values in [`Metrics::NAMES`] order (counts as exact floats).
-    pub fn values(&self) -> [f64; 14] {
+    pub fn values(&self) -> [f64; Self::LEN] {
         [
             f64::from(self.steps),
             self.t1,
@@ -135,12 +142,13 @@ impl Metrics {
             self.ik_reach_clamps as f64,
             self.ik_limit_clamps as f64,
             self.torque_limited_steps as f64,
+            self.foot_clearance_min,
         ]
     }
 
     /// The metrics of [`Self::values`] (episodes scored elsewhere and sent back). Errors name the first
     /// count that is not a non-negative integer.
-    pub fn from_values(v: &[f64; 14]) -> crate::Result<Self> {
+    pub fn from_values(v: &[f64; Self::LEN]) -> crate::Result<Self> {
         fn count<T: TryFrom<u64>>(name: &str, x: f64) -> crate::Result<T> {
             let bad = || crate::Error::invalid(name, x, "must be a non-negative integer");
             if !(x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53)) {
@@ -163,16 +171,17 @@ impl Metrics {
             ik_reach_clamps: count("ik_reach_clamps", v[11])?,
             ik_limit_clamps: count("ik_limit_clamps", v[12])?,
             torque_limited_steps: count("torque_limited_steps", v[13])?,
+            foot_clearance_min: v[14],
         })
     }
 
     /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on
     /// several episodes.
-    pub fn mean_values(metrics: &[Metrics]) -> Option<[f64; 14]> {
+    pub fn mean_values(metrics: &[Metrics]) -> Option<[f64; Self::LEN]> {
         if metrics.is_empty() {
             return None;
         }
-        let mut sum = [0.0; 14];
+        let mut sum = [0.0; Self::LEN];
         for m in metrics {
             for (s, v) in sum.iter_mut().zip(m.values()) {
                 *s += v;

@@ -21,6 +21,7 @@ fn finite_metrics(r: &Rollout) -> bool {
         m.heading_drift,
         m.speed_ratio,
         m.duration,
+        m.foot_clearance_min,
     ]
     .iter()
     .all(|x| x.is_finite())

@@ -138,10 +138,10 @@ fn scores_from(out: &Bound<'_, PyAny>, seeds: &[u64]) -> PyResult<Vec<EpisodeSco
     }
     (0..n)
         .map(|i| {
-            let values: [f64; 14] = metrics[i]
+            let values: [f64; Metrics::LEN] = metrics[i]
                 .as_slice()
                 .try_into()
-                .map_err(|_| bad(&format!("{} metrics instead of 14", metrics[i].len())))?;
+                .map_err(|_| bad(&format!("{} metrics instead of {}", metrics[i].len(), Metrics::LEN)))?;
             Ok(EpisodeScore {
                 seed: seeds[i],
                 fitness: fitness[i],
@@ -194,8 +194,8 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
 
 /// Worker side: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of `setup` on `model`, with
 /// the GIL released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`,
-/// `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, 14) in `Metrics` order and
-/// `error` (n, None or the message of an episode that could not be simulated).
+/// `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, `Metrics::LEN`) in `Metrics` order
+/// and `error` (n, None or the message of an episode that could not be simulated).
 #[pyfunction]
 #[pyo3(signature = (setup, x, seeds, model, threads = None))]
 fn score_episodes<'py>(
@@ -231,7 +231,7 @@ fn score_episodes<'py>(
     )?;
     d.set_item("ticks", scores.iter().map(|s| s.ticks).collect::<Vec<_>>())?;
     let m: Vec<f64> = scores.iter().flat_map(|s| s.metrics.values()).collect();
-    d.set_item("metrics", conv::pyarray2(py, m, scores.len(), 14)?)?;
+    d.set_item("metrics", conv::pyarray2(py, m, scores.len(), Metrics::LEN)?)?;
     d.set_item("error", scores.iter().map(|s| s.error.clone()).collect::<Vec<_>>())?;
     Ok(d)
 }

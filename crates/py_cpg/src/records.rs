@@ -58,11 +58,11 @@ pub(crate) fn json_to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
 #[pyclass(name = "Metrics", module = "cpgwalk._core", frozen)]
 #[derive(Clone)]
 pub struct PyMetrics {
-    values: [f64; 14],
+    values: [f64; Metrics::LEN],
 }
 
 impl PyMetrics {
-    pub fn new(values: [f64; 14]) -> Self {
+    pub fn new(values: [f64; Metrics::LEN]) -> Self {
         PyMetrics { values }
     }
 
@@ -161,6 +161,12 @@ impl PyMetrics {
     #[getter]
     fn torque_limited_steps(&self) -> f64 {
         self.values[13]
+    }
+
+    /// Smallest signed foot-to-foot distance after the standing phase, m (negative: overlapping).
+    #[getter]
+    fn foot_clearance_min(&self) -> f64 {
+        self.values[14]
     }
 
     /// The metric names, in order.
@@ -647,9 +653,9 @@ impl PyOptimizeResult {
 /// The `Metrics` of `values` in `Metrics::NAMES` order (the unpickler of `Metrics`).
 #[pyfunction]
 fn _metrics_from_values(values: Vec<f64>) -> PyResult<PyMetrics> {
-    let v: [f64; 14] = values
-        .try_into()
-        .map_err(|v: Vec<f64>| crate::errors::invalid(format!("Metrics needs 14 values, got {}", v.len())))?;
+    let v: [f64; Metrics::LEN] = values.try_into().map_err(|v: Vec<f64>| {
+        crate::errors::invalid(format!("Metrics needs {} values, got {}", Metrics::LEN, v.len()))
+    })?;
     Ok(PyMetrics::new(v))
 }
 

@@ -13,7 +13,7 @@ use super::objective::{CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, 
 pub const FORMAT: &str = "cpgwalk.best/2";
 
 /// Names and values of [`Metrics`] as a JSON object.
-pub fn metrics_json(values: &[f64; 14]) -> Value {
+pub fn metrics_json(values: &[f64; Metrics::LEN]) -> Value {
     Value::Object(
         Metrics::NAMES
             .iter()
@@ -34,9 +34,9 @@ fn episode_json(e: &EpisodeScore) -> Value {
 }
 
 /// The mean metrics of a candidate's episodes (all zero for none).
-pub fn candidate_metrics(c: &CandidateScore) -> [f64; 14] {
+pub fn candidate_metrics(c: &CandidateScore) -> [f64; Metrics::LEN] {
     let ms: Vec<Metrics> = c.episodes.iter().map(|e| e.metrics).collect();
-    Metrics::mean_values(&ms).unwrap_or([0.0; 14])
+    Metrics::mean_values(&ms).unwrap_or([0.0; Metrics::LEN])
 }
 
 fn candidate_json(c: &CandidateScore) -> (Value, Value) {
