@@ -106,11 +106,12 @@ def test_rollout_metrics_are_floats_by_attribute_and_key(walk_rollout) -> None:
 
 
 def test_metrics_report_the_foot_clearance(walk_rollout) -> None:
-    # The smallest signed distance between the feet after the standing phase, m (negative: overlapping).
+    # The smallest signed distance between the feet after the standing phase, m: the walk gait keeps them
+    # apart by more than the physics' 2.5 mm contact distance (crates/hsr_sim/tests/foot_clearance.rs).
     m = walk_rollout.metrics
     assert "foot_clearance_min" in cpgwalk._core.METRIC_NAMES
     assert m.foot_clearance_min == m["foot_clearance_min"] and isinstance(m.foot_clearance_min, float)
-    assert -0.01 < m.foot_clearance_min < 0.1
+    assert m.foot_clearance_min > 0.0025
     assert pickle.loads(pickle.dumps(m)).foot_clearance_min == m.foot_clearance_min
 
 

@@ -142,32 +142,32 @@
   </link>
   <link name="l_foot">
     <inertial>
-      <origin xyz="0.024 0.0075 -0.0225" rpy="0 0 0"/>
+      <origin xyz="0.024 0.02 -0.0225" rpy="0 0 0"/>
       <mass value="0.1"/>
       <inertia ixx="5.386667e-05" ixy="0" ixz="0" iyy="0.0001349417" iyz="0" izz="0.0001877417"/>
     </inertial>
     <visual>
-      <origin xyz="0.024 0.0075 -0.0225"/>
+      <origin xyz="0.024 0.02 -0.0225"/>
       <geometry><box size="0.127 0.08 0.008"/></geometry>
     </visual>
     <collision name="l_foot_box">
-      <origin xyz="0.024 0.0075 -0.0225"/>
+      <origin xyz="0.024 0.02 -0.0225"/>
       <geometry><box size="0.127 0.08 0.008"/></geometry>
     </collision>
     <collision name="l_fsr_fl">
-      <origin xyz="0.0835 0.0435 -0.0265"/>
+      <origin xyz="0.0835 0.056 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="l_fsr_fr">
-      <origin xyz="0.0835 -0.0285 -0.0265"/>
+      <origin xyz="0.0835 -0.016 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="l_fsr_bl">
-      <origin xyz="-0.0355 0.0435 -0.0265"/>
+      <origin xyz="-0.0355 0.056 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="l_fsr_br">
-      <origin xyz="-0.0355 -0.0285 -0.0265"/>
+      <origin xyz="-0.0355 -0.016 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
   </link>
@@ -278,32 +278,32 @@
   </link>
   <link name="r_foot">
     <inertial>
-      <origin xyz="0.024 -0.0075 -0.0225" rpy="0 0 0"/>
+      <origin xyz="0.024 -0.02 -0.0225" rpy="0 0 0"/>
       <mass value="0.1"/>
       <inertia ixx="5.386667e-05" ixy="0" ixz="0" iyy="0.0001349417" iyz="0" izz="0.0001877417"/>
     </inertial>
     <visual>
-      <origin xyz="0.024 -0.0075 -0.0225"/>
+      <origin xyz="0.024 -0.02 -0.0225"/>
       <geometry><box size="0.127 0.08 0.008"/></geometry>
     </visual>
     <collision name="r_foot_box">
-      <origin xyz="0.024 -0.0075 -0.0225"/>
+      <origin xyz="0.024 -0.02 -0.0225"/>
       <geometry><box size="0.127 0.08 0.008"/></geometry>
     </collision>
     <collision name="r_fsr_fl">
-      <origin xyz="0.0835 0.0285 -0.0265"/>
+      <origin xyz="0.0835 0.016 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="r_fsr_fr">
-      <origin xyz="0.0835 -0.0435 -0.0265"/>
+      <origin xyz="0.0835 -0.056 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="r_fsr_bl">
-      <origin xyz="-0.0355 0.0285 -0.0265"/>
+      <origin xyz="-0.0355 0.016 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
     <collision name="r_fsr_br">
-      <origin xyz="-0.0355 -0.0435 -0.0265"/>
+      <origin xyz="-0.0355 -0.056 -0.0265"/>
       <geometry><sphere radius="0.004"/></geometry>
     </collision>
   </link>

@@ -18,7 +18,13 @@ SHANK = 0.110  # knee to ankle pitch [OP3]
 ANKLE_TO_SOLE = 0.0305  # ankle axes to sole plane [OP3]
 SOLE = (0.127, 0.080)  # sole length x width [OP3]
 SOLE_AHEAD = 0.024  # sole centre ahead of the ankle axis [OP3]
-SOLE_OUT = 0.0075  # sole centre outward of the ankle (assumed: keeps a 5 mm gap between the feet)
+# Sole centre outward of the ankle axis, 20 mm: OP3's own 12.5 mm (its foot boxes in MuJoCo Menagerie's op3.xml)
+# plus the 7.5 mm each foot of a walking OP3 is set outward of its hip (op3_walking_module y_offset 0.015 m, half
+# per foot), for which the paper's pattern has no term. 30 mm between the soles (a walking OP3: 32 mm): the roll
+# servos give way under load (the stance hip sags about 0.06 rad in single support, 1.3 N m on kp 21.1 N m/rad)
+# and the feet end up 12-20 mm closer than commanded (README "Foot clearance"); with 7.5 mm (5 mm between the
+# soles) they pressed on each other.
+SOLE_OUT = 0.0125 + 0.015 / 2
 FSR_R = 0.004  # sensor sphere radius (assumed)
 FOOT_GAP = 0.004  # the foot box ends this far above the sole plane: only the sensor spheres touch level ground
 
