@@ -54,3 +54,42 @@ def test_the_cli_prints_a_cpgwalk_error_as_one_line(tmp_path: Path, capsys: pyte
     assert main(["walk", "--params", "walk", "--model", str(tmp_path / "none.urdf"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("cpgwalk walk: error: ") and "none.urdf" in err, err
+
+
+@pytest.mark.parametrize(
+    ("call", "specific", "message"),
+    [
+        (lambda: cpgwalk.WalkParams.preset(0.0), cpgwalk.ParameterTypeError, "name: expected a str, got 0.0 (float)"),
+        (
+            lambda: cpgwalk.optimize(population="a"),
+            cpgwalk.ParameterTypeError,
+            "population: expected an int or None, got 'a' (str)",
+        ),
+        (
+            lambda: cpgwalk.PatternGenerator(lateral=[1]),
+            cpgwalk.ParameterTypeError,
+            "lateral: expected a bool, got [1] (list)",
+        ),
+        (
+            lambda: cpgwalk.Simulation().reset(seed=-1),
+            cpgwalk.InvalidParameterError,
+            "seed: expected an int in [0, 2**64), got -1 (int): can't convert negative int to unsigned",
+        ),
+    ],
+)
+def test_argument_conversion_errors_name_the_argument_and_the_value(
+    call: Callable[[], Any], specific: type[Exception], message: str
+) -> None:
+    with pytest.raises(specific) as excinfo:
+        call()
+    assert str(excinfo.value) == message
+    assert not getattr(excinfo.value, "__notes__", None)  # PyO3's "while processing" note is in the message
+    assert excinfo.value.__cause__ is not None  # the conversion's own error, for debugging
+
+
+def test_pyo3s_argument_note_is_folded_into_the_message_other_notes_are_kept() -> None:
+    e = cpgwalk.ParameterTypeError("expected a str, got 1 (int)")
+    e.add_note("while processing 'name'")
+    e.add_note("see the docs")
+    assert str(e) == "name: expected a str, got 1 (int)"
+    assert e.__notes__ == ["see the docs"]

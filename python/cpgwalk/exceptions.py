@@ -23,6 +23,20 @@ __all__ = [
 class CpgwalkError(Exception):
     """The base class of every error cpgwalk raises."""
 
+    def add_note(self, note: str, /) -> None:
+        """Adds ``note``, except PyO3's note on an argument the extension could not convert, ``while processing
+        'name'``, which becomes the start of the message instead: the conversion (``crates/py_cpg/src/conv.rs``,
+        ``arg``) does not know the argument's name, PyO3 does, so ``str(error)`` reads ``name: expected a str,
+        got 0.0 (float)``."""
+        prefix, suffix = "while processing '", "'"
+        if note.startswith(prefix) and note.endswith(suffix) and len(self.args) == 1 and isinstance(self.args[0], str):
+            self.args = (f"{note[len(prefix) : -len(suffix)]}: {self.args[0]}",)
+            return
+        try:
+            super().add_note(note)
+        except AttributeError:  # Python 3.10: no notes
+            pass
+
 
 class InvalidParameterError(CpgwalkError, ValueError):
     """An argument out of range, not finite, of the wrong shape, or an unknown name."""

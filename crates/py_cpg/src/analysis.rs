@@ -5,7 +5,7 @@ use cpg_core::analysis;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 
 /// Signals at least this long release the GIL.
@@ -21,7 +21,7 @@ fn maybe_detach<T: Send>(py: Python<'_>, n: usize, f: impl FnOnce() -> T + Send)
 ///     InvalidParameterError: dt <= 0, non-finite samples, fewer than 3 samples, or fewer than two whole
 ///         periods.
 #[pyfunction]
-fn period(py: Python<'_>, x: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
+fn period(py: Python<'_>, x: &Bound<'_, PyAny>, #[pyo3(from_py_with = arg)] dt: f64) -> PyResult<f64> {
     let x = conv::vector(x, "x", None)?;
     maybe_detach(py, x.len(), || analysis::period(&x, dt)).map_err(|e| core_err(rename(e, "signal", "x")))
 }
@@ -33,7 +33,12 @@ fn period(py: Python<'_>, x: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
 ///     InvalidParameterError: as `period` for `a`; `b` of another length, non-finite, or without a
 ///         component at `a`'s period.
 #[pyfunction]
-fn phase_lag(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
+fn phase_lag(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = arg)] dt: f64,
+) -> PyResult<f64> {
     let a = conv::vector(a, "a", None)?;
     let b = conv::vector(b, "b", None)?;
     maybe_detach(py, a.len(), || analysis::phase_lag(&a, &b, dt)).map_err(core_err)
@@ -42,7 +47,11 @@ fn phase_lag(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, dt: f64
 /// Times (s from the first sample) of the upward mean-crossings of `x` sampled every `dt` s; a crossing
 /// counts only after the signal dipped 5% of its peak-to-peak range below the mean.
 #[pyfunction]
-fn upward_crossings<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, dt: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn upward_crossings<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = arg)] dt: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let x = conv::vector(x, "x", None)?;
     let c = maybe_detach(py, x.len(), || analysis::upward_crossings(&x, dt))
         .map_err(|e| core_err(rename(e, "signal", "x")))?;

@@ -150,3 +150,121 @@ pub fn pyarray2<'py>(py: Python<'py>, data: Vec<f64>, rows: usize, cols: usize) 
 pub fn pyarray3<'py>(py: Python<'py>, data: Vec<f64>, dims: [usize; 3]) -> PyResult<Bound<'py, PyArray3<f64>>> {
     PyArray1::from_vec(py, data).reshape(dims)
 }
+
+// --- arguments ---------------------------------------------------------------------------------------------
+//
+// Every typed argument of a `#[pyfunction]` / `#[pymethods]` / `#[new]` is read by [`arg`]:
+// `#[pyo3(from_py_with = arg)] seed: u64`. A value of the wrong type raises `ParameterTypeError` "expected an
+// int in [0, 2**64), got 'a' (str)" (a value the type cannot hold, such as -1 for a u64: `InvalidParameterError`),
+// and PyO3 adds the note "while processing 'seed'", which `cpgwalk.CpgwalkError.add_note` folds into the message:
+// "seed: expected an int in [0, 2**64), got 'a' (str)". The argument's name thus comes from the one place that
+// knows it, the signature, and the Rust type stays the argument's own (defaults, `text_signature` unchanged).
+// `&Bound<PyAny>` arguments (array-likes, names parsed later) need no `arg`: they accept every object.
+
+/// What a value must be to convert to `Self`, for the message of one that does not: "a str", "a dict".
+pub trait Expected {
+    fn expected(py: Python<'_>) -> String;
+}
+
+macro_rules! expected {
+    ($($t:ty => $what:expr),* $(,)?) => {
+        $(impl Expected for $t {
+            fn expected(_: Python<'_>) -> String {
+                $what.to_string()
+            }
+        })*
+    };
+}
+
+expected! {
+    f64 => "a real number",
+    bool => "a bool",
+    String => "a str",
+    i64 => "an int",
+    i128 => "an int",
+    u64 => "an int in [0, 2**64)",
+    usize => "an int in [0, 2**64)",
+    std::path::PathBuf => "a path (str or os.PathLike)",
+    Vec<f64> => "a sequence of real numbers",
+    Vec<u64> => "a sequence of ints in [0, 2**64)",
+    Vec<String> => "a sequence of str",
+    Vec<(String, (f64, f64))> => "a sequence of (name, (lo, hi)) pairs",
+}
+
+impl<T: Expected> Expected for Option<T> {
+    fn expected(py: Python<'_>) -> String {
+        format!("{} or None", T::expected(py))
+    }
+}
+
+/// The class's name: "a dict", "a WalkParams".
+fn class_name<T: pyo3::PyTypeInfo>(py: Python<'_>) -> String {
+    T::type_object(py)
+        .name()
+        .map_or_else(|_| "?".to_string(), |n| n.to_string())
+}
+
+impl<T: pyo3::PyTypeInfo> Expected for Bound<'_, T> {
+    fn expected(py: Python<'_>) -> String {
+        format!("a {}", class_name::<T>(py))
+    }
+}
+
+impl<T: pyo3::PyTypeInfo> Expected for Py<T> {
+    fn expected(py: Python<'_>) -> String {
+        format!("a {}", class_name::<T>(py))
+    }
+}
+
+impl<T: pyo3::PyTypeInfo> Expected for Vec<Py<T>> {
+    fn expected(py: Python<'_>) -> String {
+        format!("a sequence of {}", class_name::<T>(py))
+    }
+}
+
+/// Reads an argument as `T` (for `#[pyo3(from_py_with = arg)]`): see the comment above [`Expected`].
+pub fn arg<'py, T>(obj: &Bound<'py, PyAny>) -> PyResult<T>
+where
+    T: pyo3::conversion::FromPyObjectOwned<'py> + Expected,
+{
+    obj.extract::<T>()
+        .map_err(|e| bad_arg(obj, &T::expected(obj.py()), e.into()))
+}
+
+/// The error of an argument `obj` that is not `expected` (conversion error `cause`, kept as `__cause__`):
+/// `ParameterTypeError` for a type error, `InvalidParameterError` for a value the type cannot hold (an
+/// overflow, a str that is not UTF-8). `BaseException`s that are not errors (a `KeyboardInterrupt` in a
+/// `__float__`) pass unchanged.
+pub fn bad_arg(obj: &Bound<'_, PyAny>, expected: &str, cause: PyErr) -> PyErr {
+    use pyo3::exceptions::{PyArithmeticError, PyException, PyValueError};
+    let py = obj.py();
+    if !cause.is_instance_of::<PyException>(py) {
+        return cause;
+    }
+    let got = describe(obj);
+    let err = if cause.is_instance_of::<PyValueError>(py) || cause.is_instance_of::<PyArithmeticError>(py) {
+        crate::errors::invalid(format!("expected {expected}, got {got}: {}", cause.value(py)))
+    } else {
+        crate::errors::wrong_type(format!("expected {expected}, got {got}"))
+    };
+    err.set_cause(py, Some(cause));
+    err
+}
+
+/// Longest repr a message shows; longer ones are cut with "...".
+const MAX_REPR: usize = 80;
+
+/// `obj` for a message: its repr (cut at [`MAX_REPR`] characters) and its type, "0.0 (float)".
+pub fn describe(obj: &Bound<'_, PyAny>) -> String {
+    let repr = obj.repr().map_or_else(|_| "<no repr>".to_string(), |r| r.to_string());
+    let repr = if repr.chars().count() > MAX_REPR {
+        format!("{}...", repr.chars().take(MAX_REPR - 3).collect::<String>())
+    } else {
+        repr
+    };
+    let ty = obj
+        .get_type()
+        .fully_qualified_name()
+        .map_or_else(|_| "?".to_string(), |n| n.to_string());
+    format!("{repr} ({ty})")
+}

@@ -18,8 +18,8 @@ use hsr_sim::rollout::{EndReason, Metrics};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::conv;
 use crate::conv::count;
+use crate::conv::{self, arg};
 use crate::errors::{ModelError, core_err, sim_err};
 use crate::model::PyModel;
 use crate::params::PyWalkParams;
@@ -200,13 +200,13 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
 #[pyo3(signature = (setup, x, seeds, model, threads = None))]
 fn score_episodes<'py>(
     py: Python<'py>,
-    setup: &Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg)] setup: Bound<'py, PyDict>,
     x: &Bound<'py, PyAny>,
-    seeds: Vec<u64>,
-    model: &Bound<'py, PyModel>,
-    threads: Option<i128>,
+    #[pyo3(from_py_with = arg)] seeds: Vec<u64>,
+    #[pyo3(from_py_with = arg)] model: Bound<'py, PyModel>,
+    #[pyo3(from_py_with = arg)] threads: Option<i128>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let objective = objective_of(setup, model)?;
+    let objective = objective_of(&setup, &model)?;
     let dim = objective.space().dimension();
     let (data, [rows, _]) = conv::matrix(x, "x", Some(seeds.len()), Some(dim))?;
     let xs: Vec<&[f64]> = data.chunks(dim.max(1)).take(rows).collect();
@@ -238,7 +238,7 @@ fn score_episodes<'py>(
 
 /// The fingerprint a worker's model must match (see [`fingerprint`]).
 #[pyfunction]
-fn model_fingerprint(model: &Bound<'_, PyModel>) -> u64 {
+fn model_fingerprint(#[pyo3(from_py_with = arg)] model: Bound<'_, PyModel>) -> u64 {
     fingerprint(&model.get().inner)
 }
 

@@ -6,7 +6,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 
 fn soles(fsr_left: &Bound<'_, PyAny>, fsr_right: &Bound<'_, PyAny>) -> PyResult<([f64; 4], [f64; 4])> {
@@ -31,9 +31,9 @@ fn feedback<'py>(
     py: Python<'py>,
     fsr_left: &Bound<'py, PyAny>,
     fsr_right: &Bound<'py, PyAny>,
-    k1: f64,
-    k2: f64,
-    k3: f64,
+    #[pyo3(from_py_with = arg)] k1: f64,
+    #[pyo3(from_py_with = arg)] k2: f64,
+    #[pyo3(from_py_with = arg)] k3: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let (left, right) = soles(fsr_left, fsr_right)?;
     let gains = FeedbackGains { k1, k2, k3 };

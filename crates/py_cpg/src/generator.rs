@@ -8,7 +8,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 use crate::oscillator::build_network;
 use crate::records::frozen;
@@ -229,16 +229,16 @@ impl PyPatternGenerator {
         u0 = DEFAULT_U0, u = None, v = None, integrator = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        ax: f64,
-        ay: f64,
-        az: f64,
-        zc: f64,
-        a_tau: f64,
-        lateral: bool,
+        #[pyo3(from_py_with = arg)] ax: f64,
+        #[pyo3(from_py_with = arg)] ay: f64,
+        #[pyo3(from_py_with = arg)] az: f64,
+        #[pyo3(from_py_with = arg)] zc: f64,
+        #[pyo3(from_py_with = arg)] a_tau: f64,
+        #[pyo3(from_py_with = arg)] lateral: bool,
         variant: Option<&Bound<'_, PyAny>>,
         weights: Option<&Bound<'_, PyAny>>,
-        beta: f64,
-        u0: f64,
+        #[pyo3(from_py_with = arg)] beta: f64,
+        #[pyo3(from_py_with = arg)] u0: f64,
         u: Option<&Bound<'_, PyAny>>,
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
@@ -272,22 +272,22 @@ impl PyPatternGenerator {
         variant = None, weights = None, beta = DEFAULT_BETA, u0 = DEFAULT_U0, u = None, v = None, integrator = None))]
     #[allow(clippy::too_many_arguments)]
     fn preset(
-        name: &str,
-        ax: Option<f64>,
-        ay: Option<f64>,
-        az: Option<f64>,
-        zc: Option<f64>,
-        a_tau: Option<f64>,
-        lateral: Option<bool>,
+        #[pyo3(from_py_with = arg)] name: String,
+        #[pyo3(from_py_with = arg)] ax: Option<f64>,
+        #[pyo3(from_py_with = arg)] ay: Option<f64>,
+        #[pyo3(from_py_with = arg)] az: Option<f64>,
+        #[pyo3(from_py_with = arg)] zc: Option<f64>,
+        #[pyo3(from_py_with = arg)] a_tau: Option<f64>,
+        #[pyo3(from_py_with = arg)] lateral: Option<bool>,
         variant: Option<&Bound<'_, PyAny>>,
         weights: Option<&Bound<'_, PyAny>>,
-        beta: f64,
-        u0: f64,
+        #[pyo3(from_py_with = arg)] beta: f64,
+        #[pyo3(from_py_with = arg)] u0: f64,
         u: Option<&Bound<'_, PyAny>>,
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let p = preset(name).map_err(core_err)?;
+        let p = preset(&name).map_err(core_err)?;
         let pattern = PatternParams {
             ax_cm: ax.unwrap_or(p.pattern.ax_cm),
             ay_cm: ay.unwrap_or(p.pattern.ay_cm),
@@ -316,7 +316,12 @@ impl PyPatternGenerator {
     /// Returns:
     ///     A `GaitTrajectory`.
     #[pyo3(signature = (duration, dt = None))]
-    fn run(&mut self, py: Python<'_>, duration: f64, dt: Option<f64>) -> PyResult<PyGaitTrajectory> {
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = arg)] duration: f64,
+        #[pyo3(from_py_with = arg)] dt: Option<f64>,
+    ) -> PyResult<PyGaitTrajectory> {
         let dt = dt.unwrap_or(DEFAULT_DT);
         let inner = &mut self.inner;
         let long = duration.is_finite() && dt.is_finite() && dt > 0.0 && duration / dt >= DETACH_STEPS as f64;
@@ -334,7 +339,7 @@ impl PyPatternGenerator {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        dt: f64,
+        #[pyo3(from_py_with = arg)] dt: f64,
         feed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let feed = feed.map(|f| conv::vector(f, "feed", Some(6))).transpose()?;

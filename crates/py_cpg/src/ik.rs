@@ -5,7 +5,7 @@ use cpg_core::ik::{self, FootPoint, JOINT_NAMES, LegGeometry, LegLimits, Rotatio
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 
 /// Batches at least this long run with the GIL released; shorter ones finish in microseconds anyway.
@@ -30,7 +30,12 @@ impl PyLegGeometry {
     #[new]
     #[pyo3(signature = (hip_offset_y = LegGeometry::default().hip_offset_y, thigh = LegGeometry::default().thigh,
         shank = LegGeometry::default().shank, ankle_height = LegGeometry::default().ankle_height))]
-    fn new(hip_offset_y: f64, thigh: f64, shank: f64, ankle_height: f64) -> PyResult<Self> {
+    fn new(
+        #[pyo3(from_py_with = arg)] hip_offset_y: f64,
+        #[pyo3(from_py_with = arg)] thigh: f64,
+        #[pyo3(from_py_with = arg)] shank: f64,
+        #[pyo3(from_py_with = arg)] ankle_height: f64,
+    ) -> PyResult<Self> {
         let g = LegGeometry {
             hip_offset_y,
             thigh,
@@ -204,7 +209,7 @@ fn leg_fk<'py>(
     side: &Bound<'py, PyAny>,
     geometry: Option<&Bound<'py, PyAny>>,
     point: Option<&Bound<'py, PyAny>>,
-    return_rotation: bool,
+    #[pyo3(from_py_with = arg)] return_rotation: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let geom = self::geometry(geometry)?;
     let side = parse_side(side)?;

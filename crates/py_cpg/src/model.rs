@@ -7,7 +7,7 @@ use hsr_sim::model::{LEG_JOINT_NAMES, RobotModel, SENSOR_NAMES, ServoConfig, Sha
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::sim_err;
 
 /// A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot.
@@ -137,7 +137,10 @@ fn servo_arg(servo: Option<std::path::PathBuf>) -> PyResult<Option<ServoConfig>>
 impl PyModel {
     #[new]
     #[pyo3(signature = (urdf = None, servo = None))]
-    fn new(urdf: Option<std::path::PathBuf>, servo: Option<std::path::PathBuf>) -> PyResult<Self> {
+    fn new(
+        #[pyo3(from_py_with = arg)] urdf: Option<std::path::PathBuf>,
+        #[pyo3(from_py_with = arg)] servo: Option<std::path::PathBuf>,
+    ) -> PyResult<Self> {
         let servo = servo_arg(servo)?;
         let inner = match urdf {
             None => match servo {
@@ -154,9 +157,12 @@ impl PyModel {
     /// A model from URDF text (`servo`: a JSON string or a path).
     #[staticmethod]
     #[pyo3(signature = (text, servo = None))]
-    fn from_string(text: &str, servo: Option<std::path::PathBuf>) -> PyResult<Self> {
+    fn from_string(
+        #[pyo3(from_py_with = arg)] text: String,
+        #[pyo3(from_py_with = arg)] servo: Option<std::path::PathBuf>,
+    ) -> PyResult<Self> {
         let servo = servo_arg(servo)?;
-        let inner = RobotModel::from_urdf_str(text, "<string>", servo.as_ref()).map_err(sim_err)?;
+        let inner = RobotModel::from_urdf_str(&text, "<string>", servo.as_ref()).map_err(sim_err)?;
         Ok(PyModel { inner: Arc::new(inner) })
     }
 

@@ -18,8 +18,8 @@ use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv;
 use crate::conv::count;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 use crate::errors::sim_err;
 use crate::evaluator::PyEvaluator;
@@ -136,35 +136,35 @@ fn qea_from(
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
-    params: Option<&Bound<'py, PyWalkParams>>,
-    options: &Bound<'py, PyDict>,
-    names: Option<Vec<String>>,
-    bounds: Option<Vec<(String, (f64, f64))>>,
-    kx: Option<f64>,
-    ky: Option<f64>,
-    fall_penalty: Option<f64>,
-    episodes_per_candidate: Option<i128>,
-    generations: Option<i128>,
-    population: Option<i128>,
-    bits: Option<i128>,
-    seed: i128,
-    threads: Option<i128>,
-    qea_options: Option<&Bound<'py, PyDict>>,
-    checkpoint: Option<PathBuf>,
-    resume: Option<PathBuf>,
+    #[pyo3(from_py_with = arg)] params: Option<Bound<'py, PyWalkParams>>,
+    #[pyo3(from_py_with = arg)] options: Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg)] names: Option<Vec<String>>,
+    #[pyo3(from_py_with = arg)] bounds: Option<Vec<(String, (f64, f64))>>,
+    #[pyo3(from_py_with = arg)] kx: Option<f64>,
+    #[pyo3(from_py_with = arg)] ky: Option<f64>,
+    #[pyo3(from_py_with = arg)] fall_penalty: Option<f64>,
+    #[pyo3(from_py_with = arg)] episodes_per_candidate: Option<i128>,
+    #[pyo3(from_py_with = arg)] generations: Option<i128>,
+    #[pyo3(from_py_with = arg)] population: Option<i128>,
+    #[pyo3(from_py_with = arg)] bits: Option<i128>,
+    #[pyo3(from_py_with = arg)] seed: i128,
+    #[pyo3(from_py_with = arg)] threads: Option<i128>,
+    #[pyo3(from_py_with = arg)] qea_options: Option<Bound<'py, PyDict>>,
+    #[pyo3(from_py_with = arg)] checkpoint: Option<PathBuf>,
+    #[pyo3(from_py_with = arg)] resume: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
-    model: Option<&Bound<'py, PyModel>>,
-    rescore_top: i128,
-    rescore_options: Option<&Bound<'py, PyDict>>,
-    reevaluate: i128,
-    reevaluate_options: Option<&Bound<'py, PyDict>>,
-    seed_schedule: Option<String>,
+    #[pyo3(from_py_with = arg)] model: Option<Bound<'py, PyModel>>,
+    #[pyo3(from_py_with = arg)] rescore_top: i128,
+    #[pyo3(from_py_with = arg)] rescore_options: Option<Bound<'py, PyDict>>,
+    #[pyo3(from_py_with = arg)] reevaluate: i128,
+    #[pyo3(from_py_with = arg)] reevaluate_options: Option<Bound<'py, PyDict>>,
+    #[pyo3(from_py_with = arg)] seed_schedule: Option<String>,
     evaluator: Option<Py<PyAny>>,
 ) -> PyResult<PyOptimizeResult> {
     let schedule: SeedSchedule = seed_schedule.as_deref().unwrap_or("run").parse().map_err(sim_err)?;
     let objective = objective_from(
-        params,
-        options,
+        params.as_ref(),
+        &options,
         names,
         bounds,
         kx,
@@ -172,10 +172,10 @@ fn optimize_walk<'py>(
         fall_penalty,
         episodes_per_candidate,
         seed,
-        model,
+        model.as_ref(),
     )?
     .with_schedule(schedule);
-    let (qea, termination) = qea_from(population, bits, seed, generations, qea_options)?;
+    let (qea, termination) = qea_from(population, bits, seed, generations, qea_options.as_ref())?;
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
     let resume = resume.map(|p| Checkpoint::read(&p)).transpose().map_err(sim_err)?;
     let rescore_top = count("rescore_top", rescore_top)? as usize;
@@ -183,7 +183,7 @@ fn optimize_walk<'py>(
         (0, _) => None,
         (top_k, Some(d)) => Some(Rescore {
             top_k,
-            episode: options_from(d)?,
+            episode: options_from(&d)?,
         }),
         (_, None) => {
             return Err(crate::errors::invalid(
@@ -195,7 +195,7 @@ fn optimize_walk<'py>(
         (0, _) => None,
         (episodes, Some(d)) => Some(Reevaluate {
             episodes,
-            episode: options_from(d)?,
+            episode: options_from(&d)?,
         }),
         (_, None) => {
             return Err(crate::errors::invalid(
@@ -269,22 +269,22 @@ fn optimize_walk<'py>(
 fn walking_objective<'py>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
-    params: Option<&Bound<'py, PyWalkParams>>,
-    options: &Bound<'py, PyDict>,
-    names: Option<Vec<String>>,
-    bounds: Option<Vec<(String, (f64, f64))>>,
-    kx: Option<f64>,
-    ky: Option<f64>,
-    fall_penalty: Option<f64>,
-    episodes_per_candidate: Option<i128>,
-    seed: i128,
-    threads: Option<i128>,
-    model: Option<&Bound<'py, PyModel>>,
+    #[pyo3(from_py_with = arg)] params: Option<Bound<'py, PyWalkParams>>,
+    #[pyo3(from_py_with = arg)] options: Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg)] names: Option<Vec<String>>,
+    #[pyo3(from_py_with = arg)] bounds: Option<Vec<(String, (f64, f64))>>,
+    #[pyo3(from_py_with = arg)] kx: Option<f64>,
+    #[pyo3(from_py_with = arg)] ky: Option<f64>,
+    #[pyo3(from_py_with = arg)] fall_penalty: Option<f64>,
+    #[pyo3(from_py_with = arg)] episodes_per_candidate: Option<i128>,
+    #[pyo3(from_py_with = arg)] seed: i128,
+    #[pyo3(from_py_with = arg)] threads: Option<i128>,
+    #[pyo3(from_py_with = arg)] model: Option<Bound<'py, PyModel>>,
     evaluator: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let objective = objective_from(
-        params,
-        options,
+        params.as_ref(),
+        &options,
         names,
         bounds,
         kx,
@@ -292,7 +292,7 @@ fn walking_objective<'py>(
         fall_penalty,
         episodes_per_candidate,
         seed,
-        model,
+        model.as_ref(),
     )?;
     let space = objective.space();
     let dim = space.dimension();

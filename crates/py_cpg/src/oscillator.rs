@@ -11,7 +11,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 
 /// Runs at least this long (steps) release the GIL; below it the release costs more than it frees.
@@ -130,7 +130,7 @@ type StatePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 /// The deterministic default initial state `(u, v)` of an `n`-neuron network: u = 0.1 on the even
 /// (0-based) neurons, 0 elsewhere; v = 0.
 #[pyfunction]
-fn default_initial_state(py: Python<'_>, n: i64) -> PyResult<StatePair<'_>> {
+fn default_initial_state(py: Python<'_>, #[pyo3(from_py_with = arg)] n: i64) -> PyResult<StatePair<'_>> {
     if n < 1 {
         return Err(crate::errors::invalid(format!(
             "invalid parameter `n` = {n}: must be >= 1"
@@ -172,10 +172,10 @@ impl PyMatsuokaNetwork {
     fn new(
         variant: Option<&Bound<'_, PyAny>>,
         weights: Option<&Bound<'_, PyAny>>,
-        tau: f64,
-        tau_prime: f64,
-        beta: f64,
-        u0: f64,
+        #[pyo3(from_py_with = arg)] tau: f64,
+        #[pyo3(from_py_with = arg)] tau_prime: f64,
+        #[pyo3(from_py_with = arg)] beta: f64,
+        #[pyo3(from_py_with = arg)] u0: f64,
         u: Option<&Bound<'_, PyAny>>,
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
@@ -197,11 +197,11 @@ impl PyMatsuokaNetwork {
         v = None, integrator = None))]
     #[allow(clippy::too_many_arguments)]
     fn from_a_tau(
-        a_tau: f64,
+        #[pyo3(from_py_with = arg)] a_tau: f64,
         variant: Option<&Bound<'_, PyAny>>,
         weights: Option<&Bound<'_, PyAny>>,
-        beta: f64,
-        u0: f64,
+        #[pyo3(from_py_with = arg)] beta: f64,
+        #[pyo3(from_py_with = arg)] u0: f64,
         u: Option<&Bound<'_, PyAny>>,
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
@@ -221,7 +221,7 @@ impl PyMatsuokaNetwork {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        dt: f64,
+        #[pyo3(from_py_with = arg)] dt: f64,
         feed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.inner.len();
@@ -236,8 +236,8 @@ impl PyMatsuokaNetwork {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        n_steps: i64,
-        dt: f64,
+        #[pyo3(from_py_with = arg)] n_steps: i64,
+        #[pyo3(from_py_with = arg)] dt: f64,
         feed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         if n_steps < 0 {

@@ -6,6 +6,7 @@ use hsr_sim::params::{PRESET_NAMES, WalkParams};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
+use crate::conv::arg;
 use crate::errors::{sim_err, wrong_type};
 
 /// The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
@@ -104,19 +105,19 @@ impl PyWalkParams {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        ax: f64,
-        ay: f64,
-        az: f64,
-        zc: f64,
-        a_tau: f64,
-        k1: f64,
-        k2: f64,
-        k3: f64,
-        lateral: Option<bool>,
-        feedback: Option<bool>,
-        variant: Option<&str>,
-        beta: Option<f64>,
-        u0: Option<f64>,
+        #[pyo3(from_py_with = arg)] ax: f64,
+        #[pyo3(from_py_with = arg)] ay: f64,
+        #[pyo3(from_py_with = arg)] az: f64,
+        #[pyo3(from_py_with = arg)] zc: f64,
+        #[pyo3(from_py_with = arg)] a_tau: f64,
+        #[pyo3(from_py_with = arg)] k1: f64,
+        #[pyo3(from_py_with = arg)] k2: f64,
+        #[pyo3(from_py_with = arg)] k3: f64,
+        #[pyo3(from_py_with = arg)] lateral: Option<bool>,
+        #[pyo3(from_py_with = arg)] feedback: Option<bool>,
+        #[pyo3(from_py_with = arg)] variant: Option<String>,
+        #[pyo3(from_py_with = arg)] beta: Option<f64>,
+        #[pyo3(from_py_with = arg)] u0: Option<f64>,
     ) -> PyResult<Self> {
         let d = WalkParams::default();
         let base = PyWalkParams {
@@ -146,8 +147,8 @@ impl PyWalkParams {
     /// A named parameter set: "walk" (a gait that walks this robot 15 steps), "sec3.1", "sec3.2",
     /// "sec3.4" (the paper's sections; see the README for what was assumed).
     #[staticmethod]
-    fn preset(name: &str) -> PyResult<Self> {
-        Ok(WalkParams::preset(name).map_err(sim_err)?.into())
+    fn preset(#[pyo3(from_py_with = arg)] name: String) -> PyResult<Self> {
+        Ok(WalkParams::preset(&name).map_err(sim_err)?.into())
     }
 
     /// The preset names.
@@ -159,7 +160,7 @@ impl PyWalkParams {
     /// Parameters from a dict of fields (e.g. the `params` of `best.json`); missing keyword fields take
     /// the core's defaults.
     #[staticmethod]
-    fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+    fn from_dict(py: Python<'_>, #[pyo3(from_py_with = arg)] d: Bound<'_, PyDict>) -> PyResult<Self> {
         let base = PyWalkParams {
             inner: WalkParams::default(),
         };
@@ -169,7 +170,7 @@ impl PyWalkParams {
             }
         }
         let _ = py;
-        base.with(d)
+        base.with(&d)
     }
 
     /// A copy with some fields changed (checked again).
@@ -207,7 +208,11 @@ impl PyWalkParams {
     /// excursion, m) and `speed` = 2 stride / period (m/s), from the network alone at step
     /// `control_period` (s).
     #[pyo3(signature = (control_period = 0.008))]
-    fn commanded_gait<'py>(&self, py: Python<'py>, control_period: f64) -> PyResult<Bound<'py, PyDict>> {
+    fn commanded_gait<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = arg)] control_period: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let g = self.inner.commanded_gait(control_period).map_err(sim_err)?;
         let d = PyDict::new(py);
         d.set_item("period", g.period)?;

@@ -3,10 +3,11 @@
 //! GIL held; the parallel driver is for Rust objectives). Defaults are `QeaOptions::default()`.
 
 use cpg_core::qea::{Qea, QeaOptions, StopReason, Termination};
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 
 use pyo3::prelude::*;
 
+use crate::conv::{self, arg};
 use crate::errors::core_err;
 use crate::records::{PyHistory, PyQeaResult};
 
@@ -18,27 +19,13 @@ fn unsigned(name: &str, value: i128, max: u64) -> PyResult<u64> {
         .ok_or_else(|| crate::errors::invalid(format!("invalid parameter `{name}` = {value}: must be in [0, {max}]")))
 }
 
-fn shape_str(shape: &[usize]) -> String {
-    match shape {
-        [n] => format!("({n},)"),
-        _ => format!(
-            "({})",
-            shape.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")
-        ),
-    }
-}
-
 /// Bounds from an array-like of shape (D, 2).
-fn bounds_from(bounds: &PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<Vec<(f64, f64)>> {
-    let a = bounds.as_array();
-    if a.ndim() != 2 || a.shape()[1] != 2 {
-        return Err(core_err(cpg_core::Error::shape(
-            "bounds",
-            "(D, 2)",
-            shape_str(a.shape()),
-        )));
+fn bounds_from(bounds: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
+    let a = conv::array(bounds, "bounds")?;
+    if a.shape.len() != 2 || a.shape[1] != 2 {
+        return Err(conv::shape_err("bounds", "(D, 2)", &a.shape));
     }
-    Ok(a.rows().into_iter().map(|r| (r[0], r[1])).collect())
+    Ok(a.data.chunks_exact(2).map(|r| (r[0], r[1])).collect())
 }
 
 /// The QEA with an ask/tell interface: minimises a function of real parameters within box bounds.
@@ -65,16 +52,16 @@ impl PyQea {
         local_period=1, global_period=100, h_epsilon=None, gray=False)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        bounds: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
-        bits: i128,
-        population: i128,
-        seed: i128,
-        delta: f64,
-        local_group: i128,
-        local_period: Option<i128>,
-        global_period: Option<i128>,
-        h_epsilon: Option<f64>,
-        gray: bool,
+        bounds: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = arg)] bits: i128,
+        #[pyo3(from_py_with = arg)] population: i128,
+        #[pyo3(from_py_with = arg)] seed: i128,
+        #[pyo3(from_py_with = arg)] delta: f64,
+        #[pyo3(from_py_with = arg)] local_group: i128,
+        #[pyo3(from_py_with = arg)] local_period: Option<i128>,
+        #[pyo3(from_py_with = arg)] global_period: Option<i128>,
+        #[pyo3(from_py_with = arg)] h_epsilon: Option<f64>,
+        #[pyo3(from_py_with = arg)] gray: bool,
     ) -> PyResult<Self> {
         let period = |name, p: Option<i128>| p.map(|v| unsigned(name, v, u64::MAX)).transpose();
         let options = QeaOptions {
@@ -88,7 +75,7 @@ impl PyQea {
             gray,
             seed: unsigned("seed", seed, u64::MAX)?,
         };
-        let inner = Qea::new(&bounds_from(&bounds)?, options).map_err(core_err)?;
+        let inner = Qea::new(&bounds_from(bounds)?, options).map_err(core_err)?;
         Ok(PyQea { inner })
     }
 
@@ -98,15 +85,13 @@ impl PyQea {
     }
 
     /// Scores the population `ask()` returned (shape (P,)) and advances one generation.
-    fn tell(&mut self, fitness: PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<()> {
-        let a = fitness.as_array();
+    fn tell(&mut self, fitness: &Bound<'_, PyAny>) -> PyResult<()> {
         let p = self.inner.population();
-        if a.ndim() != 1 {
-            let e = cpg_core::Error::shape("fitness", format!("({p},)"), shape_str(a.shape()));
-            return Err(core_err(e));
+        let a = conv::array(fitness, "fitness")?;
+        if a.shape.len() != 1 {
+            return Err(conv::shape_err("fitness", &format!("({p},)"), &a.shape));
         }
-        let f: Vec<f64> = a.iter().copied().collect();
-        self.inner.tell(&f).map_err(core_err)
+        self.inner.tell(&a.data).map_err(core_err)
     }
 
     /// `(x, fun)` of the best solution so far, or `None` before the first `tell`.
@@ -124,9 +109,9 @@ impl PyQea {
     /// The best solution and history so far; `stop_reason` names why the run ended.
     ///
     /// Raises `InvalidParameterError` before the first `tell` (there is no result yet).
-    #[pyo3(signature = (stop_reason = "stopped"))]
-    fn result(&self, py: Python<'_>, stop_reason: &str) -> PyResult<PyQeaResult> {
-        let reason = match stop_reason {
+    #[pyo3(signature = (stop_reason = "stopped".to_string()), text_signature = "($self, stop_reason=\"stopped\")")]
+    fn result(&self, py: Python<'_>, #[pyo3(from_py_with = arg)] stop_reason: String) -> PyResult<PyQeaResult> {
+        let reason = match stop_reason.as_str() {
             "target" => StopReason::Target,
             "generations" => StopReason::Generations,
             "evaluations" => StopReason::Evaluations,
@@ -146,9 +131,9 @@ impl PyQea {
         &mut self,
         py: Python<'_>,
         f: Bound<'_, PyAny>,
-        generations: Option<i128>,
-        max_evaluations: Option<i128>,
-        target: Option<f64>,
+        #[pyo3(from_py_with = arg)] generations: Option<i128>,
+        #[pyo3(from_py_with = arg)] max_evaluations: Option<i128>,
+        #[pyo3(from_py_with = arg)] target: Option<f64>,
     ) -> PyResult<&'static str> {
         self.run_until(py, f, generations, max_evaluations, target)
             .map(StopReason::as_str)
@@ -217,9 +202,9 @@ impl PyQea {
 
     /// Restores an optimizer from `state_json()` output.
     #[staticmethod]
-    fn from_state_json(state: &str) -> PyResult<Self> {
+    fn from_state_json(#[pyo3(from_py_with = arg)] state: String) -> PyResult<Self> {
         Ok(PyQea {
-            inner: Qea::from_json(state).map_err(core_err)?,
+            inner: Qea::from_json(&state).map_err(core_err)?,
         })
     }
 
@@ -319,19 +304,19 @@ fn qea_result(py: Python<'_>, q: &Qea, reason: StopReason) -> PyResult<PyQeaResu
 fn qea_minimize(
     py: Python<'_>,
     f: Bound<'_, PyAny>,
-    bounds: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
-    generations: Option<i128>,
-    max_evaluations: Option<i128>,
-    target: Option<f64>,
-    bits: i128,
-    population: i128,
-    seed: i128,
-    delta: f64,
-    local_group: i128,
-    local_period: Option<i128>,
-    global_period: Option<i128>,
-    h_epsilon: Option<f64>,
-    gray: bool,
+    bounds: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = arg)] generations: Option<i128>,
+    #[pyo3(from_py_with = arg)] max_evaluations: Option<i128>,
+    #[pyo3(from_py_with = arg)] target: Option<f64>,
+    #[pyo3(from_py_with = arg)] bits: i128,
+    #[pyo3(from_py_with = arg)] population: i128,
+    #[pyo3(from_py_with = arg)] seed: i128,
+    #[pyo3(from_py_with = arg)] delta: f64,
+    #[pyo3(from_py_with = arg)] local_group: i128,
+    #[pyo3(from_py_with = arg)] local_period: Option<i128>,
+    #[pyo3(from_py_with = arg)] global_period: Option<i128>,
+    #[pyo3(from_py_with = arg)] h_epsilon: Option<f64>,
+    #[pyo3(from_py_with = arg)] gray: bool,
 ) -> PyResult<PyQeaResult> {
     let mut q = PyQea::new(
         bounds,

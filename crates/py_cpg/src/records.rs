@@ -17,7 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::{FileError, invalid};
 use crate::params::PyWalkParams;
 
@@ -177,13 +177,13 @@ impl PyMetrics {
         Ok(d)
     }
 
-    fn __getitem__(&self, key: &str) -> PyResult<f64> {
-        self.value(key)
+    fn __getitem__(&self, #[pyo3(from_py_with = arg)] key: String) -> PyResult<f64> {
+        self.value(&key)
             .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("no metric {key:?}")))
     }
 
-    fn __contains__(&self, key: &str) -> bool {
-        self.value(key).is_some()
+    fn __contains__(&self, #[pyo3(from_py_with = arg)] key: String) -> bool {
+        self.value(&key).is_some()
     }
 
     fn __len__(&self) -> usize {
@@ -602,7 +602,7 @@ impl PyOptimizeResult {
 
     /// The `best.json` text.
     #[pyo3(signature = (indent = 2))]
-    fn to_json(&self, indent: Option<usize>) -> PyResult<String> {
+    fn to_json(&self, #[pyo3(from_py_with = arg)] indent: Option<usize>) -> PyResult<String> {
         let text = match indent {
             None => serde_json::to_string(&self.json),
             Some(n) => {
@@ -618,7 +618,7 @@ impl PyOptimizeResult {
 
     /// Writes [`to_json`](Self::to_json) to `path` (`cpgwalk walk --params PATH` replays the best gait);
     /// returns the path.
-    fn save(&self, path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
+    fn save(&self, #[pyo3(from_py_with = arg)] path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
         let text = self.to_json(Some(2))? + "\n";
         // Atomically: a temporary file in the same folder, renamed, so an interrupted write leaves the
         // previous file or the new one, never half of it.

@@ -9,6 +9,7 @@ use hsr_sim::episode::run_episode;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::conv::arg;
 use crate::errors::sim_err;
 use crate::model::{PyModel, model_arg};
 use crate::params::PyWalkParams;
@@ -21,14 +22,14 @@ use crate::options::options_from;
 #[pyo3(signature = (params, options, seed = 0, model = None))]
 fn walk(
     py: Python<'_>,
-    params: Py<PyWalkParams>,
-    options: &Bound<'_, PyDict>,
-    seed: u64,
-    model: Option<&Bound<'_, PyModel>>,
+    #[pyo3(from_py_with = arg)] params: Py<PyWalkParams>,
+    #[pyo3(from_py_with = arg)] options: Bound<'_, PyDict>,
+    #[pyo3(from_py_with = arg)] seed: u64,
+    #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
 ) -> PyResult<PyRollout> {
     let p = params.get().inner;
-    let o = options_from(options)?;
-    let m = model_arg(model);
+    let o = options_from(&options)?;
+    let m = model_arg(model.as_ref());
     let r = py.detach(|| run_episode(&m, &p, &o, seed)).map_err(sim_err)?;
     PyRollout::new(py, r, params)
 }
@@ -38,11 +39,11 @@ fn walk(
 #[pyo3(signature = (params, options, seeds, threads = None, model = None))]
 fn walk_many(
     py: Python<'_>,
-    params: Vec<Py<PyWalkParams>>,
-    options: &Bound<'_, PyDict>,
-    seeds: Vec<u64>,
-    threads: Option<i128>,
-    model: Option<&Bound<'_, PyModel>>,
+    #[pyo3(from_py_with = arg)] params: Vec<Py<PyWalkParams>>,
+    #[pyo3(from_py_with = arg)] options: Bound<'_, PyDict>,
+    #[pyo3(from_py_with = arg)] seeds: Vec<u64>,
+    #[pyo3(from_py_with = arg)] threads: Option<i128>,
+    #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
 ) -> PyResult<Vec<PyRollout>> {
     let threads = threads.map_or(Ok(0), |t| crate::conv::count("threads", t))? as usize;
     if params.len() != seeds.len() {
@@ -52,7 +53,7 @@ fn walk_many(
             seeds.len()
         )));
     }
-    let o = options_from(options)?;
+    let o = options_from(&options)?;
     let specs = params
         .iter()
         .zip(&seeds)
@@ -62,7 +63,7 @@ fn walk_many(
             seed,
         })
         .collect::<Vec<_>>();
-    let m = model_arg(model);
+    let m = model_arg(model.as_ref());
     let results = py.detach(|| run_batch(&m, &specs, threads)).map_err(sim_err)?;
     results
         .into_iter()
@@ -73,8 +74,8 @@ fn walk_many(
 
 /// The URDF text of a built-in model, so a wheel install can draw the robot without the source tree.
 #[pyfunction]
-fn builtin_model_urdf(name: &str) -> PyResult<&'static str> {
-    match name {
+fn builtin_model_urdf(#[pyo3(from_py_with = arg)] name: String) -> PyResult<&'static str> {
+    match name.as_str() {
         "hsr9" => Ok(hsr_sim::model::HSR9_URDF),
         _ => Err(crate::errors::invalid(format!(
             "unknown built-in model `name` = {name:?}: the built-in models are [\"hsr9\"]"

@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::sim_err;
 use crate::model::{PyModel, model_arg};
 use crate::options::{Opts, sim_params_from};
@@ -123,7 +123,11 @@ fn replay_rows(sim: &mut Simulation, targets: &[f64], max_speed: f64) -> Replay 
 impl PySimulation {
     #[new]
     #[pyo3(signature = (model = None, **options))]
-    fn new(py: Python<'_>, model: Option<&Bound<'_, PyModel>>, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let empty = PyDict::new(py);
         let d = options.unwrap_or(&empty);
         let mut o = Opts::new(d, "simulation");
@@ -132,13 +136,13 @@ impl PySimulation {
         p.world.fixed_base = o.get("fixed_base", p.world.fixed_base)?;
         p.fixed_base_lift = o.get("fixed_base_lift", p.fixed_base_lift)?;
         o.finish()?;
-        let inner = Simulation::new(model_arg(model), p).map_err(sim_err)?;
+        let inner = Simulation::new(model_arg(model.as_ref()), p).map_err(sim_err)?;
         Ok(PySimulation { inner })
     }
 
     /// Back to the standing posture at t = 0; `seed` drives the sensor noise and friction jitter.
     #[pyo3(signature = (seed = 0))]
-    fn reset(&mut self, seed: u64) -> PyResult<()> {
+    fn reset(&mut self, #[pyo3(from_py_with = arg)] seed: u64) -> PyResult<()> {
         self.inner.reset(seed).map_err(sim_err)
     }
 
@@ -157,7 +161,7 @@ impl PySimulation {
         &mut self,
         py: Python<'py>,
         joint_targets: &Bound<'py, PyAny>,
-        max_speed: f64,
+        #[pyo3(from_py_with = arg)] max_speed: f64,
     ) -> PyResult<PyReplay> {
         let (data, [rows, _]) = conv::matrix(joint_targets, "joint_targets", None, Some(12))?;
         for (i, row) in data.chunks_exact(12).enumerate() {
