@@ -24,6 +24,14 @@ fn check_signal(name: &str, x: &[f64], dt: f64) -> Result<()> {
     if x.len() < 3 {
         return Err(Error::shape(name, "at least 3 samples", format!("({},)", x.len())));
     }
+    // Sample times must be finite, or periods and lags come out NaN.
+    if !((x.len() - 1) as f64 * dt).is_finite() {
+        return Err(Error::invalid(
+            "dt",
+            dt,
+            format!("too large: {} samples span more seconds than a float holds", x.len()),
+        ));
+    }
     ensure_all_finite(name, x)
 }
 

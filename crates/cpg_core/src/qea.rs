@@ -49,5 +49,5 @@ pub use driver::{MAX_THREADS, QeaResult, StopReason, minimize, thread_pool};
 pub use encoding::Encoding;
 pub use migration::Solution;
 pub use optimizer::{Best, GenerationRecord, Qea};
-pub use options::{MinimizeOptions, QeaOptions, Termination};
+pub use options::{MAX_POPULATION, MinimizeOptions, QeaOptions, Termination};
 pub use serde_float as float;

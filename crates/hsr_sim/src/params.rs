@@ -166,7 +166,14 @@ impl WalkParams {
             net.step(dt, None)?;
             x.push(pattern(net.outputs(), &self.pattern)?.plx);
         }
-        let period = cpg_core::analysis::period(&x, dt)?;
+        // The analysis names its `signal`; what the caller chose is the step.
+        let period = cpg_core::analysis::period(&x, dt).map_err(|e| {
+            crate::Error::invalid(
+                "control_period",
+                dt,
+                format!("no period measured over {n} steps (too coarse, or the pattern does not oscillate): {e}"),
+            )
+        })?;
         let (lo, hi) = x
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));

@@ -278,9 +278,12 @@ impl MatsuokaNetwork {
         }
         let s = scratch;
         if let Some(i) = (0..*n).find(|&i| !(s.next_u[i].is_finite() && s.next_v[i].is_finite())) {
+            // Every number the step used, so the message names the culprit: a dt much longer than tau or
+            // tau_prime, a huge u0, beta, weight or feed.
             return Err(Error::Numerical(format!(
-                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {dt}",
-                s.next_u[i], s.next_v[i]
+                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {dt}, tau = {}, \
+                 tau_prime = {}, beta = {}, u0 = {} (a step much longer than tau, or huge weights, u0 or feed)",
+                s.next_u[i], s.next_v[i], params.tau, params.tau_prime, params.beta, params.u0
             )));
         }
         std::mem::swap(u, &mut s.next_u);

@@ -93,8 +93,22 @@ impl Qea {
     pub fn new(bounds: &[(f64, f64)], options: QeaOptions) -> Result<Qea> {
         options.validate()?;
         let encoding = Encoding::new(bounds, options.bits, options.gray)?;
-        let theta = vec![THETA_INIT; options.population * encoding.qbits()];
-        let p_one = vec![p_one(THETA_INIT); theta.len()];
+        // Many parameters times a large population may not fit: refused, not an abort.
+        let n = options.population.saturating_mul(encoding.qbits());
+        let filled = |value: f64| -> Result<Vec<f64>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(n).map_err(|_| {
+                Error::invalid(
+                    "population",
+                    options.population,
+                    format!("{n} Q-bits ({} per individual) do not fit in memory", encoding.qbits()),
+                )
+            })?;
+            v.resize(n, value);
+            Ok(v)
+        };
+        let theta = filled(THETA_INIT)?;
+        let p_one = filled(p_one(THETA_INIT))?;
         Ok(Qea {
             options,
             encoding,

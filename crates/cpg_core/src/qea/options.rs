@@ -8,6 +8,10 @@ use crate::error::{Error, Result};
 
 use super::encoding::MAX_BITS;
 
+/// Largest population: a bigger one is refused before its Q-bits are allocated (Han & Kim use 10, the paper
+/// 20; 10^9 would ask for terabytes).
+pub const MAX_POPULATION: usize = 100_000;
+
 /// Algorithm options. The defaults follow Han & Kim: TEC 2002 (K.-H. Han, J.-H. Kim, "Quantum-inspired
 /// evolutionary algorithm for a class of combinatorial optimization", IEEE TEC 6(6)) and TEC 2004
 /// ("Quantum-inspired evolutionary algorithms with a new termination criterion, H-epsilon gate, and
@@ -15,7 +19,7 @@ use super::encoding::MAX_BITS;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QeaOptions {
-    /// Number of Q-bit individuals P, >= 1. Default 10 (TEC 2002 experiments; TEC 2004 recommends 10-20).
+    /// Number of Q-bit individuals P, in 1..=[`MAX_POPULATION`]. Default 10 (TEC 2002 experiments; TEC 2004 recommends 10-20).
     pub population: usize,
     /// Bits N per real parameter, 1..=52. Default 16: resolution (hi - lo) / 65535, 1.5e-5 of the range.
     /// (The papers' benchmarks are binary; 10-16 bits is the usual choice for real parameters.)
@@ -61,8 +65,12 @@ impl Default for QeaOptions {
 impl QeaOptions {
     /// Checks every option; the error names the first invalid one.
     pub fn validate(&self) -> Result<()> {
-        if self.population == 0 {
-            return Err(Error::invalid("population", self.population, "must be >= 1"));
+        if !(1..=MAX_POPULATION).contains(&self.population) {
+            return Err(Error::invalid(
+                "population",
+                self.population,
+                format!("must be in 1..={MAX_POPULATION}"),
+            ));
         }
         if self.bits == 0 || self.bits > MAX_BITS {
             return Err(Error::invalid("bits", self.bits, format!("must be in 1..={MAX_BITS}")));

@@ -298,6 +298,13 @@ where
         .reevaluate
         .as_ref()
         .map(|r| {
+            if r.episodes > super::objective::MAX_EPISODES {
+                return Err(Error::invalid(
+                    "reevaluate",
+                    r.episodes,
+                    format!("must be at most {}", super::objective::MAX_EPISODES),
+                ));
+            }
             let seeds = (0..r.episodes)
                 .map(|i| reevaluation_seed(options.qea.seed, i))
                 .collect();

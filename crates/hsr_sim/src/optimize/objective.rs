@@ -25,6 +25,10 @@ pub fn episode_seed(run_seed: u64, index: usize) -> u64 {
 /// Offset of the re-evaluation seeds from the run seed: far from the training seeds `run_seed + 0 .. K`.
 const REEVALUATION_OFFSET: u64 = 1 << 32;
 
+/// Most episodes per candidate, and per re-evaluation: more is refused before their seeds are allocated
+/// (10^9 would take gigabytes before the first episode, and years).
+pub const MAX_EPISODES: usize = 100_000;
+
 /// The seed of re-evaluation episode `index` of a run seeded `run_seed`: `run_seed + 2^32 + index`
 /// (wrapping), fresh for any run with fewer than 2^32 training episodes per candidate.
 pub fn reevaluation_seed(run_seed: u64, index: usize) -> u64 {
@@ -217,8 +221,12 @@ impl WalkingObjective {
             ..weights
         };
         weights.validate()?;
-        if episodes_per_candidate == 0 {
-            return Err(Error::invalid("episodes_per_candidate", 0, "must be >= 1"));
+        if !(1..=MAX_EPISODES).contains(&episodes_per_candidate) {
+            return Err(Error::invalid(
+                "episodes_per_candidate",
+                episodes_per_candidate,
+                format!("must be in 1..={MAX_EPISODES}"),
+            ));
         }
         episode.record_links = false;
         let seeds = (0..episodes_per_candidate).map(|e| episode_seed(run_seed, e)).collect();
