@@ -523,7 +523,7 @@ class QEA:
     Args:
         bounds: (D, 2) array-like of ``(lo, hi)``, finite, ``lo < hi``.
         bits: Bits per parameter, 1..52.
-        population: Number of individuals P, >= 1.
+        population: Number of individuals P, 1..=100000.
         seed: Seed, 0 <= seed < 2**64.
         delta: Rotation angle, rad, in (0, pi/2].
         local_group: Local-migration group size, >= 1.

@@ -6,7 +6,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::conv::{self, arg};
-use crate::errors::core_err;
+use crate::errors::{core_err, renamed};
 
 /// Signals at least this long release the GIL.
 const DETACH_SAMPLES: usize = 100_000;
@@ -23,7 +23,7 @@ fn maybe_detach<T: Send>(py: Python<'_>, n: usize, f: impl FnOnce() -> T + Send)
 #[pyfunction]
 fn period(py: Python<'_>, x: &Bound<'_, PyAny>, #[pyo3(from_py_with = arg)] dt: f64) -> PyResult<f64> {
     let x = conv::vector(x, "x", None)?;
-    maybe_detach(py, x.len(), || analysis::period(&x, dt)).map_err(|e| core_err(rename(e, "signal", "x")))
+    maybe_detach(py, x.len(), || analysis::period(&x, dt)).map_err(|e| core_err(renamed(e, "signal", "x")))
 }
 
 /// Lag of `b` behind `a` (same length, sampled every `dt` s), rad in (-pi, pi]: the phase of the
@@ -54,26 +54,8 @@ fn upward_crossings<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let x = conv::vector(x, "x", None)?;
     let c = maybe_detach(py, x.len(), || analysis::upward_crossings(&x, dt))
-        .map_err(|e| core_err(rename(e, "signal", "x")))?;
+        .map_err(|e| core_err(renamed(e, "signal", "x")))?;
     Ok(conv::pyarray1(py, c))
-}
-
-/// The core names its argument `signal`; the Python function calls it `x`.
-fn rename(e: cpg_core::Error, from: &str, to: &str) -> cpg_core::Error {
-    use cpg_core::Error as E;
-    match e {
-        E::InvalidParameter { name, value, reason } if name.starts_with(from) => E::InvalidParameter {
-            name: name.replacen(from, to, 1),
-            value,
-            reason,
-        },
-        E::Shape { name, expected, actual } if name == from => E::Shape {
-            name: to.to_string(),
-            expected,
-            actual,
-        },
-        other => other,
-    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -189,6 +189,7 @@ expected! {
     Vec<u64> => "a sequence of ints in [0, 2**64)",
     Vec<String> => "a sequence of str",
     Vec<(String, (f64, f64))> => "a sequence of (name, (lo, hi)) pairs",
+    Vec<(f64, f64, [f64; 3])> => "a sequence of (time, duration, (fx, fy, fz)) pushes",
 }
 
 impl<T: Expected> Expected for Option<T> {
@@ -236,6 +237,11 @@ where
 /// overflow, a str that is not UTF-8). `BaseException`s that are not errors (a `KeyboardInterrupt` in a
 /// `__float__`) pass unchanged.
 pub fn bad_arg(obj: &Bound<'_, PyAny>, expected: &str, cause: PyErr) -> PyErr {
+    bad_value(obj, "", expected, cause)
+}
+
+/// [`bad_arg`] with the message after `prefix`.
+fn bad_value(obj: &Bound<'_, PyAny>, prefix: &str, expected: &str, cause: PyErr) -> PyErr {
     use pyo3::exceptions::{PyArithmeticError, PyException, PyValueError};
     let py = obj.py();
     if !cause.is_instance_of::<PyException>(py) {
@@ -243,9 +249,9 @@ pub fn bad_arg(obj: &Bound<'_, PyAny>, expected: &str, cause: PyErr) -> PyErr {
     }
     let got = describe(obj);
     let err = if cause.is_instance_of::<PyValueError>(py) || cause.is_instance_of::<PyArithmeticError>(py) {
-        crate::errors::invalid(format!("expected {expected}, got {got}: {}", cause.value(py)))
+        crate::errors::invalid(format!("{prefix}expected {expected}, got {got}: {}", cause.value(py)))
     } else {
-        crate::errors::wrong_type(format!("expected {expected}, got {got}"))
+        crate::errors::wrong_type(format!("{prefix}expected {expected}, got {got}"))
     };
     err.set_cause(py, Some(cause));
     err
@@ -267,4 +273,27 @@ pub fn describe(obj: &Bound<'_, PyAny>) -> String {
         .fully_qualified_name()
         .map_or_else(|_| "?".to_string(), |n| n.to_string());
     format!("{repr} ({ty})")
+}
+
+/// `obj` must be callable: a `ParameterTypeError` "name: expected a callable, got 3 (int)" otherwise (checked
+/// before any work, not when the first call fails).
+pub fn callable(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    if obj.is_callable() {
+        Ok(())
+    } else {
+        Err(crate::errors::wrong_type(format!(
+            "{name}: expected a callable, got {}",
+            describe(obj)
+        )))
+    }
+}
+
+/// Reads `obj`, the value of an option or field called `name` (not a function argument, so PyO3 adds no
+/// note): "name: expected a real number, got 'a' (str)".
+pub fn named<'py, T>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<T>
+where
+    T: pyo3::conversion::FromPyObjectOwned<'py> + Expected,
+{
+    obj.extract::<T>()
+        .map_err(|e| bad_value(obj, &format!("{name}: "), &T::expected(obj.py()), e.into()))
 }

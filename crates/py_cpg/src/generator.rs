@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::conv::{self, arg};
-use crate::errors::core_err;
+use crate::errors::{core_err, renamed};
 use crate::oscillator::build_network;
 use crate::records::frozen;
 
@@ -287,7 +287,7 @@ impl PyPatternGenerator {
         v: Option<&Bound<'_, PyAny>>,
         integrator: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let p = preset(&name).map_err(core_err)?;
+        let p = preset(&name).map_err(|e| core_err(renamed(e, "preset", "name")))?;
         let pattern = PatternParams {
             ax_cm: ax.unwrap_or(p.pattern.ax_cm),
             ay_cm: ay.unwrap_or(p.pattern.ay_cm),

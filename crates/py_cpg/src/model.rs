@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::conv::{self, arg};
-use crate::errors::sim_err;
+use crate::errors::sim_err_for;
 
 /// A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot.
 ///
@@ -130,7 +130,7 @@ fn servo_arg(servo: Option<std::path::PathBuf>) -> PyResult<Option<ServoConfig>>
             }
         })
         .transpose()
-        .map_err(sim_err)
+        .map_err(|e| sim_err_for("servo", e))
 }
 
 #[pymethods]
@@ -145,11 +145,10 @@ impl PyModel {
         let inner = match urdf {
             None => match servo {
                 None => RobotModel::hsr9(),
-                Some(s) => {
-                    RobotModel::from_urdf_str(hsr_sim::model::HSR9_URDF, "builtin:hsr9", Some(&s)).map_err(sim_err)?
-                }
+                Some(s) => RobotModel::from_urdf_str(hsr_sim::model::HSR9_URDF, "builtin:hsr9", Some(&s))
+                    .map_err(|e| sim_err_for("servo", e))?,
             },
-            Some(p) => RobotModel::from_urdf_file(&p, servo.as_ref()).map_err(sim_err)?,
+            Some(p) => RobotModel::from_urdf_file(&p, servo.as_ref()).map_err(|e| sim_err_for("urdf", e))?,
         };
         Ok(PyModel { inner: Arc::new(inner) })
     }
@@ -162,7 +161,7 @@ impl PyModel {
         #[pyo3(from_py_with = arg)] servo: Option<std::path::PathBuf>,
     ) -> PyResult<Self> {
         let servo = servo_arg(servo)?;
-        let inner = RobotModel::from_urdf_str(&text, "<string>", servo.as_ref()).map_err(sim_err)?;
+        let inner = RobotModel::from_urdf_str(&text, "<string>", servo.as_ref()).map_err(|e| sim_err_for("text", e))?;
         Ok(PyModel { inner: Arc::new(inner) })
     }
 

@@ -20,8 +20,7 @@ use pyo3::types::PyDict;
 
 use crate::conv::count;
 use crate::conv::{self, arg};
-use crate::errors::core_err;
-use crate::errors::sim_err;
+use crate::errors::{OPTION_NAMES, core_err, sim_err, sim_err_for, sim_renamed};
 use crate::evaluator::PyEvaluator;
 use crate::model::{PyModel, model_arg};
 use crate::params::PyWalkParams;
@@ -81,7 +80,8 @@ pub(crate) fn objective_from(
         ..defaults
     };
     let k = count("episodes_per_candidate", episodes_per_candidate.unwrap_or(1))? as usize;
-    WalkingObjective::new(model, space, weights, episode, k, count("seed", seed)?).map_err(sim_err)
+    WalkingObjective::new(model, space, weights, episode, k, count("seed", seed)?)
+        .map_err(|e| sim_err(sim_renamed(e, &OPTION_NAMES)))
 }
 
 /// QEA options (population, bits, seed and the `qea_options` dict) and the termination.
@@ -161,6 +161,12 @@ fn optimize_walk<'py>(
     #[pyo3(from_py_with = arg)] seed_schedule: Option<String>,
     evaluator: Option<Py<PyAny>>,
 ) -> PyResult<PyOptimizeResult> {
+    if let Some(p) = &progress {
+        conv::callable("progress", p.bind(py))?;
+    }
+    if let Some(e) = &evaluator {
+        conv::callable("evaluator", e.bind(py))?;
+    }
     let schedule: SeedSchedule = seed_schedule.as_deref().unwrap_or("run").parse().map_err(sim_err)?;
     let objective = objective_from(
         params.as_ref(),
@@ -177,7 +183,10 @@ fn optimize_walk<'py>(
     .with_schedule(schedule);
     let (qea, termination) = qea_from(population, bits, seed, generations, qea_options.as_ref())?;
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
-    let resume = resume.map(|p| Checkpoint::read(&p)).transpose().map_err(sim_err)?;
+    let resume = resume
+        .map(|p| Checkpoint::read(&p))
+        .transpose()
+        .map_err(|e| sim_err_for("resume", e))?;
     let rescore_top = count("rescore_top", rescore_top)? as usize;
     let rescore = match (rescore_top, rescore_options) {
         (0, _) => None,
@@ -247,7 +256,12 @@ fn optimize_walk<'py>(
     let result = match result {
         Ok(r) => r,
         // The worker's own exception (a model it cannot load, a Ctrl-C while waiting for it), not a copy.
-        Err(e) => return Err(remote.and_then(|r| r.error).unwrap_or_else(|| sim_err(e))),
+        // A file the driver could not write is the checkpoint.
+        Err(e) => {
+            return Err(remote
+                .and_then(|r| r.error)
+                .unwrap_or_else(|| sim_err_for("checkpoint", e)));
+        }
     };
     if let Some(e) = callback_error {
         return Err(e);

@@ -7,7 +7,7 @@ use hsr_sim::sim::SimParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::sim_err;
+use crate::errors::{OPTION_NAMES, sim_err, sim_renamed};
 
 /// Typed access to a dict of keyword options; every key must be consumed ([`Opts::finish`]).
 pub struct Opts<'a, 'py> {
@@ -25,15 +25,16 @@ impl<'a, 'py> Opts<'a, 'py> {
         }
     }
 
-    pub fn get<T: for<'b> FromPyObject<'b, 'py>>(&mut self, key: &str, default: T) -> PyResult<T> {
+    pub fn get<T: pyo3::conversion::FromPyObjectOwned<'py> + crate::conv::Expected>(
+        &mut self,
+        key: &str,
+        default: T,
+    ) -> PyResult<T> {
         self.used.push(key.to_string());
         match self.dict.get_item(key)? {
             None => Ok(default),
             Some(v) if v.is_none() => Ok(default),
-            Some(v) => v.extract::<T>().map_err(|_| {
-                let t = v.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string());
-                crate::errors::wrong_type(format!("`{key}` has the wrong type ({t}) for {}", self.what))
-            }),
+            Some(v) => crate::conv::named(&v, key),
         }
     }
 
@@ -103,7 +104,14 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
             stand_time: o.get("stand_time", e.startup.stand_time)?,
             ramp_time: o.get("ramp_time", e.startup.ramp_time)?,
         },
-        max_steps: u32::try_from(steps).unwrap_or(if steps < 0 { 0 } else { u32::MAX }),
+        // Out of u32: refused with the value given (`validate` would see a clamped one).
+        max_steps: u32::try_from(steps).map_err(|_| {
+            sim_err(hsr_sim::Error::invalid(
+                "steps",
+                steps,
+                format!("must be in 1..={}", hsr_sim::episode::MAX_STEPS),
+            ))
+        })?,
         max_time: o.get("max_time", e.max_time)?,
         fall_height: o.get("fall_height", e.fall_height)?,
         fall_tilt: o.get("fall_tilt", e.fall_tilt)?,
@@ -132,6 +140,6 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
         },
     };
     o.finish()?;
-    opts.validate().map_err(sim_err)?;
+    opts.validate().map_err(|e| sim_err(sim_renamed(e, &OPTION_NAMES)))?;
     Ok(opts)
 }

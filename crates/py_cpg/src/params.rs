@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::conv::arg;
-use crate::errors::{sim_err, wrong_type};
+use crate::errors::{sim_err, sim_renamed, wrong_type};
 
 /// The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
 ///
@@ -148,7 +148,9 @@ impl PyWalkParams {
     /// "sec3.4" (the paper's sections; see the README for what was assumed).
     #[staticmethod]
     fn preset(#[pyo3(from_py_with = arg)] name: String) -> PyResult<Self> {
-        Ok(WalkParams::preset(&name).map_err(sim_err)?.into())
+        // The core names the preset `preset`; this argument is `name`.
+        let p = WalkParams::preset(&name).map_err(|e| sim_err(sim_renamed(e, &[("preset", "name")])))?;
+        Ok(p.into())
     }
 
     /// The preset names.

@@ -231,6 +231,7 @@ impl PyQea {
         max_evaluations: Option<i128>,
         target: Option<f64>,
     ) -> PyResult<StopReason> {
+        conv::callable("f", &f)?;
         let termination = Termination {
             generations: generations.map(|g| unsigned("generations", g, u64::MAX)).transpose()?,
             max_evaluations: max_evaluations
@@ -244,13 +245,9 @@ impl PyQea {
             xs.iter()
                 .map(|x| {
                     let value = f.call1((PyArray1::from_slice(py, x),))?;
-                    value.extract::<f64>().map_err(|_| {
-                        let kind = value
-                            .get_type()
-                            .name()
-                            .map_or_else(|_| "?".to_string(), |n| n.to_string());
-                        crate::errors::wrong_type(format!("the objective must return a float, got {kind}"))
-                    })
+                    value
+                        .extract::<f64>()
+                        .map_err(|e| conv::bad_arg(&value, "`f` to return a real number", e))
                 })
                 .collect()
         };

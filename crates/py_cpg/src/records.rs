@@ -593,6 +593,9 @@ impl PyOptimizeResult {
     }
 }
 
+/// The widest indent of `OptimizeResult.to_json` (each level pads every line by it).
+const MAX_INDENT: usize = 64;
+
 #[pymethods]
 impl PyOptimizeResult {
     /// The `best.json` record as a dict (non-finite numbers are `None`).
@@ -605,6 +608,11 @@ impl PyOptimizeResult {
     fn to_json(&self, #[pyo3(from_py_with = arg)] indent: Option<usize>) -> PyResult<String> {
         let text = match indent {
             None => serde_json::to_string(&self.json),
+            Some(n) if n > MAX_INDENT => {
+                return Err(invalid(format!(
+                    "invalid parameter `indent` = {n}: must be in 0..={MAX_INDENT} (or None)"
+                )));
+            }
             Some(n) => {
                 let pad = vec![b' '; n];
                 let mut out = Vec::new();
@@ -625,8 +633,9 @@ impl PyOptimizeResult {
         let mut tmp = path.clone().into_os_string();
         tmp.push(".tmp");
         let tmp = std::path::PathBuf::from(tmp);
-        let fail =
-            |p: &std::path::Path, e: std::io::Error| FileError::new_err(format!("cannot write `{}`: {e}", p.display()));
+        let fail = |p: &std::path::Path, e: std::io::Error| {
+            FileError::new_err(format!("path: cannot write `{}`: {e}", p.display()))
+        };
         std::fs::write(&tmp, text).map_err(|e| fail(&tmp, e))?;
         std::fs::rename(&tmp, &path).map_err(|e| fail(&path, e))?;
         Ok(path)

@@ -171,11 +171,11 @@ impl PyRollout {
                 "step_positions" => &mut r.step_positions,
                 "perr" => &mut r.perr,
                 "end_reason" => {
-                    r.end_reason = v.extract()?;
+                    r.end_reason = conv::named(&v, "end_reason")?;
                     continue;
                 }
                 "model_path" => {
-                    r.model_path = v.extract()?;
+                    r.model_path = conv::named(&v, "model_path")?;
                     continue;
                 }
                 _ => return Err(wrong_type(format!("Rollout has no replaceable field `{key}`"))),

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::conv::{self, arg};
-use crate::errors::sim_err;
+use crate::errors::{OPTION_NAMES, sim_err, sim_renamed};
 use crate::model::{PyModel, model_arg};
 use crate::options::{Opts, sim_params_from};
 use crate::records::frozen;
@@ -136,7 +136,8 @@ impl PySimulation {
         p.world.fixed_base = o.get("fixed_base", p.world.fixed_base)?;
         p.fixed_base_lift = o.get("fixed_base_lift", p.fixed_base_lift)?;
         o.finish()?;
-        let inner = Simulation::new(model_arg(model.as_ref()), p).map_err(sim_err)?;
+        let inner =
+            Simulation::new(model_arg(model.as_ref()), p).map_err(|e| sim_err(sim_renamed(e, &OPTION_NAMES)))?;
         Ok(PySimulation { inner })
     }
 
