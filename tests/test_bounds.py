@@ -37,6 +37,14 @@ def test_a_deeply_nested_model_is_refused_not_a_crash():
         (lambda: cpgwalk.Simulation(control_period=1e300), "control_period"),
         (lambda: cpgwalk.walk_many(["walk"], [0], threads=100_000), "threads"),
         (lambda: cpgwalk.walking_objective([[4, 5, 0.9, 20, 1.4, -0.1, -0.05, -0.4]], threads=100_000), "threads"),
+        # These aborted the process (an allocation of 8 GB to 1 TB that failed) or allocated gigabytes first.
+        (lambda: cpgwalk.QEA([(0.0, 1.0)], population=2**31), "population"),
+        (lambda: cpgwalk.QEA([(0.0, 1.0)] * 100_000, population=100_000, bits=52), "population"),
+        (lambda: cpgwalk.qea_minimize(lambda x: 0.0, [(0.0, 1.0)], population=10**9), "population"),
+        (lambda: cpgwalk.optimize(population=10**9, generations=1, steps=1, max_time=0.1), "population"),
+        (lambda: cpgwalk.optimize(episodes_per_candidate=10**9, population=2, steps=1, max_time=0.1), "episodes"),
+        (lambda: cpgwalk.optimize(reevaluate=10**9, population=2, generations=1, steps=1, max_time=0.1), "reevaluate"),
+        (lambda: cpgwalk.walk("walk", steps=2**40), r"`steps` = 1099511627776"),  # not the clamped 4294967295
     ],
 )
 def test_loop_lengths_and_thread_counts_are_bounded_first(call, name):
@@ -88,3 +96,9 @@ def test_fractional_seeds_are_refused_not_truncated():
     with pytest.raises(InvalidParameterError, match=r"seeds\[1\]"):
         cpgwalk.walk_many(["walk", "walk"], [0, 1.5])
     assert len(cpgwalk.walk_many(["walk"], [np.int64(2)], steps=1, max_time=0.5)) == 1
+
+
+def test_an_absurd_json_indent_is_refused() -> None:
+    r = cpgwalk.optimize(generations=1, population=2, steps=1, max_time=0.05, rescore_top=0, threads=1)
+    with pytest.raises(InvalidParameterError, match="indent"):
+        r.to_json(indent=10**9)  # 10^9 spaces per level

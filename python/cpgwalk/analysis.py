@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._core import period, phase_lag, upward_crossings
-from .exceptions import InvalidParameterError
+from .exceptions import InvalidParameterError, ParameterTypeError, _describe
 
 __all__ = ["GaitPhases", "gait_phases", "period", "phase_lag", "upward_crossings"]
 
@@ -55,8 +55,17 @@ def gait_phases(oscillator: ArrayLike, dt: float) -> GaitPhases:
 
     Raises:
         InvalidParameterError: not (T, 6), or the signals do not oscillate over two whole periods.
+        ParameterTypeError: not an array of real numbers.
     """
-    o = np.asarray(oscillator, dtype=np.float64)
+    try:
+        o = np.asarray(oscillator)
+    except (TypeError, ValueError) as e:  # ragged lists, objects that refuse conversion
+        raise ParameterTypeError(
+            f"oscillator: expected a (T, 6) array of real numbers, got {_describe(oscillator)}"
+        ) from e
+    if o.dtype.kind not in "fiub":  # complex (NumPy would drop the imaginary part), str, object, ...
+        raise ParameterTypeError(f"oscillator: expected a (T, 6) array of real numbers, got dtype {o.dtype}")
+    o = o.astype(np.float64)
     if o.ndim != 2 or o.shape[1] != 6:
         raise InvalidParameterError(f"wrong shape for `oscillator`: expected (T, 6), got {o.shape}")
     x, z, y = o[:, 0] - o[:, 1], o[:, 2] - o[:, 3], o[:, 4] - o[:, 5]

@@ -73,3 +73,17 @@ class FileError(CpgwalkError, OSError):
 
 class SimulationError(CpgwalkError, RuntimeError):
     """A simulation or integration whose state stopped being finite."""
+
+
+def _describe(value: object) -> str:
+    """``value`` for an error message as the extension shows one (``describe`` in ``crates/py_cpg/src/conv.rs``):
+    its repr, cut at 80 characters, and its type: ``0.0 (float)``, ``array([1.+1.j]) (numpy.ndarray)``."""
+    try:
+        text = repr(value)
+    except Exception:
+        text = "<no repr>"
+    if len(text) > 80:
+        text = text[:77] + "..."
+    t = type(value)
+    name = t.__qualname__ if t.__module__ in ("builtins", "__main__") else f"{t.__module__}.{t.__qualname__}"
+    return f"{text} ({name})"

@@ -22,6 +22,7 @@ Example:
 
 from __future__ import annotations
 
+import numbers
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -31,9 +32,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._core import GenerationRecord, OptimizeResult
-from .exceptions import InvalidParameterError, ParameterTypeError
+from .exceptions import InvalidParameterError, ParameterTypeError, _describe
 from .parallel import evaluator_for
-from .sim import EpisodeOptions, Model, WalkParams, _model, _options, _params
+from .sim import PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params
 
 __all__ = [
     "DEFAULT_BOUNDS",
@@ -72,9 +73,9 @@ def _episode_options(
 ) -> dict[str, Any]:
     """The search's episode options: ``options`` with ``steps``/``max_time``; the physics profile is
     ``physics``, else ``options.physics``, else :data:`SEARCH_PHYSICS`; early ends likewise (default on)."""
+    d = _options(options, steps, max_time, {})
     o = options or EpisodeOptions()
-    d = _options(o, steps, max_time, {})
-    d["physics"] = physics or o.physics or SEARCH_PHYSICS
+    d["physics"] = next(p for p in (physics, o.physics, SEARCH_PHYSICS) if p is not None)
     d["early_stop"] = next(v for v in (early_stop, o.early_stop, True) if v is not None)
     return d
 
@@ -86,6 +87,10 @@ _PROFILE_KEYS = ("dt", "solver_iterations", "stabilization_iterations", "servo_s
 def _rescore_options(search: dict[str, Any], physics: str) -> dict[str, Any]:
     """The re-scoring's episode options: the search's, on the ``physics`` profile's own step and iterations,
     with full-length episodes."""
+    if not isinstance(physics, str) or physics not in PHYSICS_PROFILES:
+        raise InvalidParameterError(
+            f"invalid parameter `rescore_physics` = {_describe(physics)}: one of {', '.join(PHYSICS_PROFILES)}"
+        )
     d = {k: v for k, v in search.items() if k not in (*_PROFILE_KEYS, "no_step_time", "falling_tilt")}
     d["physics"] = physics
     d["early_stop"] = False
@@ -96,25 +101,32 @@ def _bounds_arg(bounds: Mapping[str, tuple[float, float]] | None) -> list[tuple[
     if bounds is None:
         return None
     if not isinstance(bounds, Mapping):
-        raise ParameterTypeError(f"`bounds` must be a dict name -> (lo, hi), got {type(bounds).__name__}")
+        raise ParameterTypeError(f"bounds: expected a dict name -> (lo, hi), got {_describe(bounds)}")
     out = []
     for name, pair in bounds.items():
+        if not isinstance(name, str):
+            raise ParameterTypeError(f"bounds: expected parameter names as keys, got {_describe(name)}")
         try:
             lo, hi = pair
         except (TypeError, ValueError):
             raise InvalidParameterError(
-                f"invalid parameter `bounds[{name}]` = {pair!r}: must be a pair (lo, hi)"
+                f"invalid parameter `bounds[{name}]` = {_describe(pair)}: must be a pair (lo, hi)"
             ) from None
-        out.append((str(name), (float(lo), float(hi))))
+        if not all(isinstance(v, numbers.Real) for v in (lo, hi)):
+            raise ParameterTypeError(f"bounds[{name}]: expected a pair (lo, hi) of real numbers, got {_describe(pair)}")
+        try:
+            out.append((name, (float(lo), float(hi))))
+        except OverflowError:
+            raise InvalidParameterError(f"invalid parameter `bounds[{name}]` = {_describe(pair)}: too large") from None
     return out
 
 
-def _names_arg(names: Sequence[str] | str | None) -> list[str] | None:
-    if names is None:
-        return None
+def _names_arg(names: Sequence[str] | str | None) -> Sequence[str] | None:
+    """``names`` as the core takes them: a comma-separated str split; anything else as given (the core refuses
+    what is not a sequence of str, naming ``names``)."""
     if isinstance(names, str):
-        names = [n for n in names.split(",") if n.strip()]
-    return [str(n) for n in names]
+        return [n for n in names.split(",") if n.strip()]
+    return names
 
 
 def optimize(
@@ -154,14 +166,15 @@ def optimize(
         ky: Weight of the summed lateral error, per m [100; the paper: 100 or 200].
         fall_penalty: BP [1e5].
         generations: Generations, counting the initial population (``generations * population`` candidates) [50].
-        population: QEA population size [20].
+        population: QEA population size (1..=100000) [20].
         threads: Worker threads simulating the population; ``None`` = one per core. Results do not depend on it.
         seed: Run seed: the QEA's draws and the episode seeds ``seed + 0 .. seed + K - 1``.
         params: Base parameters (a :class:`~cpgwalk.sim.WalkParams` or a preset name; default ``"walk"``):
             they supply every field that is not optimized.
         names: The optimized fields (case-insensitive: ``"AX"`` or ``"ax"``), default :data:`DEFAULT_NAMES`.
         bounds: ``name -> (lo, hi)`` overriding :data:`DEFAULT_BOUNDS` (cm for ax, ay, az, zc).
-        episodes_per_candidate: Episodes K per candidate, averaged (so a lucky episode does not lock in) [1].
+        episodes_per_candidate: Episodes K per candidate (1..=100000), averaged (so a lucky episode does not
+            lock in) [1].
         steps: An episode ends after this many steps [the paper's 15]; also the fall penalty's scale.
         max_time: Time limit of an episode, s; ``None`` is the core's 20 s.
         physics: The search's physics profile (:data:`~cpgwalk.sim.PHYSICS_PROFILES`); ``None`` takes
@@ -208,8 +221,10 @@ def optimize(
         FileNotFoundError: ``resume`` does not exist.
     """
     search = _episode_options(options, steps, max_time, physics, early_stop)
-    rescore = _rescore_options(search, rescore_physics) if rescore_top else None
-    fresh = _rescore_options(search, rescore_physics) if reevaluate else None
+    # Made whether or not they are used (the core reads them for rescore_top > 0 or reevaluate > 0, and refuses
+    # counts that are not ints, naming them).
+    rescore = _rescore_options(search, rescore_physics)
+    fresh = _rescore_options(search, rescore_physics)
     evaluator, close = evaluator_for(executor)
     try:
         return _core.optimize_walk(
@@ -226,9 +241,9 @@ def optimize(
             bits=bits,
             seed=seed,
             threads=threads,
-            qea_options=None if qea_options is None else dict(qea_options),
-            checkpoint=None if checkpoint is None else os.fspath(checkpoint),
-            resume=None if resume is None else os.fspath(resume),
+            qea_options=dict(qea_options) if isinstance(qea_options, Mapping) else qea_options,
+            checkpoint=checkpoint,
+            resume=resume,
             progress=progress,
             model=_model(model),
             rescore_top=rescore_top,

@@ -13,13 +13,13 @@ from __future__ import annotations
 import dataclasses
 import numbers
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from . import _core
 from ._core import Rollout
-from .exceptions import InvalidParameterError, ParameterTypeError
+from .exceptions import CpgwalkError, InvalidParameterError, ParameterTypeError, _describe
 
 #: The walking parameter presets (:meth:`WalkParams.preset`).
 PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
@@ -109,28 +109,76 @@ class EpisodeOptions:
     falling_tilt: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """The set fields as a dict (the form the Rust core takes)."""
-        d = {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
-        d["pushes"] = [(float(t), float(dur), tuple(float(x) for x in f)) for t, dur, f in self.pushes]
+        """The set fields as a dict (the form the Rust core takes); the Rust core checks the values.
+
+        Raises:
+            ParameterTypeError: ``pushes`` is not a sequence of ``(time, duration, (fx, fy, fz))``.
+        """
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if getattr(self, f.name) is not None}
+        if not _is_sequence(self.pushes):
+            raise ParameterTypeError(f"pushes: expected a sequence of pushes, got {_describe(self.pushes)}")
+        d["pushes"] = [_push(i, p) for i, p in enumerate(self.pushes)]
         return d
+
+
+def _is_sequence(value: Any) -> bool:
+    """A list-like argument: iterable, and neither a str, bytes nor a mapping."""
+    return isinstance(value, Iterable) and not isinstance(value, (str, bytes, dict))
+
+
+def _push(i: int, push: Any) -> tuple[float, float, tuple[float, float, float]]:
+    """Push ``i`` of ``EpisodeOptions.pushes`` as floats, or an error naming it."""
+    try:
+        t, duration, force = push
+        fx, fy, fz = force
+        values = [t, duration, fx, fy, fz]
+    except (TypeError, ValueError):
+        values = []
+    if not values or not all(isinstance(v, numbers.Real) for v in values):
+        raise ParameterTypeError(
+            f"pushes[{i}]: expected (time s, duration s, (fx, fy, fz) N) of real numbers, got {_describe(push)}"
+        )
+    try:
+        t, duration, fx, fy, fz = (float(v) for v in values)
+    except OverflowError:
+        raise InvalidParameterError(f"pushes[{i}]: a number too large for a float in {_describe(push)}") from None
+    return (t, duration, (fx, fy, fz))
 
 
 Model = _core.Model
 
 
 def _model(model: Model | str | os.PathLike[str] | None) -> Model | None:
+    """The ``model`` argument: a Model, a URDF path (loaded here; its errors name ``model``) or None."""
     if model is None or isinstance(model, Model):
         return model
-    return Model(model)
+    if not isinstance(model, (str, os.PathLike)):
+        raise ParameterTypeError(f"model: expected a Model, a URDF path or None, got {_describe(model)}")
+    try:
+        return Model(model)
+    except CpgwalkError as e:
+        # The same error, naming this function's argument instead of Model's.
+        raise type(e)(f"model: {str(e).removeprefix('urdf: ')}") from None
 
 
-def _params(params: WalkParams | str) -> WalkParams:
-    return WalkParams.preset(params) if isinstance(params, str) else params
+def _params(params: WalkParams | str, name: str = "params") -> WalkParams:
+    """The argument ``name``: walking parameters, or a preset's name."""
+    if isinstance(params, WalkParams):
+        return params
+    if not isinstance(params, str):
+        raise ParameterTypeError(f"{name}: expected a WalkParams or a preset name, got {_describe(params)}")
+    if params not in PRESETS:
+        raise InvalidParameterError(
+            f"invalid parameter `{name}` = {params!r}: not a WalkParams nor a preset ({', '.join(PRESETS)})"
+        )
+    return WalkParams.preset(params)
 
 
 def _options(
     options: EpisodeOptions | None, steps: int | None, max_time: float | None, overrides: dict[str, Any]
 ) -> dict[str, Any]:
+    if options is not None and not isinstance(options, EpisodeOptions):
+        raise ParameterTypeError(f"options: expected an EpisodeOptions or None, got {_describe(options)}")
     try:
         opts = dataclasses.replace(options or EpisodeOptions(), **overrides)
     except TypeError:
@@ -179,8 +227,10 @@ def walk(
 
 def _seed(s: Any, i: int) -> int:
     """Seed ``i`` of a list: an integer >= 0 (a float such as 1.5 is refused, not truncated)."""
-    if isinstance(s, bool) or not isinstance(s, numbers.Integral) or int(s) < 0:
-        raise InvalidParameterError(f"invalid parameter `seeds[{i}]` = {s!r}: must be an integer >= 0")
+    if isinstance(s, bool) or not isinstance(s, numbers.Integral) or not 0 <= int(s) < 2**64:
+        raise InvalidParameterError(
+            f"invalid parameter `seeds[{i}]` = {_describe(s)}: must be an integer in [0, 2**64)"
+        )
     return int(s)
 
 
@@ -206,7 +256,10 @@ def walk_many(
     from .parallel import _chunks, evaluator_for, portable_source, walk_chunk
 
     overrides.setdefault("record_links", False)
-    ps = [_params(p) for p in params]
+    for name, value in (("params", params), ("seeds", seeds)):
+        if not _is_sequence(value):
+            raise ParameterTypeError(f"{name}: expected a sequence, got {_describe(value)}")
+    ps = [_params(p, f"params[{i}]") for i, p in enumerate(params)]
     opts = _options(options, steps, max_time, overrides)
     ss = [_seed(s, i) for i, s in enumerate(seeds)]
     m = _model(model)

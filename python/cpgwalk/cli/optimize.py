@@ -334,7 +334,8 @@ def write_history_csv(history: Any, path: Path) -> Path:
 
 
 def plot_fitness(history: Any, path: Path, *, title: str = "") -> Path:
-    """Best, mean and worst fitness per generation (log scale), as a PNG (matplotlib's Agg canvas)."""
+    """Best, mean and worst fitness per generation (log scale, linear if a fitness is not positive: ``--kx 0
+    --ky 0`` scores 0), as a PNG (matplotlib's Agg canvas)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.ticker import MaxNLocator
@@ -346,7 +347,10 @@ def plot_fitness(history: Any, path: Path, *, title: str = "") -> Path:
     ax.plot(g, history.worst, color="#db4437", alpha=0.35, lw=1, label="worst of generation")
     ax.plot(g, history.mean, color="#4285f4", lw=1.2, label="mean of generation")
     ax.plot(g, history.best, color="#2ea043", lw=2, label="best so far")
-    ax.set_yscale("log")
+    values = np.concatenate([np.asarray(c, dtype=float) for c in (history.worst, history.mean, history.best)])
+    finite = values[np.isfinite(values)]
+    if finite.size and (finite > 0).all():
+        ax.set_yscale("log")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness (eq. 15, lower is better)")

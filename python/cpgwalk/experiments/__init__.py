@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import Any
 
-from ..exceptions import InvalidParameterError
+from ..exceptions import InvalidParameterError, ParameterTypeError, _describe
 from . import fig3, fig4, fig5, sec34
 from .common import Log, Perturbations, Result
 
@@ -51,9 +51,11 @@ def get(name: str) -> Experiment:
     """The experiment called ``name``.
 
     Raises:
-        InvalidParameterError: no such experiment (the message lists them).
+        InvalidParameterError: no such experiment (the message lists them). ParameterTypeError: not a str.
     """
+    if not isinstance(name, str):
+        raise ParameterTypeError(f"name: expected an experiment's name (str), got {_describe(name)}")
     try:
         return EXPERIMENTS[name]
     except KeyError:
-        raise InvalidParameterError(f"unknown experiment {name!r}: one of {', '.join(EXPERIMENTS)}") from None
+        raise InvalidParameterError(f"unknown experiment `name` = {name!r}: one of {', '.join(EXPERIMENTS)}") from None
