@@ -44,7 +44,14 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .exceptions import InvalidParameterError, MissingExtraError, ModelError, ParameterTypeError, SimulationError
+from .exceptions import (
+    InvalidParameterError,
+    MissingExtraError,
+    ModelError,
+    ParameterTypeError,
+    SimulationError,
+    _describe,
+)
 
 __all__ = [
     "BUILTIN_MODEL",
@@ -400,6 +407,6 @@ def evaluator_for(executor: Any) -> tuple[Evaluate | None, Callable[[], None]]:
         r = RayEvaluator(address)
         return r, r.close
     raise ParameterTypeError(
-        "executor must be None, 'ray', 'ray:ADDRESS', a concurrent.futures.Executor or a cpgwalk.parallel "
-        f"evaluator, got {executor!r}"
+        "executor: expected None, 'ray', 'ray:ADDRESS', a concurrent.futures.Executor or a cpgwalk.parallel "
+        f"evaluator, got {_describe(executor)}"
     )

@@ -122,8 +122,8 @@ class EpisodeOptions:
 
 
 def _is_sequence(value: Any) -> bool:
-    """A list-like argument: iterable, and neither a str, bytes nor a mapping."""
-    return isinstance(value, Iterable) and not isinstance(value, (str, bytes, dict))
+    """A list-like argument: iterable, and neither a str, bytes, a mapping nor a 0-d array."""
+    return isinstance(value, Iterable) and not isinstance(value, (str, bytes, dict)) and getattr(value, "ndim", 1) != 0
 
 
 def _push(i: int, push: Any) -> tuple[float, float, tuple[float, float, float]]:
@@ -269,7 +269,8 @@ def walk_many(
     try:
         if not hasattr(evaluator, "map"):
             raise ParameterTypeError(
-                f"walk_many needs an executor, 'ray' or a cpgwalk.parallel evaluator, got {executor!r}"
+                "executor: walk_many needs an executor, 'ray' or a cpgwalk.parallel evaluator, got "
+                f"{_describe(executor)}"
             )
         if len(ps) != len(ss):
             # The core's own check and message, before anything is sent.

@@ -121,7 +121,8 @@ fn qea_from(
         termination.target = o.get("target", None)?;
         let me: Option<i128> = o.get("max_evaluations", None)?;
         termination.max_evaluations = me.map(|m| count("max_evaluations", m)).transpose()?;
-        o.finish()?;
+        o.finish()
+            .map_err(|e| crate::errors::wrong_type(format!("qea_options: {}", e.value(extra.py()))))?;
     }
     qea.validate().map_err(core_err)?;
     Ok((qea, termination))

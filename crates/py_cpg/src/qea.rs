@@ -8,7 +8,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::conv::{self, arg};
-use crate::errors::core_err;
+use crate::errors::{core_err, renamed};
 use crate::records::{PyHistory, PyQeaResult};
 
 /// `value` as an unsigned integer, or a `ValueError` naming `name`.
@@ -204,7 +204,8 @@ impl PyQea {
     #[staticmethod]
     fn from_state_json(#[pyo3(from_py_with = arg)] state: String) -> PyResult<Self> {
         Ok(PyQea {
-            inner: Qea::from_json(&state).map_err(core_err)?,
+            // The core calls the text `state_json`, this argument is `state`.
+            inner: Qea::from_json(&state).map_err(|e| core_err(renamed(e, "state_json", "state")))?,
         })
     }
 

@@ -20,7 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ..exceptions import InvalidParameterError
+from ..exceptions import InvalidParameterError, _describe
 from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
@@ -81,7 +81,7 @@ class Condition:
 def check_count(name: str, value: int, minimum: int) -> None:
     """Raises InvalidParameterError naming ``name`` unless ``value`` is an int >= ``minimum``."""
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
+        raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {_describe(value)}")
 
 
 def trial_seeds(seed: int, trials: int) -> list[int]:
