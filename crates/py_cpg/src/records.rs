@@ -655,7 +655,7 @@ impl PyOptimizeResult {
 
 /// The `Metrics` of `values` in `Metrics::NAMES` order (the unpickler of `Metrics`).
 #[pyfunction]
-fn _metrics_from_values(values: Vec<f64>) -> PyResult<PyMetrics> {
+fn _metrics_from_values(#[pyo3(from_py_with = arg)] values: Vec<f64>) -> PyResult<PyMetrics> {
     let v: [f64; 14] = values
         .try_into()
         .map_err(|v: Vec<f64>| crate::errors::invalid(format!("Metrics needs 14 values, got {}", v.len())))?;

@@ -10,7 +10,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::wrong_type;
 use crate::params::PyWalkParams;
 use crate::records::{PyMetrics, frozen};
@@ -211,7 +211,7 @@ impl PyRollout {
 
 /// The unpickler of `Rollout`: the fields of `Rollout.__reduce__`, arrays read-only again.
 #[pyfunction]
-fn _rollout_from_fields(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<PyRollout> {
+fn _rollout_from_fields(py: Python<'_>, #[pyo3(from_py_with = arg)] d: Bound<'_, PyDict>) -> PyResult<PyRollout> {
     let np = py.import("numpy")?;
     let field = |key: &str| -> PyResult<Bound<'_, PyAny>> {
         d.get_item(key)?
