@@ -17,7 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
 
-use crate::conv;
+use crate::conv::{self, arg};
 use crate::errors::{FileError, invalid};
 use crate::params::PyWalkParams;
 
@@ -183,13 +183,13 @@ impl PyMetrics {
         Ok(d)
     }
 
-    fn __getitem__(&self, key: &str) -> PyResult<f64> {
-        self.value(key)
+    fn __getitem__(&self, #[pyo3(from_py_with = arg)] key: String) -> PyResult<f64> {
+        self.value(&key)
             .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(format!("no metric {key:?}")))
     }
 
-    fn __contains__(&self, key: &str) -> bool {
-        self.value(key).is_some()
+    fn __contains__(&self, #[pyo3(from_py_with = arg)] key: String) -> bool {
+        self.value(&key).is_some()
     }
 
     fn __len__(&self) -> usize {
@@ -599,6 +599,9 @@ impl PyOptimizeResult {
     }
 }
 
+/// The widest indent of `OptimizeResult.to_json` (each level pads every line by it).
+const MAX_INDENT: usize = 64;
+
 #[pymethods]
 impl PyOptimizeResult {
     /// The `best.json` record as a dict (non-finite numbers are `None`).
@@ -608,9 +611,14 @@ impl PyOptimizeResult {
 
     /// The `best.json` text.
     #[pyo3(signature = (indent = 2))]
-    fn to_json(&self, indent: Option<usize>) -> PyResult<String> {
+    fn to_json(&self, #[pyo3(from_py_with = arg)] indent: Option<usize>) -> PyResult<String> {
         let text = match indent {
             None => serde_json::to_string(&self.json),
+            Some(n) if n > MAX_INDENT => {
+                return Err(invalid(format!(
+                    "invalid parameter `indent` = {n}: must be in 0..={MAX_INDENT} (or None)"
+                )));
+            }
             Some(n) => {
                 let pad = vec![b' '; n];
                 let mut out = Vec::new();
@@ -624,15 +632,16 @@ impl PyOptimizeResult {
 
     /// Writes [`to_json`](Self::to_json) to `path` (`cpgwalk walk --params PATH` replays the best gait);
     /// returns the path.
-    fn save(&self, path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
+    fn save(&self, #[pyo3(from_py_with = arg)] path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
         let text = self.to_json(Some(2))? + "\n";
         // Atomically: a temporary file in the same folder, renamed, so an interrupted write leaves the
         // previous file or the new one, never half of it.
         let mut tmp = path.clone().into_os_string();
         tmp.push(".tmp");
         let tmp = std::path::PathBuf::from(tmp);
-        let fail =
-            |p: &std::path::Path, e: std::io::Error| FileError::new_err(format!("cannot write `{}`: {e}", p.display()));
+        let fail = |p: &std::path::Path, e: std::io::Error| {
+            FileError::new_err(format!("path: cannot write `{}`: {e}", p.display()))
+        };
         std::fs::write(&tmp, text).map_err(|e| fail(&tmp, e))?;
         std::fs::rename(&tmp, &path).map_err(|e| fail(&path, e))?;
         Ok(path)
@@ -652,7 +661,7 @@ impl PyOptimizeResult {
 
 /// The `Metrics` of `values` in `Metrics::NAMES` order (the unpickler of `Metrics`).
 #[pyfunction]
-fn _metrics_from_values(values: Vec<f64>) -> PyResult<PyMetrics> {
+fn _metrics_from_values(#[pyo3(from_py_with = arg)] values: Vec<f64>) -> PyResult<PyMetrics> {
     let v: [f64; Metrics::LEN] = values.try_into().map_err(|v: Vec<f64>| {
         crate::errors::invalid(format!("Metrics needs {} values, got {}", Metrics::LEN, v.len()))
     })?;
