@@ -238,8 +238,8 @@ def curves(rows: Sequence[Mapping[str, str]]) -> list[Point]:
 
 def half_survival(points: Sequence[Point], direction: int = 1) -> str:
     """The level at which the fall probability first reaches 0.5 going from the level nearest 0 in
-    ``direction`` (+1 up, -1 down), interpolated linearly; ``"> L"`` if it never does up to the last level L,
-    ``"<= L"`` if the first level already has it."""
+    ``direction`` (+1 up, -1 down), interpolated linearly; ``"> L"`` (``"< L"`` going down) if it never does up to
+    the last level L, ``"<= L"`` if the first level already has it."""
     pts = sorted((p for p in points if p.level * direction >= 0), key=lambda p: abs(p.level))
     if not any(p.level * direction > 0 for p in pts):
         return "n/a"
@@ -250,7 +250,7 @@ def half_survival(points: Sequence[Point], direction: int = 1) -> str:
             pa, pb = a.fall_probability, b.fall_probability
             x = a.level + (0.5 - pa) / (pb - pa) * (b.level - a.level)
             return f"{x:.3g}"
-    return f"> {pts[-1].level:g}"
+    return f"{'>' if direction > 0 else '<'} {pts[-1].level:g}"
 
 
 def write_curves(path: Path, points: Sequence[Point]) -> Path:
