@@ -71,7 +71,7 @@ def test_presets_hold_the_paper_values() -> None:
     assert g.ay == 5.0 and g.ax == 2.0 and g.a_tau == 4.0 and g.tau == pytest.approx(0.42)
     with pytest.raises(AttributeError):
         p.ax = 1.0  # type: ignore[misc]
-    with pytest.raises(ValueError, match="`preset`"):
+    with pytest.raises(ValueError, match="`name`"):
         PatternGenerator.preset("sec9")
 
 

@@ -129,7 +129,7 @@ def test_an_exception_in_the_objective_propagates_and_keeps_the_state() -> None:
 
 
 def test_a_non_numeric_objective_is_a_type_error() -> None:
-    with pytest.raises(TypeError, match="must return a float, got str"):
+    with pytest.raises(TypeError, match=r"expected `f` to return a real number, got .fast. \(str\)"):
         qea_minimize(lambda x: "fast", [(0.0, 1.0)])  # type: ignore[arg-type,return-value]
     # NumPy scalars and 0-d values are fine.
     r = qea_minimize(lambda x: np.float32(x[0]), [(0.0, 1.0)], generations=2)  # type: ignore[arg-type,return-value]
@@ -182,7 +182,7 @@ def test_bad_fitness_and_termination_raise_value_errors() -> None:
     with pytest.raises(ValueError, match="no generation"):
         q.result()
     for bad in ["", "{", "[]", json.dumps({"format": "cpgwalk.qea/0"})]:
-        with pytest.raises(ValueError, match="state_json"):
+        with pytest.raises(ValueError, match="`state`"):
             QEA.from_state_json(bad)
 
 

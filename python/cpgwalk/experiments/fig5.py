@@ -23,7 +23,7 @@ import numpy as np
 from ..exceptions import InvalidParameterError
 from ..optimize import DEFAULT_NAMES
 from ..parallel import backend
-from ..sim import EpisodeOptions, WalkParams
+from ..sim import EpisodeOptions, _params
 from . import optruns, render
 from .common import (
     CONFIG_JSON,
@@ -146,7 +146,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     if list(c.kys) != sorted(set(c.kys)) or len(c.kys) < 2:
         raise InvalidParameterError(f"kys must be at least two distinct values in increasing order, got {c.kys}")
     names = c.names or DEFAULT_NAMES
-    bounds = None if c.search_box is None else optruns.local_box(WalkParams.preset(c.base), names, c.search_box)
+    bounds = None if c.search_box is None else optruns.local_box(_params(c.base, "base"), names, c.search_box)
     outcomes = []
     with backend(executor) as evaluator:
         outcomes = _optimize_all(c, names, bounds, log, evaluator)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..sim import WalkParams
+from ..sim import _params
 from . import render
 from .common import (
     CONFIG_JSON,
@@ -98,8 +98,8 @@ class OnOffSpec:
 def conditions(spec: OnOffSpec, gaits: tuple[str, ...]) -> list[Condition]:
     """Each gait with the switch on, then off."""
     out = []
-    for g in gaits:
-        p = WalkParams.preset(g)
+    for i, g in enumerate(gaits):
+        p = _params(g, f"gaits[{i}]")  # a preset, or an error naming the config's field
         out.append(Condition(g, spec.on_label, p.replace(**{spec.switch: True})))
         out.append(Condition(g, spec.off_label, p.replace(**{spec.switch: False})))
     return out
