@@ -24,11 +24,21 @@ fn check_signal(name: &str, x: &[f64], dt: f64) -> Result<()> {
     if x.len() < 3 {
         return Err(Error::shape(name, "at least 3 samples", format!("({},)", x.len())));
     }
-    // Sample times must be finite, or periods and lags come out NaN.
+    // Sample times must be finite and distinct, or periods and lags come out NaN.
+    if dt < f64::MIN_POSITIVE {
+        return Err(Error::invalid(
+            "dt",
+            format!("{dt:e}"),
+            format!(
+                "too small: below {:e}, sample times lose their precision",
+                f64::MIN_POSITIVE
+            ),
+        ));
+    }
     if !((x.len() - 1) as f64 * dt).is_finite() {
         return Err(Error::invalid(
             "dt",
-            dt,
+            format!("{dt:e}"),
             format!("too large: {} samples span more seconds than a float holds", x.len()),
         ));
     }
@@ -169,6 +179,9 @@ pub fn phase_lag(a: &[f64], b: &[f64], dt: f64) -> Result<f64> {
             format!("({},)", b.len()),
         ));
     }
+    // The lag does not depend on the unit of time: computed in samples (dt = 1), so that no product of
+    // times and amplitudes underflows (dt = 1e-200 gave 0) or overflows (dt = 1e300 gave NaN).
+    let dt = 1.0;
     let c = whole_periods("a", a, dt)?;
     let (t0, t1) = (c[0], c[c.len() - 1]);
     let omega = 2.0 * PI * (c.len() - 1) as f64 / (t1 - t0);
@@ -256,5 +269,27 @@ mod tests {
                 .to_string()
                 .contains("`a`")
         );
+    }
+
+    #[test]
+    fn the_lag_does_not_depend_on_the_unit_of_time() {
+        // 400 samples, period 50 samples, b 7 samples behind a: the same lag whatever dt is.
+        let a = sine(400, 1.0, 50.0, 0.0);
+        let b = sine(400, 1.0, 50.0, 2.0 * PI * 7.0 / 50.0);
+        let lag = phase_lag(&a, &b, 1.0).unwrap();
+        for dt in [1e-300, 1e-200, 1e-3, 1e100, 1e300] {
+            assert!((phase_lag(&a, &b, dt).unwrap() - lag).abs() < 1e-12, "dt = {dt}");
+            assert!((period(&a, dt).unwrap() / dt - 50.0).abs() < 1e-9, "dt = {dt}");
+        }
+    }
+
+    #[test]
+    fn a_dt_whose_sample_times_are_not_normal_floats_is_refused() {
+        let a = sine(400, 1.0, 50.0, 0.0);
+        for dt in [5e-324, 1e-310, 1e308] {
+            for e in [period(&a, dt).unwrap_err(), phase_lag(&a, &a, dt).unwrap_err()] {
+                assert!(e.to_string().contains("`dt`"), "{e}");
+            }
+        }
     }
 }
