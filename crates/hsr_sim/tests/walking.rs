@@ -20,12 +20,17 @@ fn options() -> EpisodeOptions {
 
 /// The preset's episodes on seeds 0..seeds, each printed.
 fn run_preset(name: &str, seeds: u64) -> Vec<Rollout> {
+    run_preset_with(name, seeds, options())
+}
+
+/// [`run_preset`] with other options.
+fn run_preset_with(name: &str, seeds: u64, options: EpisodeOptions) -> Vec<Rollout> {
     let m = Arc::new(RobotModel::hsr9());
     let p = WalkParams::preset(name).unwrap();
     let specs: Vec<EpisodeSpec> = (0..seeds)
         .map(|seed| EpisodeSpec {
             params: p,
-            options: options(),
+            options: options.clone(),
             seed,
         })
         .collect();
@@ -98,12 +103,27 @@ fn sec3_2_walks_fifteen_steps_forward() {
 
 #[test]
 fn sec3_1_steps_in_place_without_falling() {
-    // No feedback: a few irregular touchdowns (not always alternating feet), no progress, no fall.
+    // No feedback: a few irregular touchdowns (not always alternating feet), no progress, no fall. Its
+    // lift-offs are brief (AZ 1 cm): the default sensor's 10 ms response smooths them above the unloading
+    // threshold, so the step count reads them only with the ideal sensor (the contact force itself). Without
+    // feedback the sensor does not change the motion: both runs are the same physics.
     let rollouts = run_preset("sec3.1", 2);
-    for r in &rollouts {
+    let ideal = run_preset_with(
+        "sec3.1",
+        2,
+        EpisodeOptions {
+            sim: hsr_sim::sim::SimParams {
+                fsr: hsr_sim::sim::Fsr::IDEAL,
+                ..Default::default()
+            },
+            ..options()
+        },
+    );
+    for (r, i) in rollouts.iter().zip(&ideal) {
         assert_stays_in_place(r, 0.005);
+        assert_eq!(r.torso_pose, i.torso_pose, "open loop: the same motion");
     }
-    assert!(rollouts.iter().any(|r| r.metrics.steps >= 1), "sec3.1 lifts its feet");
+    assert!(ideal.iter().any(|r| r.metrics.steps >= 1), "sec3.1 lifts its feet");
 }
 
 #[test]
