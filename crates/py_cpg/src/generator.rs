@@ -203,6 +203,16 @@ struct NetworkArgs<'a, 'py> {
     integrator: Option<&'a Bound<'py, PyAny>>,
 }
 
+/// [`core_err`], a numerical failure naming A_tau too: the generator's argument the network's tau come from.
+fn numerical_err(e: cpg_core::Error, a_tau: f64) -> PyErr {
+    match e {
+        cpg_core::Error::Numerical(m) => core_err(cpg_core::Error::Numerical(format!(
+            "{m}; a_tau = {a_tau:?} (tau = 0.105 a_tau s)"
+        ))),
+        other => core_err(other),
+    }
+}
+
 impl PyPatternGenerator {
     fn build(pattern: PatternParams, a_tau: f64, n: NetworkArgs<'_, '_>) -> PyResult<Self> {
         pattern.validate().map_err(core_err)?;
@@ -323,6 +333,7 @@ impl PyPatternGenerator {
         #[pyo3(from_py_with = arg)] dt: Option<f64>,
     ) -> PyResult<PyGaitTrajectory> {
         let dt = dt.unwrap_or(DEFAULT_DT);
+        let a_tau = self.a_tau;
         let inner = &mut self.inner;
         let long = duration.is_finite() && dt.is_finite() && dt > 0.0 && duration / dt >= DETACH_STEPS as f64;
         let run = if long {
@@ -330,7 +341,7 @@ impl PyPatternGenerator {
         } else {
             inner.run(duration, dt)
         }
-        .map_err(core_err)?;
+        .map_err(|e| numerical_err(e, a_tau))?;
         PyGaitTrajectory::new(py, run, dt)
     }
 
@@ -343,7 +354,10 @@ impl PyPatternGenerator {
         feed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let feed = feed.map(|f| conv::vector(f, "feed", Some(6))).transpose()?;
-        let c = self.inner.step(dt, feed.as_deref()).map_err(core_err)?;
+        let c = self
+            .inner
+            .step(dt, feed.as_deref())
+            .map_err(|e| numerical_err(e, self.a_tau))?;
         Ok(conv::pyarray1(py, c.to_array().to_vec()))
     }
 

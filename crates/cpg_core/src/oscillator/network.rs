@@ -281,8 +281,8 @@ impl MatsuokaNetwork {
             // Every number the step used, so the message names the culprit: a dt much longer than tau or
             // tau_prime, a huge u0, beta, weight or feed.
             return Err(Error::Numerical(format!(
-                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {dt}, tau = {}, \
-                 tau_prime = {}, beta = {}, u0 = {} (a step much longer than tau, or huge weights, u0 or feed)",
+                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {dt:?}, tau = {:?}, \
+                 tau_prime = {:?}, beta = {:?}, u0 = {:?} (a step much longer than tau, or huge weights, u0 or feed)",
                 s.next_u[i], s.next_v[i], params.tau, params.tau_prime, params.beta, params.u0
             )));
         }
