@@ -235,9 +235,10 @@ def test_wilson_intervals_are_the_textbook_values() -> None:
 
 def test_the_half_survival_level_is_interpolated_between_levels() -> None:
     from cpgwalk.experiments.robustness import Point, half_survival
+    from cpgwalk.experiments.stats import MeanCI
 
     def pt(level: float, falls: int) -> Point:
-        return Point("g", "as is", "push", level, 10, falls, 0.0, 1.0, 10.0, 9.0, 11.0)
+        return Point("g", "as is", "push", level, 10, falls, 0.0, 1.0, MeanCI(10, 10.0, 1.0, 9.0, 11.0))
 
     assert half_survival([pt(0, 0), pt(1, 2), pt(2, 8)]) == "1.5"
     assert half_survival([pt(0, 0), pt(1, 2)]) == "> 1"

@@ -50,7 +50,7 @@ from .common import (
     write_config,
     write_csv,
 )
-from .stats import mean_ci, wilson_interval
+from .stats import MeanCI, mean_ci, wilson_interval
 
 NAME = "robustness"
 TITLE = "Survival curves: fall probability against push, slope and roughness"
@@ -211,9 +211,7 @@ class Point:
     falls: int
     fall_lo: float
     fall_hi: float
-    steps_mean: float
-    steps_lo: float
-    steps_hi: float
+    steps: MeanCI
 
     @property
     def fall_probability(self) -> float:
@@ -231,8 +229,7 @@ def curves(rows: Sequence[Mapping[str, str]]) -> list[Point]:
                     at = [r for r in sel if float(r["level"]) == level]
                     falls = int(column(at, "fell").sum())
                     lo, hi = wilson_interval(falls, len(at))
-                    st = mean_ci(column(at, "total_steps"))
-                    out.append(Point(g, cond, axis, level, len(at), falls, lo, hi, st.mean, st.lo, st.hi))
+                    out.append(Point(g, cond, axis, level, len(at), falls, lo, hi, mean_ci(column(at, "total_steps"))))
     return out
 
 
@@ -267,9 +264,9 @@ def write_curves(path: Path, points: Sequence[Point]) -> Path:
             "fall_probability": p.fall_probability,
             "fall_ci_lo": p.fall_lo,
             "fall_ci_hi": p.fall_hi,
-            "steps_mean": p.steps_mean,
-            "steps_ci_lo": p.steps_lo,
-            "steps_ci_hi": p.steps_hi,
+            "steps_mean": p.steps.mean,
+            "steps_ci_lo": p.steps.lo,
+            "steps_ci_hi": p.steps.hi,
         }
         for p in points
     ]
@@ -309,9 +306,9 @@ def figure(path: Path, points: Sequence[Point], caption: str, max_steps: int = 1
                     label=f"{g}, {cond}",
                     **kw,
                 )
-                st = np.array([p.steps_mean for p in pts])
-                lo = np.array([p.steps_lo if math.isfinite(p.steps_lo) else p.steps_mean for p in pts])
-                hi = np.array([p.steps_hi if math.isfinite(p.steps_hi) else p.steps_mean for p in pts])
+                st = np.array([p.steps.mean for p in pts])
+                lo = np.array([p.steps.lo if math.isfinite(p.steps.lo) else p.steps.mean for p in pts])
+                hi = np.array([p.steps.hi if math.isfinite(p.steps.hi) else p.steps.mean for p in pts])
                 bottom.errorbar(x, st, yerr=[st - lo, hi - st], **kw)
         label = AXES[axis][3]
         top.set_title(f"({chr(ord('a') + k)}) fall probability: {axis}", fontsize=10)
@@ -369,7 +366,7 @@ def report(out: Path) -> Result:
             f"{p.level:g} {AXES[p.axis][2]}",
             f"{p.falls}/{p.n}",
             f"{p.fall_probability:.2f} [{p.fall_lo:.2f}, {p.fall_hi:.2f}]",
-            fmt_ci(mean_ci(column(_at(rows, p), "total_steps"))),
+            fmt_ci(p.steps),
         ]
         for p in points
     ]
@@ -443,7 +440,3 @@ def claim_sentences(halves: Sequence[Sequence[str]]) -> list[str]:
                 f"{g}, half of the trials fall as the gait is vs with the {label.split()[0]} switch off at: {pairs}."
             )
     return out
-
-
-def _at(rows: Sequence[Mapping[str, str]], p: Point) -> list[Mapping[str, str]]:
-    return [r for r in select(rows, group=p.gait, condition=p.condition, axis=p.axis) if float(r["level"]) == p.level]
