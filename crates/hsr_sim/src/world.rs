@@ -544,7 +544,10 @@ impl World {
             self.servos[k].kp *= kp[k];
             self.servos[k].effort *= strength[k];
         }
-        let (links, servos, targets) = (self.link_of_joint, self.servos, self.targets);
+        // The motors take the new gains the way they take targets; the new torque limits below.
+        let targets = self.targets;
+        self.set_targets(&targets);
+        let (links, servos) = (self.link_of_joint, self.servos);
         let qd = self.joint_velocities();
         let mb = self
             .pw
@@ -554,9 +557,6 @@ impl World {
         for k in 0..12 {
             let s = &servos[k];
             let link = mb.link_mut(links[k]).expect("link exists");
-            link.joint
-                .data
-                .set_motor_position(JointAxis::AngX, targets[k], s.kp, s.kd);
             link.joint
                 .data
                 .set_motor_max_force(JointAxis::AngX, s.model.max_torque(s.effort, s.velocity, qd[k]));
