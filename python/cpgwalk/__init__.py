@@ -41,6 +41,8 @@ from . import analysis
 from .qea import QEA, History, QeaResult, qea_minimize
 
 # --- sim ---
+# isort: split
+from .controller import Controller
 from .rollout import COMMANDED_COLUMNS, Metrics, Rollout
 from .sim import (
     PERTURBATIONS,
@@ -116,6 +118,7 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "Model",
     "Observation",
     "Simulation",
+    "Controller",
     "WalkParams",
     "walk",
     "walk_many",

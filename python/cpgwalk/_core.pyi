@@ -900,6 +900,70 @@ class Replay:
     message: str
 
 @final
+class Controller:
+    """The paper's closed loop (eqs. 9-14, 1-3, 4-8, leg IK), one control period per ``step``.
+
+    Args: ``params`` (a WalkParams or a preset name, default "walk"), ``model`` (default the built-in
+    robot), ``control_period`` s, ``stand_time`` s, ``ramp_time`` s, ``init_perturbation`` (u_i moved by
+    U(-a, a) from the ``reset`` seed).
+
+    Raises:
+        ValueError: A parameter out of range. TypeError: ``params`` of the wrong type.
+    """
+
+    def __new__(
+        cls,
+        params: WalkParams | str | None = None,
+        model: Model | None = None,
+        *,
+        control_period: float = 0.008,
+        stand_time: float = 0.5,
+        ramp_time: float = 1.0,
+        init_perturbation: float = 0.01,
+    ) -> Controller: ...
+    def reset(self, seed: int = 0) -> None:
+        """Back to time 0, standing; ``seed`` draws the oscillator's initial state as an episode's does."""
+    def step(self, sole_forces: ArrayLike, time: float | None = None) -> NDArray[np.float64]:
+        """(2, 4) sole forces, N -> (12,) servo targets, rad; ``time`` (s) if given must be the clock.
+
+        Raises:
+            ValueError: Wrong shape, non-finite forces, or ``time`` off the controller's clock.
+        """
+    def set_params(self, params: WalkParams | str) -> None:
+        """New walking parameters from the next step on; the oscillator's state is kept."""
+    @property
+    def params(self) -> WalkParams: ...
+    @property
+    def time(self) -> float:
+        """The controller's clock, s."""
+    @property
+    def control_period(self) -> float: ...
+    @property
+    def weight(self) -> float:
+        """m g of the model, N."""
+    @property
+    def u(self) -> NDArray[np.float64]: ...
+    @property
+    def v(self) -> NDArray[np.float64]: ...
+    @property
+    def outputs(self) -> NDArray[np.float64]: ...
+    @property
+    def command(self) -> NDArray[np.float64] | None:
+        """(5,) [PLX, PRX, PLZ, PRZ, PCOHY] of the last step, m."""
+    @property
+    def feed(self) -> NDArray[np.float64] | None:
+        """(6,) feedback terms of the last step."""
+    @property
+    def targets(self) -> NDArray[np.float64] | None:
+        """(12,) servo targets of the last step, rad."""
+    def stand_targets(self) -> NDArray[np.float64]:
+        """(12,) servo targets of the standing posture, rad."""
+    @property
+    def reach_clamps(self) -> int: ...
+    @property
+    def limit_clamps(self) -> int: ...
+
+@final
 class Simulation:
     """The robot on flat ground, stepped one control period at a time.
 

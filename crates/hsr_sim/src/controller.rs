@@ -87,7 +87,23 @@ pub struct Tick {
     pub targets: [f64; 12],
 }
 
-/// The CPG controller of one episode.
+/// The initial inner state of an episode's network: the documented initial state with each u_i moved by
+/// U(-`init_perturbation`, `init_perturbation`) from `seed` (random stream 3); `None` for no perturbation
+/// (the documented state itself).
+pub fn initial_u(seed: u64, init_perturbation: f64) -> Option<[f64; 6]> {
+    if init_perturbation > 0.0 {
+        let mut rng = crate::random::Random::new(seed, 3);
+        let (u, _) = cpg_core::oscillator::default_initial_state(6);
+        Some(std::array::from_fn(|i| u[i] + init_perturbation * rng.symmetric()))
+    } else {
+        None
+    }
+}
+
+/// The CPG controller: the paper's loop from sole forces to servo targets, one control tick at a time.
+/// cpgwalk's episode ([`crate::episode`]) drives it; so can any other simulator or a robot (the Python
+/// `cpgwalk.Controller`).
+#[derive(Debug, Clone)]
 pub struct CpgController {
     network: MatsuokaNetwork,
     params: WalkParams,
@@ -134,6 +150,62 @@ impl CpgController {
             reach_clamps: 0,
             limit_clamps: 0,
         })
+    }
+
+    /// Back to the start of an episode: time 0, no clamps counted, the network at its documented initial
+    /// state, or with the inner state `initial_u` if given ([`initial_u`]).
+    pub fn reset(&mut self, initial_u: Option<[f64; 6]>) -> Result<()> {
+        self.network.reset();
+        if let Some(u) = initial_u {
+            self.network.set_state(&u, &[0.0; 6])?;
+        }
+        self.time = 0.0;
+        self.reach_clamps = 0;
+        self.limit_clamps = 0;
+        Ok(())
+    }
+
+    /// Replaces the walking parameters from the next tick on, keeping the network's state (u, v): the
+    /// parameters may change while walking (the CPG-modulating environment does so every tick).
+    /// Errors: invalid parameters (the controller is unchanged).
+    pub fn set_params(&mut self, params: &WalkParams) -> Result<()> {
+        params.validate()?;
+        if params.a_tau != self.params.a_tau
+            || params.variant != self.params.variant
+            || params.beta != self.params.beta
+            || params.u0 != self.params.u0
+        {
+            let mut network = params.network()?;
+            network.set_state(self.network.u(), self.network.v())?;
+            self.network = network;
+        }
+        self.params = *params;
+        Ok(())
+    }
+
+    /// The walking parameters in use.
+    pub fn params(&self) -> &WalkParams {
+        &self.params
+    }
+
+    /// The Matsuoka network (its state u, v and outputs).
+    pub fn network(&self) -> &MatsuokaNetwork {
+        &self.network
+    }
+
+    /// Time since the reset, s: the sum of the ticks' durations.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The start-up timing.
+    pub fn startup(&self) -> &StartUp {
+        &self.startup
+    }
+
+    /// The body weight m g the feedback divides the sole forces by, N.
+    pub fn weight(&self) -> f64 {
+        self.weight
     }
 
     /// The servo targets of the standing posture of this gait (no clamping counted).

@@ -23,7 +23,9 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use crate::clearance::ClearanceTracker;
-use crate::controller::{CpgController, StartUp};
+use cpg_core::generator::GaitCommand;
+
+use crate::controller::{CpgController, StartUp, Tick, initial_u};
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::RobotModel;
 use crate::params::WalkParams;
@@ -534,6 +536,391 @@ struct FootState {
     unloaded_since: f64,
 }
 
+/// What drives the robot in an [`Episode`] tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive {
+    /// The CPG controller (the paper's closed loop).
+    Cpg,
+    /// These servo targets, rad, in place of the controller (which then does not tick): for end-to-end
+    /// policies. The rollout's oscillator, command and feed rows repeat the controller's last ones.
+    Targets([f64; 12]),
+}
+
+/// One episode, a control tick at a time: the state machine of [`run_episode`], which an environment
+/// (`cpgwalk.envs`) steps from outside, changing the controller's parameters or driving the servos itself
+/// between ticks. The record, step detection, end conditions and metrics are the same as
+/// [`run_episode`]'s, which is this loop run to its end.
+pub struct Episode {
+    model: Arc<RobotModel>,
+    options: EpisodeOptions,
+    sim: Simulation,
+    ctl: CpgController,
+    dt: f64,
+    commanded_speed: f64,
+    weight: f64,
+    up_true: Vector3<f64>,
+    pushes: Vec<Push>,
+    p0: Vector3<f64>,
+    yaw0: f64,
+    fwd: Vector3<f64>,
+    left: Vector3<f64>,
+    z0: f64,
+    n_max: usize,
+    ticks: usize,
+    r: Rollout,
+    feet: [FootState; 2],
+    steps: u32,
+    forces: [[f64; 4]; 2],
+    perr_sum: f64,
+    perr_max: f64,
+    last_pose: nalgebra::Isometry3<f64>,
+    pushing: bool,
+    walking_from: f64,
+    last_step_time: f64,
+    tilt: f64,
+    last_tick: Option<Tick>,
+    clearance: ClearanceTracker,
+    end: Option<EndReason>,
+}
+
+/// The heading (yaw) of a pose's x axis, rad.
+fn heading(p: &nalgebra::Isometry3<f64>) -> f64 {
+    let x = p.rotation * Vector3::x();
+    x.y.atan2(x.x)
+}
+
+impl Episode {
+    /// The episode of `params` on `model` with `options` at its start (standing, t = 0); `seed` drives every
+    /// random element. Errors only for invalid inputs.
+    pub fn new(model: &Arc<RobotModel>, params: &WalkParams, options: &EpisodeOptions, seed: u64) -> Result<Self> {
+        params.validate()?;
+        options.validate()?;
+        let mut sp = options.sim;
+        // The episode stands at Zc: a Zc beyond the leg's reach is named as such, not as a standing height.
+        model.legs.crouch(params.pattern.zc_m(), "zc_m")?;
+        sp.stand_height = params.pattern.zc_m();
+        let mut sim = Simulation::new(model.clone(), sp)?;
+        sim.reset(seed)?;
+        let dt = sp.control_period;
+        // A network that does not oscillate commands no motion.
+        let commanded_speed = params.commanded_gait(dt).map(|g| g.speed).unwrap_or(0.0);
+        let initial_u = initial_u(seed, options.init_perturbation);
+        let ctl = CpgController::new(model, params, options.startup, initial_u)?;
+        // Touchdown thresholds are fractions of the weight the feet carry: the robot's and its payload's.
+        let weight = (model.total_mass() + sp.world.payload) * 9.81;
+        let mut pushes = options.pushes.clone();
+        if let Some(rp) = &options.random_pushes {
+            pushes.extend(rp.draw(seed));
+        }
+        pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
+
+        let start = sim.world().root_pose();
+        let p0 = start.translation.vector;
+        let yaw0 = heading(&start);
+        let n_max = options.max_ticks();
+        let r = Rollout {
+            link_names: model.links.iter().map(|l| l.name.clone()).collect(),
+            model_path: model.source.clone(),
+            t1_limit: (n_max as f64 * dt - options.startup.stand_time).max(0.0),
+            conditions: crate::rollout::Conditions {
+                drawn: Some(sim.drawn().clone()),
+                slope: sp.world.slope,
+                payload: sp.world.payload,
+                initial_u: initial_u.unwrap_or_else(|| {
+                    let (u, _) = cpg_core::oscillator::default_initial_state(6);
+                    std::array::from_fn(|i| u[i])
+                }),
+            },
+            ..Default::default()
+        };
+        // Early ends: the time of the last step (or the end of the ramp).
+        let walking_from = options.startup.stand_time + options.startup.ramp_time;
+        let clearance = ClearanceTracker::new(model, &sim.world().body_poses(), options.startup.stand_time);
+        let forces = sim.sole_forces();
+        Ok(Episode {
+            model: model.clone(),
+            options: options.clone(),
+            dt,
+            commanded_speed,
+            weight,
+            up_true: sp.world.up(),
+            pushes,
+            p0,
+            yaw0,
+            fwd: Vector3::new(yaw0.cos(), yaw0.sin(), 0.0),
+            left: Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0),
+            z0: p0.z,
+            n_max,
+            ticks: 0,
+            r,
+            feet: [FootState {
+                loaded: true,
+                unloaded_since: 0.0,
+            }; 2],
+            steps: 0,
+            forces,
+            perr_sum: 0.0,
+            perr_max: 0.0,
+            last_pose: start,
+            pushing: false,
+            walking_from,
+            last_step_time: walking_from,
+            tilt: 0.0,
+            last_tick: None,
+            clearance,
+            end: None,
+            sim,
+            ctl,
+        })
+    }
+
+    /// One control tick driven by `drive`; returns why the episode ended if it ended now or before (an
+    /// ended episode does not step again).
+    pub fn step(&mut self, drive: Drive) -> Option<EndReason> {
+        if self.end.is_some() {
+            return self.end;
+        }
+        if self.ticks >= self.n_max {
+            self.end = Some(EndReason::TimeLimit);
+            return self.end;
+        }
+        self.end = self.tick(drive);
+        self.ticks += 1;
+        if self.end.is_none() && self.ticks >= self.n_max {
+            self.end = Some(EndReason::TimeLimit);
+        }
+        self.end
+    }
+
+    fn tick(&mut self, drive: Drive) -> Option<EndReason> {
+        let options = &self.options;
+        let tick = match drive {
+            Drive::Cpg => match self.ctl.tick(self.dt, &self.forces) {
+                Ok(t) => t,
+                Err(_) => return Some(EndReason::NumericalFailure),
+            },
+            Drive::Targets(q) => {
+                if !q.iter().all(|x| x.is_finite()) {
+                    return Some(EndReason::NumericalFailure);
+                }
+                let mut t = self.last_tick.unwrap_or(Tick {
+                    outputs: [0.0; 6],
+                    command: GaitCommand::default(),
+                    feed: [0.0; 6],
+                    targets: q,
+                });
+                t.targets = q;
+                t
+            }
+        };
+        self.last_tick = Some(tick);
+        // Pushes active during this tick.
+        let t_now = self.sim.time();
+        let push: Vector3<f64> = self
+            .pushes
+            .iter()
+            .filter(|p| t_now >= p.time && t_now < p.time + p.duration)
+            .map(|p| Vector3::from(p.force))
+            .sum();
+        if self.pushing {
+            self.sim.world_mut().clear_forces();
+        }
+        self.pushing = push != Vector3::zeros();
+        if self.pushing {
+            self.sim.world_mut().add_root_force(&push);
+        }
+        let obs = match self.sim.step(&tick.targets) {
+            Ok(o) => o,
+            Err(_) => return Some(EndReason::NumericalFailure),
+        };
+        let (vmax, _) = self.sim.world().health();
+        if vmax > options.max_speed {
+            return Some(EndReason::NumericalFailure);
+        }
+        self.forces = obs.sole_forces;
+        let forces = self.forces;
+        let pose = obs.torso_pose;
+        self.last_pose = pose;
+        let p = pose.translation.vector;
+        let perr = (p - self.p0).dot(&self.left);
+        if obs.time > options.startup.stand_time + 1e-12 {
+            self.perr_sum += perr.abs();
+        }
+        self.perr_max = self.perr_max.max(perr.abs());
+        self.clearance
+            .observe(&self.model, obs.time, &self.sim.world().body_poses());
+
+        let r = &mut self.r;
+        r.time.push(obs.time);
+        r.oscillator.push(tick.outputs);
+        r.commanded.push(tick.command.to_array());
+        r.joint_targets.push(tick.targets);
+        r.joint_angles.push(obs.joint_angles);
+        r.sole_forces.push(forces);
+        r.ankle_positions
+            .push(self.sim.ankle_positions().map(|a| [a.x, a.y, a.z]));
+        r.torso_pose.push(pose7(&pose));
+        r.perr.push(perr);
+        if options.record_links {
+            r.link_poses.push(self.sim.link_poses().iter().map(pose7).collect());
+        }
+
+        // Touchdowns.
+        for (f, foot_forces) in forces.iter().enumerate() {
+            let load = foot_forces.iter().sum::<f64>() / self.weight;
+            let s = &mut self.feet[f];
+            if s.loaded && load < options.touchdown.off {
+                s.loaded = false;
+                s.unloaded_since = obs.time;
+            } else if !s.loaded && load > options.touchdown.on {
+                s.loaded = true;
+                if obs.time - s.unloaded_since >= options.touchdown.min_swing {
+                    self.steps += 1;
+                    self.last_step_time = obs.time;
+                    let poses = self.sim.world().body_poses();
+                    let c = (0..4)
+                        .map(|k| self.model.sensor_point(&poses, f, k))
+                        .sum::<Vector3<f64>>()
+                        / 4.0;
+                    r.steps.push(StepEvent {
+                        time: obs.time,
+                        foot: f,
+                        position: [c.x, c.y, c.z],
+                    });
+                }
+            }
+        }
+        // End conditions (the tilt from the true vertical, which a slope tilts away from the ground's z).
+        let up = pose.rotation * Vector3::z();
+        let tilt = up.dot(&self.up_true).clamp(-1.0, 1.0).acos();
+        let last_tilt = std::mem::replace(&mut self.tilt, tilt);
+        if p.z < options.fall_height * self.z0 || tilt > options.fall_tilt {
+            return Some(EndReason::Fall);
+        }
+        if self.steps >= options.max_steps {
+            return Some(EndReason::Steps);
+        }
+        if let Some(e) = &options.early_stop {
+            if tilt > e.falling_tilt && tilt > last_tilt {
+                return Some(EndReason::Falling);
+            }
+            if obs.time - self.last_step_time.max(self.walking_from) > e.no_step_time + 1e-9 {
+                return Some(EndReason::Stalled);
+            }
+        }
+        None
+    }
+
+    /// Why the episode ended (`None` while it runs).
+    pub fn end_reason(&self) -> Option<EndReason> {
+        self.end
+    }
+
+    /// The simulation (its world, time and sensors).
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The CPG controller.
+    pub fn controller(&self) -> &CpgController {
+        &self.ctl
+    }
+
+    /// The CPG controller, to change its parameters between ticks ([`CpgController::set_params`]).
+    pub fn controller_mut(&mut self) -> &mut CpgController {
+        &mut self.ctl
+    }
+
+    /// What the last tick computed (`None` before the first).
+    pub fn last_tick(&self) -> Option<&Tick> {
+        self.last_tick.as_ref()
+    }
+
+    /// The options the episode runs with.
+    pub fn options(&self) -> &EpisodeOptions {
+        &self.options
+    }
+
+    /// Control ticks simulated.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// Steps counted so far.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// The sole forces of the last tick (what the controller reads next), N, `[foot][corner]`.
+    pub fn sole_forces(&self) -> &[[f64; 4]; 2] {
+        &self.forces
+    }
+
+    /// The torso's tilt from the true vertical after the last tick, rad.
+    pub fn tilt(&self) -> f64 {
+        self.tilt
+    }
+
+    /// Displacement of the hip centre along the initial heading since the start, m; and its signed
+    /// lateral offset from the walking line (Perr, + left), m. Both 0 before the first tick.
+    pub fn progress(&self) -> (f64, f64) {
+        let d = self.last_pose.translation.vector - self.p0;
+        (d.dot(&self.fwd), d.dot(&self.left))
+    }
+
+    /// The record so far (its metrics are set by [`Episode::finish`]).
+    pub fn rollout(&self) -> &Rollout {
+        &self.r
+    }
+
+    /// The record with its end reason and metrics; an episode that has not ended is recorded as ended by
+    /// its time limit at this tick.
+    pub fn finish(self) -> Rollout {
+        let options = &self.options;
+        let end = self.end.unwrap_or(EndReason::TimeLimit);
+        let mut r = self.r;
+        let t_end = r.time.last().copied().unwrap_or(0.0);
+        let last_pose = self.last_pose;
+        let finite_pose = last_pose.translation.vector.iter().all(|x| x.is_finite());
+        let (distance, drift) = if finite_pose {
+            let d = (last_pose.translation.vector - self.p0).dot(&self.fwd);
+            let mut dy = heading(&last_pose) - self.yaw0;
+            dy = (dy + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            (d, dy)
+        } else {
+            (0.0, 0.0)
+        };
+        let t1 = (t_end - options.startup.stand_time).max(0.0);
+        let mean_speed = if t1 > 0.0 { distance / t1 } else { 0.0 };
+        let perr_sum = if self.perr_sum.is_finite() { self.perr_sum } else { 0.0 };
+        let commanded_speed = self.commanded_speed;
+        r.metrics = Metrics {
+            steps: self.steps.min(options.max_steps),
+            t1,
+            distance,
+            t1_over_d: if t1 > 0.0 { t1 / distance.max(0.01 * t1) } else { 0.0 },
+            mean_speed,
+            perr_sum,
+            perr_max: if self.perr_max.is_finite() { self.perr_max } else { 0.0 },
+            heading_drift: drift,
+            commanded_speed,
+            speed_ratio: if commanded_speed > 0.0 {
+                mean_speed / commanded_speed
+            } else {
+                0.0
+            },
+            duration: t_end,
+            ik_reach_clamps: self.ctl.reach_clamps,
+            ik_limit_clamps: self.ctl.limit_clamps,
+            torque_limited_steps: self.sim.world().torque_limited_steps(),
+            foot_clearance_min: self.clearance.min(),
+        };
+        r.end_reason = Some(end);
+        r.pushes = self.pushes;
+        r
+    }
+}
+
 /// Runs one episode of `params` on `model` with `options`; `seed` drives every random element.
 ///
 /// Errors only for invalid inputs; a simulation that blows up ends with
@@ -556,219 +943,7 @@ pub fn run_episode(
     options: &EpisodeOptions,
     seed: u64,
 ) -> Result<Rollout> {
-    params.validate()?;
-    options.validate()?;
-    let mut sp = options.sim;
-    // The episode stands at Zc: a Zc beyond the leg's reach is named as such, not as a standing height.
-    model.legs.crouch(params.pattern.zc_m(), "zc_m")?;
-    sp.stand_height = params.pattern.zc_m();
-    let mut sim = Simulation::new(model.clone(), sp)?;
-    sim.reset(seed)?;
-    let dt = sp.control_period;
-    // A network that does not oscillate commands no motion.
-    let commanded_speed = params.commanded_gait(dt).map(|g| g.speed).unwrap_or(0.0);
-    let mut rng = Random::new(seed, 3);
-    let initial_u = if options.init_perturbation > 0.0 {
-        let (u, _) = cpg_core::oscillator::default_initial_state(6);
-        Some(std::array::from_fn(|i| {
-            u[i] + options.init_perturbation * rng.symmetric()
-        }))
-    } else {
-        None
-    };
-    let mut ctl = CpgController::new(model, params, options.startup, initial_u)?;
-    // Touchdown thresholds are fractions of the weight the feet carry: the robot's and its payload's.
-    let weight = (model.total_mass() + sp.world.payload) * 9.81;
-    let up_true = sp.world.up();
-    let mut pushes = options.pushes.clone();
-    if let Some(rp) = &options.random_pushes {
-        pushes.extend(rp.draw(seed));
-    }
-    pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
-
-    let start = sim.world().root_pose();
-    let p0 = start.translation.vector;
-    let heading = |p: &nalgebra::Isometry3<f64>| {
-        let x = p.rotation * Vector3::x();
-        x.y.atan2(x.x)
-    };
-    let yaw0 = heading(&start);
-    let fwd = Vector3::new(yaw0.cos(), yaw0.sin(), 0.0);
-    let left = Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0);
-    let z0 = p0.z;
-
-    let n_max = options.max_ticks();
-    let mut r = Rollout {
-        link_names: model.links.iter().map(|l| l.name.clone()).collect(),
-        model_path: model.source.clone(),
-        t1_limit: (n_max as f64 * dt - options.startup.stand_time).max(0.0),
-        conditions: crate::rollout::Conditions {
-            drawn: Some(sim.drawn().clone()),
-            slope: sp.world.slope,
-            payload: sp.world.payload,
-            initial_u: initial_u.unwrap_or_else(|| {
-                let (u, _) = cpg_core::oscillator::default_initial_state(6);
-                std::array::from_fn(|i| u[i])
-            }),
-        },
-        ..Default::default()
-    };
-    let mut feet = [FootState {
-        loaded: true,
-        unloaded_since: 0.0,
-    }; 2];
-    let mut steps: u32 = 0;
-    let mut forces = sim.sole_forces();
-    let mut perr_sum = 0.0;
-    let mut perr_max: f64 = 0.0;
-    let mut end = EndReason::TimeLimit;
-    let mut last_pose = start;
-    let mut pushing = false;
-    // Early ends: the time of the last step (or the end of the ramp), and the last tick's tilt.
-    let walking_from = options.startup.stand_time + options.startup.ramp_time;
-    let mut last_step_time = walking_from;
-    let mut last_tilt = 0.0_f64;
-    let mut clearance = ClearanceTracker::new(model, &sim.world().body_poses(), options.startup.stand_time);
-
-    for _ in 0..n_max {
-        let tick = match ctl.tick(dt, &forces) {
-            Ok(t) => t,
-            Err(_) => {
-                end = EndReason::NumericalFailure;
-                break;
-            }
-        };
-        // Pushes active during this tick.
-        let t_now = sim.time();
-        let push: Vector3<f64> = pushes
-            .iter()
-            .filter(|p| t_now >= p.time && t_now < p.time + p.duration)
-            .map(|p| Vector3::from(p.force))
-            .sum();
-        if pushing {
-            sim.world_mut().clear_forces();
-        }
-        pushing = push != Vector3::zeros();
-        if pushing {
-            sim.world_mut().add_root_force(&push);
-        }
-        let obs = match sim.step(&tick.targets) {
-            Ok(o) => o,
-            Err(_) => {
-                end = EndReason::NumericalFailure;
-                break;
-            }
-        };
-        let (vmax, _) = sim.world().health();
-        if vmax > options.max_speed {
-            end = EndReason::NumericalFailure;
-            break;
-        }
-        forces = obs.sole_forces;
-        let pose = obs.torso_pose;
-        last_pose = pose;
-        let p = pose.translation.vector;
-        let perr = (p - p0).dot(&left);
-        if obs.time > options.startup.stand_time + 1e-12 {
-            perr_sum += perr.abs();
-        }
-        perr_max = perr_max.max(perr.abs());
-        clearance.observe(model, obs.time, &sim.world().body_poses());
-
-        r.time.push(obs.time);
-        r.oscillator.push(tick.outputs);
-        r.commanded.push(tick.command.to_array());
-        r.joint_targets.push(tick.targets);
-        r.joint_angles.push(obs.joint_angles);
-        r.sole_forces.push(forces);
-        r.ankle_positions.push(sim.ankle_positions().map(|a| [a.x, a.y, a.z]));
-        r.torso_pose.push(pose7(&pose));
-        r.perr.push(perr);
-        if options.record_links {
-            r.link_poses.push(sim.link_poses().iter().map(pose7).collect());
-        }
-
-        // Touchdowns.
-        for f in 0..2 {
-            let load = forces[f].iter().sum::<f64>() / weight;
-            let s = &mut feet[f];
-            if s.loaded && load < options.touchdown.off {
-                s.loaded = false;
-                s.unloaded_since = obs.time;
-            } else if !s.loaded && load > options.touchdown.on {
-                s.loaded = true;
-                if obs.time - s.unloaded_since >= options.touchdown.min_swing {
-                    steps += 1;
-                    last_step_time = obs.time;
-                    let poses = sim.world().body_poses();
-                    let c = (0..4).map(|k| model.sensor_point(&poses, f, k)).sum::<Vector3<f64>>() / 4.0;
-                    r.steps.push(StepEvent {
-                        time: obs.time,
-                        foot: f,
-                        position: [c.x, c.y, c.z],
-                    });
-                }
-            }
-        }
-        // End conditions (the tilt from the true vertical, which a slope tilts away from the ground's z).
-        let up = pose.rotation * Vector3::z();
-        let tilt = up.dot(&up_true).clamp(-1.0, 1.0).acos();
-        if p.z < options.fall_height * z0 || tilt > options.fall_tilt {
-            end = EndReason::Fall;
-            break;
-        }
-        if steps >= options.max_steps {
-            end = EndReason::Steps;
-            break;
-        }
-        if let Some(e) = &options.early_stop {
-            if tilt > e.falling_tilt && tilt > last_tilt {
-                end = EndReason::Falling;
-                break;
-            }
-            if obs.time - last_step_time.max(walking_from) > e.no_step_time + 1e-9 {
-                end = EndReason::Stalled;
-                break;
-            }
-        }
-        last_tilt = tilt;
-    }
-
-    let t_end = r.time.last().copied().unwrap_or(0.0);
-    let finite_pose = last_pose.translation.vector.iter().all(|x| x.is_finite());
-    let (distance, drift) = if finite_pose {
-        let d = (last_pose.translation.vector - p0).dot(&fwd);
-        let mut dy = heading(&last_pose) - yaw0;
-        dy = (dy + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-        (d, dy)
-    } else {
-        (0.0, 0.0)
-    };
-    let t1 = (t_end - options.startup.stand_time).max(0.0);
-    let mean_speed = if t1 > 0.0 { distance / t1 } else { 0.0 };
-    let perr_sum = if perr_sum.is_finite() { perr_sum } else { 0.0 };
-    r.metrics = Metrics {
-        steps: steps.min(options.max_steps),
-        t1,
-        distance,
-        t1_over_d: if t1 > 0.0 { t1 / distance.max(0.01 * t1) } else { 0.0 },
-        mean_speed,
-        perr_sum,
-        perr_max: if perr_max.is_finite() { perr_max } else { 0.0 },
-        heading_drift: drift,
-        commanded_speed,
-        speed_ratio: if commanded_speed > 0.0 {
-            mean_speed / commanded_speed
-        } else {
-            0.0
-        },
-        duration: t_end,
-        ik_reach_clamps: ctl.reach_clamps,
-        ik_limit_clamps: ctl.limit_clamps,
-        torque_limited_steps: sim.world().torque_limited_steps(),
-        foot_clearance_min: clearance.min(),
-    };
-    r.end_reason = Some(end);
-    r.pushes = pushes;
-    Ok(r)
+    let mut e = Episode::new(model, params, options, seed)?;
+    while e.step(Drive::Cpg).is_none() {}
+    Ok(e.finish())
 }

@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod analysis;
+mod controller;
 mod conv;
 mod errors;
 mod evaluator;
@@ -36,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     sim::register(m)?;
     simulation::register(m)?;
+    controller::register(m)?;
     optimize::register(m)?;
     evaluator::register(m)?;
     Ok(())

@@ -1,0 +1,223 @@
+//! The `Controller` class: the paper's closed loop as an object, for any simulator or robot.
+
+use hsr_sim::controller::{CpgController, StartUp, Tick, initial_u};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::conv::{self, arg};
+use crate::errors::{invalid, sim_err, wrong_type};
+use crate::model::{PyModel, model_arg};
+use crate::params::PyWalkParams;
+
+/// The walking parameters of argument `name`: a `WalkParams` or a preset's name.
+pub(crate) fn params_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<PyWalkParams> {
+    if let Ok(p) = obj.cast::<PyWalkParams>() {
+        return Ok(p.get().clone());
+    }
+    if let Ok(s) = obj.extract::<String>() {
+        return hsr_sim::params::WalkParams::preset(&s)
+            .map(PyWalkParams::from)
+            .map_err(|e| invalid(format!("invalid parameter `{name}` = {s:?}: {e}")));
+    }
+    Err(wrong_type(format!(
+        "{name}: expected a WalkParams or a preset name, got {}",
+        conv::describe(obj)
+    )))
+}
+
+/// The CPG controller of the paper: sole forces -> feedback (eqs. 9-14) -> Matsuoka network (eqs. 1-3) ->
+/// pattern generator (eqs. 4-8) -> leg IK -> servo targets, one control period per `step`. cpgwalk's own
+/// episode runs this same Rust controller, so driving a `Simulation` with it reproduces `cpgwalk.walk`
+/// bit for bit.
+///
+/// Arguments: `params` (a `WalkParams` or a preset name), `model` (the robot whose legs and joint limits the
+/// IK uses; default the built-in robot), `control_period` s (8 ms, the paper's), `stand_time` s and
+/// `ramp_time` s (the start-up: standing, then amplitudes ramped from 0 to 1), `init_perturbation` (each
+/// oscillator inner state u_i starts moved by U(-a, a) drawn from the `reset` seed, as in an episode).
+#[pyclass(name = "Controller", module = "cpgwalk._core")]
+pub struct PyController {
+    inner: CpgController,
+    control_period: f64,
+    init_perturbation: f64,
+    last: Option<Tick>,
+}
+
+fn vec6(x: &[f64]) -> Vec<f64> {
+    x.to_vec()
+}
+
+#[pymethods]
+impl PyController {
+    #[new]
+    #[pyo3(signature = (params = None, model = None, *, control_period = 0.008, stand_time = 0.5, ramp_time = 1.0, init_perturbation = 0.01))]
+    fn new(
+        params: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
+        #[pyo3(from_py_with = arg)] control_period: f64,
+        #[pyo3(from_py_with = arg)] stand_time: f64,
+        #[pyo3(from_py_with = arg)] ramp_time: f64,
+        #[pyo3(from_py_with = arg)] init_perturbation: f64,
+    ) -> PyResult<Self> {
+        let p = match params {
+            Some(p) if !p.is_none() => params_arg(p, "params")?,
+            _ => PyWalkParams::from(hsr_sim::params::WalkParams::default()),
+        };
+        if !(control_period.is_finite() && control_period > 0.0 && control_period <= 1.0) {
+            return Err(invalid(format!(
+                "invalid parameter `control_period` = {control_period}: must be in (0, 1] s"
+            )));
+        }
+        if !(init_perturbation.is_finite() && init_perturbation >= 0.0) {
+            return Err(invalid(format!(
+                "invalid parameter `init_perturbation` = {init_perturbation}: must be finite and >= 0"
+            )));
+        }
+        let startup = StartUp { stand_time, ramp_time };
+        let m = model_arg(model.as_ref());
+        let inner = CpgController::new(&m, &p.inner, startup, initial_u(0, init_perturbation)).map_err(sim_err)?;
+        Ok(PyController {
+            inner,
+            control_period,
+            init_perturbation,
+            last: None,
+        })
+    }
+
+    /// Back to the start (time 0, standing); `seed` draws the oscillator's initial state as an episode of
+    /// that seed does.
+    #[pyo3(signature = (seed = 0))]
+    fn reset(&mut self, #[pyo3(from_py_with = arg)] seed: u64) -> PyResult<()> {
+        self.inner
+            .reset(initial_u(seed, self.init_perturbation))
+            .map_err(sim_err)?;
+        self.last = None;
+        Ok(())
+    }
+
+    /// One control period: reads the (2, 4) sole forces, N (feet left, right x the four corners, as
+    /// `Simulation.sole_forces`), and returns the (12,) servo targets, rad, to hold until the next step.
+    /// `time` (s since `reset`), if given, is when the forces were read: it must be the controller's own
+    /// clock (`time`) within half a control period, a check that the caller steps once per period.
+    #[pyo3(signature = (sole_forces, time = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        sole_forces: &Bound<'py, PyAny>,
+        #[pyo3(from_py_with = arg)] time: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (f, _) = conv::shaped(sole_forces, "sole_forces", &[Some(2), Some(4)])?;
+        conv::finite("sole_forces", &f)?;
+        let forces = [[f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]]];
+        if let Some(t) = time {
+            let clock = self.inner.time();
+            if !t.is_finite() || (t - clock).abs() > 0.5 * self.control_period {
+                return Err(invalid(format!(
+                    "invalid parameter `time` = {t}: the controller's clock is {clock} s and it steps once per control period ({} s)",
+                    self.control_period
+                )));
+            }
+        }
+        let tick = self.inner.tick(self.control_period, &forces).map_err(sim_err)?;
+        self.last = Some(tick);
+        Ok(conv::pyarray1(py, tick.targets.to_vec()))
+    }
+
+    /// Replaces the walking parameters from the next step on, keeping the oscillator's state.
+    fn set_params(&mut self, params: &Bound<'_, PyAny>) -> PyResult<()> {
+        let p = params_arg(params, "params")?;
+        self.inner.set_params(&p.inner).map_err(sim_err)
+    }
+
+    /// The walking parameters in use.
+    #[getter]
+    fn params(&self) -> PyWalkParams {
+        PyWalkParams::from(*self.inner.params())
+    }
+
+    /// The controller's clock, s since `reset` (one control period per step).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// Control period, s.
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.control_period
+    }
+
+    /// Body weight m g of the model, N: the feedback divides the sole forces by it.
+    #[getter]
+    fn weight(&self) -> f64 {
+        self.inner.weight()
+    }
+
+    /// (6,) oscillator inner states u_i now.
+    #[getter]
+    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::pyarray1(py, vec6(self.inner.network().u()))
+    }
+
+    /// (6,) oscillator adaptation states v_i now.
+    #[getter]
+    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::pyarray1(py, vec6(self.inner.network().v()))
+    }
+
+    /// (6,) oscillator outputs o_i = max(u_i, 0) now.
+    #[getter]
+    fn outputs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::pyarray1(py, vec6(self.inner.network().outputs()))
+    }
+
+    /// (5,) the last step's commanded trajectories `[PLX, PRX, PLZ, PRZ, PCOHY]`, m (ramped); `None`
+    /// before the first step.
+    #[getter]
+    fn command<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.last.map(|t| conv::pyarray1(py, t.command.to_array().to_vec()))
+    }
+
+    /// (6,) the last step's feedback terms fed to the neurons (eqs. 9-14, ramped; zero without feedback);
+    /// `None` before the first step.
+    #[getter]
+    fn feed<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.last.map(|t| conv::pyarray1(py, t.feed.to_vec()))
+    }
+
+    /// (12,) the last step's servo targets, rad; `None` before the first step.
+    #[getter]
+    fn targets<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.last.map(|t| conv::pyarray1(py, t.targets.to_vec()))
+    }
+
+    /// (12,) servo targets of the gait's standing posture (ankles below the hips at Zc), rad.
+    fn stand_targets<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::pyarray1(py, self.inner.stand_targets().to_vec())
+    }
+
+    /// Ankle targets moved onto the leg's reachable shell since `reset`.
+    #[getter]
+    fn reach_clamps(&self) -> u64 {
+        self.inner.reach_clamps
+    }
+
+    /// Joint targets clamped into the joint limits since `reset`.
+    #[getter]
+    fn limit_clamps(&self) -> u64 {
+        self.inner.limit_clamps
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Controller(time={:.4}, control_period={}, feedback={})",
+            self.inner.time(),
+            self.control_period,
+            self.inner.params().feedback
+        )
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyController>()?;
+    Ok(())
+}
