@@ -14,8 +14,8 @@ echo "== rust: tests (release profile: the physics tests simulate seconds of wal
 cargo test --release
 cargo bench --no-run
 
-echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench and ray extras"
-python -m pip install --quiet -e ".[dev,viz,bench,ray]"
+echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench, ray and gym extras"
+python -m pip install --quiet -e ".[dev,viz,bench,ray,gym]"
 
 echo "== python: lints and stubs"
 ruff check python tests

@@ -131,3 +131,8 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "optimize",
     "walking_objective",
 ]
+
+# The Gymnasium environments (cpgwalk/CPGWalk-v0, cpgwalk/JointWalk-v0) are registered on import when the
+# `gym` extra is installed: Gymnasium 1.x has no plugin entry points, so importing cpgwalk is the hook.
+if __import__("importlib.util").util.find_spec("gymnasium") is not None:
+    from . import envs as envs

@@ -900,6 +900,82 @@ class Replay:
     message: str
 
 @final
+class _EnvCore:
+    """One environment's core (``cpgwalk.envs``): ``kind`` "cpg" or "joints"."""
+
+    def __new__(
+        cls,
+        kind: str,
+        params: WalkParams | str | None,
+        options: dict[str, Any],
+        seed: int = 0,
+        model: Model | None = None,
+        *,
+        action_mode: str | None = None,
+        action_scale: float = 0.25,
+        joint_scale: float = 0.5,
+        forward_weight: float = 100.0,
+        lateral_weight: float = 100.0,
+        fall_penalty: float = 10.0,
+        alive_bonus: float = 0.0,
+    ) -> _EnvCore: ...
+    def reset(self, seed: int | None = None) -> NDArray[np.float64]: ...
+    def step(self, action: ArrayLike) -> tuple[NDArray[np.float64], float, bool, bool, str | None]: ...
+    def rollout(self) -> Rollout: ...
+    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    @property
+    def observation_len(self) -> int: ...
+    @property
+    def action_len(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def progress(self) -> tuple[float, float]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def current_params(self) -> WalkParams: ...
+
+@final
+class _VecEnvCore:
+    """Many environments' core, stepped in Rust threads with next-step autoreset."""
+
+    def __new__(
+        cls,
+        kind: str,
+        params: WalkParams | str | None,
+        options: dict[str, Any],
+        num_envs: int,
+        seed: int = 0,
+        threads: int = 0,
+        model: Model | None = None,
+        *,
+        action_mode: str | None = None,
+        action_scale: float = 0.25,
+        joint_scale: float = 0.5,
+        forward_weight: float = 100.0,
+        lateral_weight: float = 100.0,
+        fall_penalty: float = 10.0,
+        alive_bonus: float = 0.0,
+    ) -> _VecEnvCore: ...
+    def reset(self, seeds: list[int | None]) -> NDArray[np.float64]: ...
+    def step(
+        self, actions: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], list[str | None]]: ...
+    def observations(self) -> NDArray[np.float64]: ...
+    def rollout(self, index: int) -> Rollout: ...
+    def episode_state(self) -> tuple[NDArray[np.uint32], NDArray[np.float64], NDArray[np.uint64]]: ...
+    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def observation_len(self) -> int: ...
+    @property
+    def action_len(self) -> int: ...
+
+@final
 class Controller:
     """The paper's closed loop (eqs. 9-14, 1-3, 4-8, leg IK), one control period per ``step``.
 

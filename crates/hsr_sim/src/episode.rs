@@ -873,13 +873,30 @@ impl Episode {
         &self.r
     }
 
+    /// The record so far with its end reason and metrics, as [`Episode::finish`] would give it now.
+    pub fn record(&self) -> Rollout {
+        let mut r = self.r.clone();
+        r.metrics = self.metrics();
+        r.end_reason = Some(self.end.unwrap_or(EndReason::TimeLimit));
+        r.pushes = self.pushes.clone();
+        r
+    }
+
     /// The record with its end reason and metrics; an episode that has not ended is recorded as ended by
     /// its time limit at this tick.
     pub fn finish(self) -> Rollout {
-        let options = &self.options;
-        let end = self.end.unwrap_or(EndReason::TimeLimit);
+        let metrics = self.metrics();
         let mut r = self.r;
-        let t_end = r.time.last().copied().unwrap_or(0.0);
+        r.metrics = metrics;
+        r.end_reason = Some(self.end.unwrap_or(EndReason::TimeLimit));
+        r.pushes = self.pushes;
+        r
+    }
+
+    /// The metrics of the episode so far.
+    fn metrics(&self) -> Metrics {
+        let options = &self.options;
+        let t_end = self.r.time.last().copied().unwrap_or(0.0);
         let last_pose = self.last_pose;
         let finite_pose = last_pose.translation.vector.iter().all(|x| x.is_finite());
         let (distance, drift) = if finite_pose {
@@ -894,7 +911,7 @@ impl Episode {
         let mean_speed = if t1 > 0.0 { distance / t1 } else { 0.0 };
         let perr_sum = if self.perr_sum.is_finite() { self.perr_sum } else { 0.0 };
         let commanded_speed = self.commanded_speed;
-        r.metrics = Metrics {
+        Metrics {
             steps: self.steps.min(options.max_steps),
             t1,
             distance,
@@ -914,10 +931,7 @@ impl Episode {
             ik_limit_clamps: self.ctl.limit_clamps,
             torque_limited_steps: self.sim.world().torque_limited_steps(),
             foot_clearance_min: self.clearance.min(),
-        };
-        r.end_reason = Some(end);
-        r.pushes = self.pushes;
-        r
+        }
     }
 }
 

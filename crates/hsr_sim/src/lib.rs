@@ -8,6 +8,7 @@
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
+//! - [`env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
 //! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
 //!
@@ -17,6 +18,7 @@
 pub mod batch;
 pub mod clearance;
 pub mod controller;
+pub mod env;
 pub mod episode;
 pub mod error;
 pub mod model;

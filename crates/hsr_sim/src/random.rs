@@ -20,6 +20,11 @@ impl Random {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// 64 uniform random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0.next_u64()
+    }
+
     /// Uniform in [-1, 1).
     pub fn symmetric(&mut self) -> f64 {
         2.0 * self.uniform() - 1.0

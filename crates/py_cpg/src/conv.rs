@@ -187,6 +187,7 @@ expected! {
     std::path::PathBuf => "a path (str or os.PathLike)",
     Vec<f64> => "a sequence of real numbers",
     Vec<u64> => "a sequence of ints in [0, 2**64)",
+    Vec<Option<u64>> => "a sequence of ints in [0, 2**64) or None",
     Vec<String> => "a sequence of str",
     Vec<(String, (f64, f64))> => "a sequence of (name, (lo, hi)) pairs",
     Vec<(f64, f64, [f64; 3])> => "a sequence of (time, duration, (fx, fy, fz)) pushes",

@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 mod analysis;
 mod controller;
 mod conv;
+mod env;
 mod errors;
 mod evaluator;
 mod feedback;
@@ -38,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     simulation::register(m)?;
     controller::register(m)?;
+    env::register(m)?;
     optimize::register(m)?;
     evaluator::register(m)?;
     Ok(())
