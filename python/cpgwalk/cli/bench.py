@@ -175,6 +175,40 @@ def _parallel(args: argparse.Namespace) -> int:
     return _print(args, res, lambda: format_report(res))
 
 
+def _envs_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--num-envs", type=int, nargs="+", default=[2, 4, 8, 16], metavar="N", help="vector sizes (default: 2 4 8 16)"
+    )
+    p.add_argument("--steps", type=int, default=250, help="environment steps per timed loop (default: 250)")
+    p.add_argument("--repeats", type=int, default=5, help="interleaved rounds (default: 5)")
+    p.add_argument(
+        "--env", default="cpgwalk/CPGWalk-v0", help="cpgwalk/CPGWalk-v0 or cpgwalk/JointWalk-v0 (default: CPGWalk)"
+    )
+    p.add_argument("--physics", default=None, help="cpgwalk physics profile (default: accurate)")
+    p.add_argument("--no-anchor", action="store_true", help="skip Gymnasium's MuJoCo Humanoid-v5")
+    p.add_argument("--seed", type=int, default=0, help="seed of the actions and episodes (default: 0)")
+
+
+def _envs(args: argparse.Namespace) -> int:
+    """2 without Gymnasium (or without MuJoCo for the anchor)."""
+    from ..bench_envs import format_report, measure
+
+    try:
+        res = measure(
+            num_envs=args.num_envs,
+            steps=args.steps,
+            repeats=args.repeats,
+            env_id=args.env,
+            physics=args.physics,
+            anchor=not args.no_anchor,
+            seed=args.seed,
+        )
+    except ImportError as e:
+        print(f"cpgwalk bench envs: {e}", file=sys.stderr)
+        return 2
+    return _print(args, res, lambda: format_report(res))
+
+
 #: The benchmarks, by subcommand name.
 BENCHMARKS: dict[str, Benchmark] = {
     "cpg": Benchmark("Matsuoka oscillator steps/s: Rust against a plain NumPy loop (target >= 100x)", _cpg_args, _cpg),
@@ -192,6 +226,11 @@ BENCHMARKS: dict[str, Benchmark] = {
         "cpgwalk (rapier) against MuJoCo on the same robot and targets: steps/s, real-time factor, ratio, gait",
         _engines_args,
         _engines,
+    ),
+    "envs": Benchmark(
+        "Gymnasium environment steps/s: 1 env and N-world vector envs against MuJoCo's Humanoid-v5 (gym extra)",
+        _envs_args,
+        _envs,
     ),
     "parallel": Benchmark(
         "a generation on Ray actors against threads (targets: 2 actors >= 1.8x, overhead < 5 %), and a simulated "
