@@ -8,7 +8,7 @@
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
-//! - [`env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
+//! - [`mod@env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
 //! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
 //!
