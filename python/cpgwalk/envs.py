@@ -43,8 +43,12 @@ import os
 from pathlib import Path
 from typing import Any, ClassVar
 
-import gymnasium as gym
 import numpy as np
+
+try:
+    import gymnasium as gym
+except ImportError as exc:  # the gym extra is optional
+    raise ImportError('Gymnasium is not installed: `pip install "cpgwalk[gym]"` (or `pip install gymnasium`)') from exc
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
