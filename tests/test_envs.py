@@ -212,3 +212,24 @@ def test_bad_input_raises_named_errors() -> None:
     v.reset(seed=0)
     with pytest.raises(ValueError, match="actions"):
         v.step(np.zeros((3, 8)))
+
+
+def test_joint_walk_driven_by_the_controller_walks_the_walk_episode() -> None:
+    """The joint interface in the documented order: the Controller's targets as JointWalk actions
+    (q = q_stand + 1.0 x a) and its sole forces read from the observation walk the episode of cpgwalk.walk."""
+    env = gym.make(IDS[1], joint_scale=1.0, max_time=3.0).unwrapped
+    obs, _ = env.reset(seed=3)
+    ctl = cpgwalk.Controller("walk")
+    ctl.reset(3)
+    stand = ctl.stand_targets()
+    done = False
+    while not done:
+        action = ctl.step(obs[31:39].reshape(2, 4)) - stand
+        assert np.abs(action).max() <= 1.0
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+    w = cpgwalk.walk("walk", seed=3, max_time=3.0, steps=100_000, record_links=False)
+    r = env.rollout()
+    np.testing.assert_allclose(r.joint_targets, w.joint_targets, rtol=0, atol=1e-12)
+    assert r.metrics.steps == w.metrics.steps >= 3
+    assert r.metrics.distance == pytest.approx(w.metrics.distance, abs=1e-6)
