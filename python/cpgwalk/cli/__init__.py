@@ -12,13 +12,13 @@ import sys
 from collections.abc import Sequence
 
 from ..exceptions import CpgwalkError
-from . import _common, bench, experiment, gait, optimize, walk
+from . import _common, bench, experiment, gait, optimize, sim2sim, walk
 from ._common import CliError
 
 __all__ = ["CliError", "build_parser", "main"]
 
 #: The command modules, in the order ``cpgwalk --help`` lists them.
-COMMANDS = (walk, optimize, experiment, gait, bench)
+COMMANDS = (walk, optimize, experiment, gait, sim2sim, bench)
 
 
 def build_parser() -> argparse.ArgumentParser:
