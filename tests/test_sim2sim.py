@@ -1,0 +1,206 @@
+"""``cpgwalk sim2sim``: the MuJoCo closed loop (standing on m g, the FSR model of the Rust core, seeded
+repeatability, the rapier episode's start), its options, and the command at a tiny size."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cpgwalk
+from cpgwalk.cli import main
+from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco
+from cpgwalk.sim2sim import FsrModel, Settings, mujoco_episode, settings_of
+
+#: MuJoCo is the optional `mujoco` (or `bench`) extra, which `scripts/test.sh` installs.
+pytest.importorskip("mujoco", reason='MuJoCo is the optional extra `pip install ".[mujoco]"`')
+
+TRIALS = cpgwalk.EpisodeOptions(perturbations="trials")
+
+
+def test_standing_under_the_controller_the_soles_carry_m_g() -> None:
+    # The controller's standing phase (0.5 s) on the standing posture at the walk gait's Zc.
+    e = mujoco_episode("walk", seed=0, max_time=0.5)
+    assert e.end_reason == "time_limit" and len(e.time) == 63
+    np.testing.assert_array_equal(e.joint_targets, np.tile(cpgwalk.Controller("walk").stand_targets(), (63, 1)))
+    total = e.sole_forces[-1].sum()
+    # Measured: within 1.4e-5 of m g after 0.5 s (MuJoCo's soft contact settles from the start pose in about
+    # 0.1 s); 1e-3 is the stated tolerance.
+    assert total == pytest.approx(e.weight, rel=1e-3)
+    assert e.weight == pytest.approx(cpgwalk.Simulation().total_mass * 9.81, rel=1e-9)
+    # Symmetric posture, symmetric loads: left foot's corners mirror the right's.
+    np.testing.assert_allclose(e.sole_forces[-1, 0], e.sole_forces[-1, 1][[1, 0, 3, 2]], atol=1e-3)
+    # It stands: no step; the torso settles back by 2.5 mm, pitching by 0.024 rad (rapier: 4.4 mm, 0.022 rad).
+    assert e.metrics["steps"] == 0 and -0.005 < e.metrics["distance"] < 0.0
+
+
+def _ideal_per_step_forces(targets: np.ndarray, zc: float) -> np.ndarray:
+    """rapier's contact force of every physics step, (T, 8, 2, 4) N: a 1 ms control period and the ideal
+    sensor make each reading one physics step's force."""
+    sim = cpgwalk.Simulation(stand_height=zc, control_period=0.001, fsr_time_constant=0.0, fsr_saturation=0.0)
+    return np.array([[sim.step(q).sole_forces for _ in range(8)] for q in targets])
+
+
+@pytest.mark.parametrize(("tau", "cap"), [(None, None), (0.02, 6.0)])
+def test_fsr_model_reproduces_the_rust_sensor_on_the_same_forces(tau: float | None, cap: float | None) -> None:
+    # The same physics read twice by rapier: per physics step with the ideal sensor, and per 8 ms tick with
+    # the FSR model (default 10 ms / 30 N; and 20 ms / 6 N, where the saturation binds standing).
+    p = cpgwalk.WalkParams.preset("walk")
+    targets = cpgwalk.walk(p, seed=0, max_time=1.6, record_links=False).joint_targets
+    raw = _ideal_per_step_forces(targets, p.zc_m)
+    fsr_options: dict[str, float] = {
+        k: v for k, v in (("fsr_time_constant", tau), ("fsr_saturation", cap)) if v is not None
+    }
+    sim = cpgwalk.Simulation(None, stand_height=p.zc_m, **fsr_options)
+    rust = np.array([sim.step(q).sole_forces for q in targets])
+    model = FsrModel(tau if tau is not None else 0.010, cap if cap is not None else 30.0, 0.001)
+    mine = np.array([model.read(x) for x in raw])
+    # Equal to rounding: the 1 ms ideal readings are the contact force after one filter step with a = 1,
+    # y + (f - y), which can differ from f by an ulp.
+    np.testing.assert_allclose(mine, rust, rtol=1e-14, atol=1e-14)
+    if cap is not None:
+        assert (rust == cap).any() and raw.max() > cap  # the saturation bound
+
+
+def test_fsr_model_constant_step_and_saturation() -> None:
+    dt, tau = 0.001, 0.010
+    a = dt / (tau + dt)
+    m = FsrModel(tau, 30.0, dt)
+    load = np.full((8, 2, 4), 4.72)
+    # A constant load passes unchanged (the response starts at the first step's force).
+    np.testing.assert_allclose(m.read(load), 4.72, rtol=1e-15)
+    # A step from 4.72 N to 20 N: backward Euler, y_n = 20 - 15.28 (1 - a)^n, averaged over the tick.
+    n = np.arange(1, 9)
+    expected = np.mean(20.0 - 15.28 * (1.0 - a) ** n)
+    np.testing.assert_allclose(m.read(np.full((8, 2, 4), 20.0)), expected, rtol=1e-12)
+    # Saturation bounds the output, not the state: after 100 N the reading stays at 30 N while the state
+    # decays from above 30 N.
+    m = FsrModel(tau, 30.0, dt)
+    assert m.read(np.full((8, 2, 4), 100.0)).max() == 30.0
+    np.testing.assert_array_equal(m.read(np.zeros((8, 2, 4))), 30.0)
+    # Noise: Gaussian of the given s.d., clipped at 0 N.
+    m = FsrModel(0.0, 0.0, dt, noise=0.5, rng=np.random.default_rng(1))
+    x = np.array([m.read(np.full((8, 2, 4), 4.0)) for _ in range(2000)])
+    assert abs(x.mean() - 4.0) < 0.01 and abs(x.std() - 0.5) < 0.01
+    m = FsrModel(0.0, 0.0, dt, noise=0.5, rng=np.random.default_rng(1))
+    assert min(m.read(np.zeros((8, 2, 4))).min() for _ in range(50)) == 0.0
+    with pytest.raises(ValueError, match="rng"):
+        FsrModel(0.0, 0.0, dt, noise=0.5)
+
+
+def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
+    a = mujoco_episode("walk", seed=4, options=TRIALS, max_time=1.2)
+    b = mujoco_episode("walk", seed=4, options=TRIALS, max_time=1.2)
+    c = mujoco_episode("walk", seed=5, options=TRIALS, max_time=1.2)
+    for k in ("time", "torso_pose", "sole_forces", "joint_targets", "perr"):
+        np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
+    assert a.metrics == b.metrics and a.friction == b.friction
+    assert not np.array_equal(a.torso_pose, c.torso_pose)
+    # The oscillator starts where the rapier episode of the seed starts; the friction is the one passed.
+    r = cpgwalk.walk("walk", seed=4, options=TRIALS, max_time=0.1, record_links=False)
+    ctl = cpgwalk.Controller("walk", init_perturbation=0.05)
+    ctl.reset(4)
+    np.testing.assert_array_equal(ctl.u, r.conditions["initial_u"])
+    mu = float(r.conditions["friction"])
+    assert mujoco_episode("walk", seed=4, options=TRIALS, max_time=0.1, friction=mu).friction == mu
+
+
+def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> None:
+    sim = cpgwalk.Simulation()
+    s = Settings()
+    assert (s.dt, s.control_period) == (sim.dt, sim.control_period)
+    t = settings_of(TRIALS)
+    assert (t.init_perturbation, t.sensor_noise, t.friction_jitter) == (0.05, 0.5, 0.2)
+    assert settings_of(dataclasses.replace(TRIALS, sensor_noise=0.0)).sensor_noise == 0.0
+    assert settings_of(cpgwalk.EpisodeOptions(physics="fast")).dt == cpgwalk.PHYSICS_PROFILES["fast"]["dt"]
+    assert settings_of(None, steps=3, max_time=2.0).steps == 3
+    bad = [
+        (cpgwalk.EpisodeOptions(perturbations="field"), r"sensor_dropout.*perturbations='field'"),
+        (cpgwalk.EpisodeOptions(roughness=0.005), "roughness"),
+        (cpgwalk.EpisodeOptions(push_count=1), "push_count"),
+        (cpgwalk.EpisodeOptions(payload=0.2), "payload"),
+        (cpgwalk.EpisodeOptions(pushes=((1.0, 0.1, (1.0, 0.0, 0.0)),)), "pushes"),
+        (cpgwalk.EpisodeOptions(early_stop=True), "early_stop"),
+        (cpgwalk.EpisodeOptions(perturbations="windy"), "perturbations"),
+        (cpgwalk.EpisodeOptions(physics="exact"), "physics"),
+        (cpgwalk.EpisodeOptions(dt=0.003), "control_period"),
+    ]
+    for options, match in bad:
+        with pytest.raises(cpgwalk.InvalidParameterError, match=match):
+            settings_of(options)
+    with pytest.raises(cpgwalk.InvalidParameterError, match="steps"):
+        settings_of(None, steps=0)
+    with pytest.raises(cpgwalk.InvalidParameterError, match="max_time"):
+        mujoco_episode("walk", max_time=-1.0)
+    with pytest.raises(cpgwalk.InvalidParameterError, match="params"):
+        mujoco_episode("no-such-gait")
+
+
+def test_missing_mujoco_is_named_with_the_install_hint(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # what `import mujoco` meets without the package
+    with pytest.raises(MujocoMissingError, match=r"pip install"):
+        import_mujoco()
+    with pytest.raises(MujocoMissingError):
+        mujoco_episode("walk", max_time=0.1)
+    assert main(["sim2sim", "--trials", "1", "--max-time", "0.1", "--out", "/nonexistent/never"]) == 2
+
+
+def test_cli_runs_both_engines_and_writes_its_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "s2s"
+    assert main(["sim2sim", "--trials", "2", "--max-time", "2", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "walk / as is (2 trials per engine" in text and "MuJoCo − rapier" in text
+    for name in ("trials.csv", "figure.png", "summary.md", "sim2sim.json"):
+        assert (out / name).stat().st_size > 0, name
+    rows = (out / "trials.csv").read_text().splitlines()
+    assert len(rows) == 1 + 4 and rows[1].startswith("rapier,walk,as is,0,0,")
+    assert sum(r.startswith("mujoco,") for r in rows) == 2
+    # `walk` takes its first steps within 2 s in both engines.
+    result = json.loads((out / "sim2sim.json").read_text())
+    steps = next(m for m in result["comparison"]["walk / as is"] if m["metric"] == "total_steps")
+    assert steps["rapier"]["mean"] >= 1 and steps["mujoco"]["mean"] >= 1
+    # A second run into the same folder is refused unless forced.
+    assert main(["sim2sim", "--trials", "2", "--max-time", "0.1", "--out", str(out)]) == 2
+    assert "already holds a run" in capsys.readouterr().err
+
+
+def test_cli_experiment_judges_the_claims_in_each_engine(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "fig4"
+    assert (
+        main(["sim2sim", "--experiment", "fig4", "--trials", "2", "--max-time", "0.6", "--json", "--out", str(out)])
+        == 0
+    )
+    result = json.loads(capsys.readouterr().out)
+    assert len(result["claims"]) == 6  # 2 gaits x (steps, lateral error per tick, summed)
+    for c in result["claims"]:
+        assert {c["rapier"]["outcome"], c["mujoco"]["outcome"]} <= {
+            "holds",
+            "reversed",
+            "not resolved",
+            "no difference",
+            "not measurable",
+        }
+    assert "## The paper's claims in each engine" in (out / "summary.md").read_text()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--trials", "0"], "--trials 0: must be >= 1"),
+        (["--params", "missing.json"], "missing.json: cannot read"),
+        (["--perturbations", "field"], "sensor_dropout"),
+        (["--roughness", "5"], "roughness"),
+        (["--experiment", "fig3", "--no-lateral"], "--experiment sets its own switches"),
+    ],
+)
+def test_cli_bad_input_is_one_line_and_status_2(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["sim2sim", *argv, "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("cpgwalk sim2sim: error:") and message in err and "\n" not in err
+    assert not (tmp_path / "x" / "trials.csv").exists()
