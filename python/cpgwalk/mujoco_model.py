@@ -1,7 +1,9 @@
-"""The cpgwalk robot in MuJoCo, built to match the rapier world of ``hsr_sim`` (for ``cpgwalk bench engines``).
+"""The cpgwalk robot in MuJoCo, built to match the rapier world of ``hsr_sim`` (for ``cpgwalk bench engines`` and
+``cpgwalk sim2sim``).
 
-MuJoCo is an optional extra (``pip install "cpgwalk[bench]"``); it is imported when :func:`build` is called,
-not when this module is imported, and a missing install raises :class:`MujocoMissingError` with that advice.
+MuJoCo is an optional extra (``pip install "cpgwalk[mujoco]"``, also in ``cpgwalk[bench]``); it is imported when
+:func:`build` is called, not when this module is imported, and a missing install raises
+:class:`MujocoMissingError` with that advice.
 
 What is the same as in cpgwalk (``crates/hsr_sim/src/world.rs``):
 
@@ -52,7 +54,10 @@ __all__ = [
 ]
 
 #: How to get MuJoCo.
-INSTALL_HINT = 'MuJoCo is not installed: `pip install "cpgwalk[bench]"` (or `pip install mujoco`)'
+INSTALL_HINT = (
+    'MuJoCo is not installed: `pip install "cpgwalk[mujoco]"` (`pip install "cpgwalk[bench]"` has it too; or '
+    "`pip install mujoco`)"
+)
 
 #: Collision bits (MuJoCo collides two geoms if ``contype1 & conaffinity2 or contype2 & conaffinity1``).
 CONTACT_BITS = {"ground": 1, "leg_left": 2, "leg_right": 4}

@@ -257,6 +257,16 @@ def judge_claims(rows: Sequence[Mapping[str, Any]], experiment: str) -> dict[str
     return out
 
 
+#: What a verdict says about the claim: "no difference" (both samples one constant) is the degenerate case of
+#: "not resolved" (the interval contains zero): in both the claim does not hold, so they agree.
+CLAIM_CLASS = {"holds": "holds", "reversed": "reversed", "not resolved": "open", "no difference": "open"}
+
+
+def same_way(a: Verdict, b: Verdict) -> bool:
+    """Whether two verdicts on one claim come out the same way (:data:`CLAIM_CLASS`)."""
+    return CLAIM_CLASS.get(a.outcome, a.outcome) == CLAIM_CLASS.get(b.outcome, b.outcome)
+
+
 def claims_markdown(verdicts: Mapping[str, Sequence[Verdict]]) -> str:
     """Per claim: the verdict in each engine, the difference and its interval, and whether they agree."""
     lines = [
@@ -264,7 +274,7 @@ def claims_markdown(verdicts: Mapping[str, Sequence[Verdict]]) -> str:
         "|---|---|---|---|",
     ]
     for a, b in zip(verdicts["rapier"], verdicts["mujoco"], strict=True):
-        same = "yes" if a.outcome == b.outcome else "**no**"
+        same = "yes" if same_way(a, b) else "**no**"
         lines.append(f"| {a.claim.text} | {_verdict(a)} | {_verdict(b)} | {same} |")
     return "\n".join(lines)
 
@@ -279,7 +289,7 @@ def claim_lines(verdicts: Mapping[str, Sequence[Verdict]]) -> list[str]:
     """One terminal line per claim and engine."""
     out = []
     for a, b in zip(verdicts["rapier"], verdicts["mujoco"], strict=True):
-        same = "same" if a.outcome == b.outcome else "DIFFERENT"
+        same = "same way" if same_way(a, b) else "DIFFERENT"
         out.append(f"{a.claim.text}: rapier {a.outcome}, MuJoCo {b.outcome} ({same})")
     return out
 
@@ -292,7 +302,7 @@ def claim_dicts(verdicts: Mapping[str, Sequence[Verdict]]) -> list[dict[str, Any
         for e, v in (("rapier", a), ("mujoco", b)):
             d = v.difference
             entry[e] = {"outcome": v.outcome, "difference": d.diff, "lo": d.lo, "hi": d.hi}
-        entry["same"] = a.outcome == b.outcome
+        entry["same_way"] = same_way(a, b)
         out.append(entry)
     return out
 
