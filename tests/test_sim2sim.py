@@ -187,11 +187,22 @@ def test_cli_experiment_judges_the_claims_in_each_engine(tmp_path: Path, capsys:
     assert "## The paper's claims in each engine" in (out / "summary.md").read_text()
 
 
+def test_cli_several_presets_are_several_conditions(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "presets"
+    assert main(["sim2sim", "--preset", "walk", "sec3.2", "--trials", "1", "--max-time", "0.3", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "walk / as is (1 trials per engine" in text and "sec3.2 / as is (1 trials per engine" in text
+    rows = [line.split(",")[:3] for line in (out / "trials.csv").read_text().splitlines()[1:]]
+    assert rows == [[e, g, "as is"] for e in ("rapier", "mujoco") for g in ("walk", "sec3.2")]
+    assert "# sim2sim: walk, sec3.2" in (out / "summary.md").read_text()
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
         (["--trials", "0"], "--trials 0: must be >= 1"),
         (["--params", "missing.json"], "missing.json: cannot read"),
+        (["--preset", "walk", "no-such-gait"], "no-such-gait"),
         (["--perturbations", "field"], "sensor_dropout"),
         (["--roughness", "5"], "roughness"),
         (["--experiment", "fig3", "--no-lateral"], "--experiment sets its own switches"),

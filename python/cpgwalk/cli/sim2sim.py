@@ -23,6 +23,7 @@ EPILOG = f"""examples:
   cpgwalk sim2sim                                  # the walk preset, 10 seeds, the `trials` perturbations
   cpgwalk sim2sim --params best.json --trials 20   # an optimizer result
   cpgwalk sim2sim --preset sec3.1 --no-lateral     # a preset with a switch off
+  cpgwalk sim2sim --preset walk sec3.1 sec3.2      # several presets, one table and figure
   cpgwalk sim2sim --experiment fig4 --trials 10    # Fig. 4's conditions; the paper's claims judged per engine
 
 files in --out (default {_common.default_out("sim2sim")}): {TRIALS_CSV} (one row per trial and engine), {RESULT_JSON},
@@ -42,7 +43,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     )
     src = p.add_mutually_exclusive_group()
     _common.add_params(src)
-    src.add_argument("--preset", metavar="NAME", default=None, help="a walking preset (the same as --params NAME)")
+    src.add_argument(
+        "--preset",
+        metavar="NAME",
+        nargs="+",
+        default=None,
+        help="one or more walking presets, each a condition (--preset walk is --params walk)",
+    )
     src.add_argument(
         "--experiment",
         choices=("fig3", "fig4"),
@@ -75,12 +82,14 @@ def _conditions(args: argparse.Namespace) -> tuple[list[Any], str]:
         if args.no_feedback or args.no_lateral:
             raise _common.CliError("--experiment sets its own switches: drop --no-feedback / --no-lateral")
         return experiment_conditions(args.experiment), f"sim2sim: {EXPERIMENTS[args.experiment].title}"
-    spec = args.preset or args.params
-    params = _common.load_params(spec)
     switches = {k: False for k, off in (("feedback", args.no_feedback), ("lateral", args.no_lateral)) if off}
     label = ", ".join(f"{k} off" for k in switches) or "as is"
-    name = Path(spec).stem if spec.lower().endswith(".json") else spec
-    return [Condition(name, label, params.replace(**switches) if switches else params)], f"sim2sim: {name}"
+    conditions = []
+    for spec in args.preset or [args.params]:
+        params = _common.load_params(spec)
+        name = Path(spec).stem if spec.lower().endswith(".json") else spec
+        conditions.append(Condition(name, label, params.replace(**switches) if switches else params))
+    return conditions, "sim2sim: " + ", ".join(c.group for c in conditions)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -151,7 +160,10 @@ def run(args: argparse.Namespace) -> int:
 
 def _command(args: argparse.Namespace) -> str:
     """A command line that repeats this run (when not run from the shell)."""
-    source = f"--experiment {args.experiment}" if args.experiment else f"--params {args.preset or args.params}"
+    if args.experiment:
+        source = f"--experiment {args.experiment}"
+    else:
+        source = f"--preset {' '.join(args.preset)}" if args.preset else f"--params {args.params}"
     return f"cpgwalk sim2sim {source} --trials {args.trials} --seed {args.seed}"
 
 
