@@ -9,6 +9,7 @@ differ only in physics and in the sensor-noise values (see :mod:`cpgwalk.sim2sim
 
 from __future__ import annotations
 
+import io
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -348,7 +349,12 @@ def figure(path: Path, traces: Sequence[Trace], conditions: Sequence[Condition],
             ax.set_title(f"{LABELS[e]}, seed {first}: sole force per foot", fontsize=10)
             ax.legend(fontsize=8, loc="upper right")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    # Dense line plots of 40 trials: a 256-colour palette keeps them readable at under half the bytes of RGBA.
+    from PIL import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    Image.open(buf).convert("RGB").quantize(256).save(path, optimize=True)
     return path
 
 
