@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
+from cpgwalk.bench_engines import count_steps
 from cpgwalk.cli import main
 from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco
 from cpgwalk.sim2sim import FsrModel, Settings, mujoco_episode, settings_of
@@ -99,6 +100,7 @@ def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
     for k in ("time", "torso_pose", "sole_forces", "joint_targets", "perr"):
         np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
     assert a.metrics == b.metrics and a.friction == b.friction
+    assert {"fell", "perr_mean_m", "force_rms_left_n", "force_rms_right_n"} <= a.metrics.keys()
     assert not np.array_equal(a.torso_pose, c.torso_pose)
     # The oscillator starts where the rapier episode of the seed starts; the friction is the one passed.
     r = cpgwalk.walk("walk", seed=4, options=TRIALS, max_time=0.1, record_links=False)
@@ -107,6 +109,14 @@ def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
     np.testing.assert_array_equal(ctl.u, r.conditions["initial_u"])
     mu = float(r.conditions["friction"])
     assert mujoco_episode("walk", seed=4, options=TRIALS, max_time=0.1, friction=mu).friction == mu
+
+
+def test_steps_follow_the_rapier_rule() -> None:
+    # `walk` takes its first two steps within 2.2 s; bench_engines.count_steps is cpgwalk's rule written apart.
+    e = mujoco_episode("walk", seed=1, options=TRIALS, max_time=2.2)
+    assert e.metrics["steps"] == len(e.step_times) == count_steps(e.sole_forces, e.time, e.weight) >= 2
+    assert e.step_times.min() > 0.5  # none while standing
+    assert e.metrics["T1"] == pytest.approx(e.time[-1] - 0.5)
 
 
 def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> None:

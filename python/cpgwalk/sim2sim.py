@@ -216,7 +216,8 @@ class Episode:
         step_times: (S,) touchdown times, s.
         end_reason: ``"steps"``, ``"fall"``, ``"time_limit"`` or ``"numerical_failure"``.
         metrics: As ``Rollout.metrics`` where it applies (``steps``, ``T1``, ``distance``, ``mean_speed``,
-            ``perr_sum``, ``perr_max``, ``heading_drift``, ``duration``), SI.
+            ``perr_sum``, ``perr_max``, ``heading_drift``, ``duration``), SI; and ``fell`` (1 or 0) and the
+            quantities of :func:`derived` (``perr_mean_m``, ``force_rms_left_n``, ``force_rms_right_n``).
         friction: The ground friction the episode ran on.
         settings: The resolved options.
         weight: m g, N.
@@ -363,13 +364,18 @@ def mujoco_episode(
         "perr_max": perr_max,
         "heading_drift": drift,
         "duration": t_end,
+        "fell": float(end == "fall"),
     }
+    time_s = np.array(rows["time"], dtype=np.float64)
+    perr_s = np.array(rows["perr"], dtype=np.float64)
+    sole = np.array(rows["forces"], dtype=np.float64).reshape(-1, 2, 4)
+    metrics |= derived(time_s, perr_s, sole, s.stand_time)
     return Episode(
-        time=np.array(rows["time"], dtype=np.float64),
+        time=time_s,
         torso_pose=np.array(rows["pose"], dtype=np.float64).reshape(-1, 7),
-        sole_forces=np.array(rows["forces"], dtype=np.float64).reshape(-1, 2, 4),
+        sole_forces=sole,
         joint_targets=np.array(rows["targets"], dtype=np.float64).reshape(-1, 12),
-        perr=np.array(rows["perr"], dtype=np.float64),
+        perr=perr_s,
         step_times=np.array(step_times, dtype=np.float64),
         end_reason=end,
         metrics=metrics,
