@@ -138,6 +138,9 @@ def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> No
         (cpgwalk.EpisodeOptions(perturbations="windy"), "perturbations"),
         (cpgwalk.EpisodeOptions(physics="exact"), "physics"),
         (cpgwalk.EpisodeOptions(dt=0.003), "control_period"),
+        (cpgwalk.EpisodeOptions(fall_height=1.5), "fall_height"),
+        (cpgwalk.EpisodeOptions(touchdown_on=0.05), "touchdown_off"),
+        (cpgwalk.EpisodeOptions(sensor_noise=-1.0), "sensor_noise"),
     ]
     for options, match in bad:
         with pytest.raises(cpgwalk.InvalidParameterError, match=match):

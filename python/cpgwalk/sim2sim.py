@@ -58,8 +58,6 @@ __all__ = [
 SUPPORTED_PERTURBATIONS = ("init_perturbation", "sensor_noise", "friction_jitter")
 #: The perturbation options it refuses unless at their nominal value.
 UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not in SUPPORTED_PERTURBATIONS)
-#: Options that only the rapier world has (a profile's solver settings): MuJoCo runs its own solver.
-RAPIER_ONLY = ("solver_iterations", "stabilization_iterations", "servo_solver", "collisions", "record_links")
 
 
 @dataclass(frozen=True)
@@ -148,6 +146,18 @@ def settings_of(
         v = getattr(s, name)
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise InvalidParameterError(f"invalid parameter `{name}` = {v!r}: must be a finite number > 0")
+    checks = (
+        ("fall_height", 0 < s.fall_height < 1, "must be in (0, 1)"),
+        ("touchdown_off", 0 < s.touchdown_off < s.touchdown_on < 1, "needs 0 < touchdown_off < touchdown_on < 1"),
+        ("friction_jitter", 0 <= s.friction_jitter <= 1, "must be in [0, 1]"),
+        ("friction", s.friction > 0, "must be > 0"),
+    )
+    for name, ok, rule in checks:
+        if not ok:
+            raise InvalidParameterError(f"invalid parameter `{name}` = {getattr(s, name)!r}: {rule}")
+    for name in ("min_swing", "init_perturbation", "sensor_noise", "fsr_time_constant", "fsr_saturation"):
+        if not getattr(s, name) >= 0:
+            raise InvalidParameterError(f"invalid parameter `{name}` = {getattr(s, name)!r}: must be >= 0")
     if abs(s.substeps * s.dt - s.control_period) > 1e-9 * s.control_period or s.substeps < 1:
         raise InvalidParameterError(
             f"invalid parameter `control_period` = {s.control_period}: must be a whole number of physics steps "
