@@ -12,7 +12,8 @@ Not part of CI (minutes of simulation). Run from a checkout with the gym extra i
 
     python examples/random_search_cpgwalk.py --iterations 30 --out es_run
 
-and look at ``es_run/reward_curve.png`` and ``es_run/history.csv``.
+and look at ``es_run/reward_curve.png`` and ``es_run/history.csv``. ``--evaluate es_run/policy.npy`` scores a
+saved policy and the zero action (the preset) on the test seeds, episode by episode.
 """
 
 from __future__ import annotations
@@ -56,6 +57,29 @@ def evaluate(policies: np.ndarray, seeds: list[int], scale: np.ndarray, env_kwar
     return returns.reshape(p, e).mean(axis=1)
 
 
+def report(policy: np.ndarray, seeds: list[int], scale: np.ndarray, env_kwargs: dict[str, object]) -> None:
+    """Prints return, distance, steps, end, lateral error and the mean parameters set, for the zero action and
+    ``policy``, on each of ``seeds``."""
+    for name, m in (("zero action (preset)", np.zeros_like(policy)), ("policy", policy)):
+        for seed in seeds:
+            env = gym.make(ENV_ID, **env_kwargs).unwrapped
+            obs, _ = env.reset(seed=seed)
+            total, params, done = 0.0, [], False
+            while not done:
+                obs, reward, terminated, truncated, _ = env.step(
+                    np.clip(m @ (obs / scale), -1.0, 1.0).astype(np.float32)
+                )
+                total += reward
+                params.append([getattr(env.current_params, k) for k in cpgwalk.envs.CPG_ACTION_NAMES])
+                done = terminated or truncated
+            r = env.rollout()
+            mean = dict(zip(cpgwalk.envs.CPG_ACTION_NAMES, np.mean(params, axis=0).round(3).tolist(), strict=True))
+            print(
+                f"{name}, seed {seed}: return {total:.2f}, distance {r.metrics.distance:.3f} m, "
+                f"{r.metrics.steps:.0f} steps, {r.end_reason}, |Perr| {100 * np.abs(r.perr).mean():.2f} cm; {mean}"
+            )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--iterations", type=int, default=30)
@@ -68,15 +92,19 @@ def main() -> None:
     ap.add_argument("--perturbations", default="trials", help="EpisodeOptions perturbation set")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=Path("es_run"))
+    ap.add_argument("--evaluate", type=Path, default=None, metavar="POLICY.npy", help="score a saved policy, then stop")
     args = ap.parse_args()
 
     env_kwargs: dict[str, object] = {"max_time": args.max_time, "perturbations": args.perturbations}
     rng = np.random.default_rng(args.seed)
     scale = observation_scale(env_kwargs)
+    test_seeds = [10_000 + k for k in range(4)]
+    if args.evaluate is not None:
+        report(np.load(args.evaluate), test_seeds, scale, env_kwargs)
+        return
     m = np.zeros((8, 51))
     args.out.mkdir(parents=True, exist_ok=True)
     rows = []
-    test_seeds = [10_000 + k for k in range(4)]
     baseline = float(evaluate(np.zeros((1, 8, 51)), test_seeds, scale, env_kwargs)[0])
     print(f"open-loop walk preset (zero action): return {baseline:.2f} on test seeds {test_seeds}")
     t0 = time.perf_counter()
