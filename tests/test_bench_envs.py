@@ -10,8 +10,8 @@ import pytest
 pytest.importorskip("gymnasium")
 pytest.importorskip("mujoco")
 
-from cpgwalk.bench_envs import ANCHOR, format_report, measure  # noqa: E402
-from cpgwalk.cli import main  # noqa: E402
+from cpgwalk.bench_envs import ANCHOR, format_report, measure
+from cpgwalk.cli import main
 
 
 def test_measure_times_every_configuration_against_the_anchor() -> None:

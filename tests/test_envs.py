@@ -226,7 +226,7 @@ def test_joint_walk_driven_by_the_controller_walks_the_walk_episode() -> None:
     while not done:
         action = ctl.step(obs[31:39].reshape(2, 4)) - stand
         assert np.abs(action).max() <= 1.0
-        obs, _, terminated, truncated, info = env.step(action)
+        obs, _, terminated, truncated, _ = env.step(action)
         done = terminated or truncated
     w = cpgwalk.walk("walk", seed=3, max_time=3.0, steps=100_000, record_links=False)
     r = env.rollout()
