@@ -450,6 +450,23 @@ def _simulation(
     return o.joint_angles, o.sole_forces, o.torso_pose, r.joint_angles, sim.servo_torques(), sim.link_poses()
 
 
+def _controller(seed: Any, sole_forces: Any, time: Any, new_params: Any, **kw: Any) -> Any:
+    c = cpgwalk.Controller(**kw)
+    c.reset(seed)
+    q = c.step(sole_forces, time=time)
+    c.set_params(new_params)
+    return q, c.step(sole_forces), c.u, c.v, c.command, c.feed, c.stand_targets()
+
+
+def _env(seed: Any, action: Any, **kw: Any) -> Any:
+    from cpgwalk import envs
+
+    env = envs.CPGWalkEnv(**kw)
+    obs, _ = env.reset(seed=seed)
+    after, reward, *_ = env.step(action)
+    return obs, after, reward
+
+
 def _walking_objective(**kw: Any) -> Any:
     return cpgwalk.walking_objective(**kw, steps=1, max_time=0.05, threads=1)
 
@@ -715,6 +732,43 @@ CASES: list[Case] = [
         hostile={"model": hostile_list()},
         mention={"targets": "joint_targets"},
         examples=60,
+    ),
+    Case(
+        "Controller",
+        _controller,
+        {
+            "params": maybe(st.one_of(PRESET, st.just(cpgwalk.WalkParams.preset("walk")))),
+            "model": maybe(st.just(model())),
+            "control_period": floats(1e-3, 0.05),
+            "stand_time": floats(0.0, 1.0),
+            "ramp_time": floats(0.0, 2.0),
+            "init_perturbation": floats(0.0, 0.1),
+            "seed": st.integers(0, 2**64 - 1),
+            "sole_forces": hnp.arrays(np.float64, (2, 4), elements=floats(0.0, 30.0)),
+            "time": st.one_of(st.none(), st.just(0.0)),
+            "new_params": PRESET,
+        },
+        hostile={"model": hostile_list()},
+        mention={"new_params": "params"},
+        examples=60,
+    ),
+    Case(
+        "envs.CPGWalkEnv",
+        _env,
+        {
+            "params": st.one_of(PRESET, st.just(cpgwalk.WalkParams.preset("walk"))),
+            "max_time": floats(0.02, 0.1),
+            "action_mode": st.sampled_from(["residual", "absolute"]),
+            "action_scale": floats(0.0, 1.0),
+            "forward_weight": floats(-100.0, 100.0),
+            "lateral_weight": floats(-100.0, 100.0),
+            "fall_penalty": floats(0.0, 100.0),
+            "alive_bonus": floats(-1.0, 1.0),
+            "seed": st.integers(0, 2**64 - 1),
+            "action": vectors(8, -2.0, 2.0),
+        },
+        hostile=CHEAP | {"model": hostile_list()},
+        examples=30,
     ),
     Case(
         "walk",

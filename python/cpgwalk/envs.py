@@ -45,17 +45,21 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from .exceptions import MissingExtraError
+
 try:
     import gymnasium as gym
 except ImportError as exc:  # the gym extra is optional
-    raise ImportError('Gymnasium is not installed: `pip install "cpgwalk[gym]"` (or `pip install gymnasium`)') from exc
+    raise MissingExtraError(
+        'Gymnasium is not installed: `pip install "cpgwalk[gym]"` (or `pip install gymnasium`)'
+    ) from exc
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from . import _core
-from .exceptions import ParameterTypeError
+from .exceptions import InvalidParameterError, ParameterTypeError
 from .sim import EpisodeOptions, Model, WalkParams, _describe, _model, _params
 
 __all__ = [
@@ -137,7 +141,7 @@ def _core_kwargs(
 
 def _seed_arg(seed: Any, name: str = "seed") -> int:
     if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < _MAX_SEED:
-        raise ValueError(f"invalid parameter `{name}` = {_describe(seed)}: must be an integer in [0, 2**64)")
+        raise InvalidParameterError(f"invalid parameter `{name}` = {_describe(seed)}: must be an integer in [0, 2**64)")
     return int(seed)
 
 
@@ -150,7 +154,7 @@ class _RerunEpisodes:
         self.rr = import_rerun()
         self.dir = None if rerun_dir is None else Path(rerun_dir)
         if self.dir is not None and not self.dir.is_dir():
-            raise ValueError(f"invalid parameter `rerun_dir` = {str(self.dir)!r}: not a directory")
+            raise InvalidParameterError(f"invalid parameter `rerun_dir` = {str(self.dir)!r}: not a directory")
         self.count = 0
         self.paths: list[Path] = []
 
@@ -196,7 +200,7 @@ class _WalkEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         **options: Any,
     ) -> None:
         if render_mode not in (None, "rerun"):
-            raise ValueError(f"invalid parameter `render_mode` = {render_mode!r}: must be None or 'rerun'")
+            raise InvalidParameterError(f"invalid parameter `render_mode` = {render_mode!r}: must be None or 'rerun'")
         self.render_mode = render_mode
         kwargs = _core_kwargs(
             self._kind,
@@ -227,7 +231,7 @@ class _WalkEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
     ) -> tuple[NDArray[np.float64], dict[str, Any]]:
         """A new episode: of ``seed``, or the next of the sequence (the first from Gymnasium's RNG)."""
         if options:
-            raise ValueError(f"invalid parameter `options` = {options!r}: reset takes no options")
+            raise InvalidParameterError(f"invalid parameter `options` = {options!r}: reset takes no options")
         episode_seed: int | None = None if seed is None else _seed_arg(seed)
         super().reset(seed=seed)
         if seed is None and not self._seeded:
@@ -310,12 +314,14 @@ class _WalkVectorEnv(VectorEnv[NDArray[np.float64], NDArray[np.float32], NDArray
         **options: Any,
     ) -> None:
         if render_mode is not None:
-            raise ValueError(
+            raise InvalidParameterError(
                 f"invalid parameter `render_mode` = {render_mode!r}: the vector environment does not render "
                 "(log a single environment's episodes, or `rollout(i)` with cpgwalk.viz.log_rollout)"
             )
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"invalid parameter `num_envs` = {_describe(num_envs)}: must be an integer >= 1")
+            raise InvalidParameterError(
+                f"invalid parameter `num_envs` = {_describe(num_envs)}: must be an integer >= 1"
+            )
         kwargs = _core_kwargs(
             self._kind,
             params,
@@ -347,10 +353,12 @@ class _WalkVectorEnv(VectorEnv[NDArray[np.float64], NDArray[np.float32], NDArray
     ) -> tuple[NDArray[np.float64], dict[str, Any]]:
         """Every environment: i to ``seed + i`` (or ``seed[i]`` for a list); without seeds, the next episodes."""
         if options:
-            raise ValueError(f"invalid parameter `options` = {options!r}: reset takes no options")
+            raise InvalidParameterError(f"invalid parameter `options` = {options!r}: reset takes no options")
         if isinstance(seed, (list, tuple)):
             if len(seed) != self.num_envs:
-                raise ValueError(f"invalid parameter `seed`: {len(seed)} seeds for {self.num_envs} environments")
+                raise InvalidParameterError(
+                    f"invalid parameter `seed`: {len(seed)} seeds for {self.num_envs} environments"
+                )
             seeds: list[int | None] = [None if s is None else _seed_arg(s, f"seed[{i}]") for i, s in enumerate(seed)]
             super().reset(seed=next((s for s in seeds if s is not None), None))
         else:
