@@ -4,6 +4,8 @@ Units: SI inside (m, s, rad, N); the paper's amplitudes AX, AY, AZ are in centim
 (see the README's "Units" section).
 """
 
+from importlib.util import find_spec as _find_spec
+
 from ._core import __version__
 from .exceptions import (
     CpgwalkError,
@@ -134,5 +136,5 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
 
 # The Gymnasium environments (cpgwalk/CPGWalk-v0, cpgwalk/JointWalk-v0) are registered on import when the
 # `gym` extra is installed: Gymnasium 1.x has no plugin entry points, so importing cpgwalk is the hook.
-if __import__("importlib.util").util.find_spec("gymnasium") is not None:
+if _find_spec("gymnasium") is not None:
     from . import envs as envs

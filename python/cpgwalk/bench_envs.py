@@ -33,18 +33,21 @@ def _gym() -> Any:
         import gymnasium
     except ImportError:
         raise ImportError('Gymnasium is not installed: `pip install "cpgwalk[gym]"`') from None
-    from . import envs  # registers the environments
+    from . import envs  # noqa: F401  (registers the environments)
 
-    _ = envs
     return gymnasium
+
+
+def _actions(space: Any, steps: int, seed: int) -> Any:
+    """10 warm-up and ``steps`` timed actions, uniform in the Box ``space``."""
+    rng = np.random.default_rng(seed)
+    return rng.uniform(space.low, space.high, (steps + 10, *space.shape)).astype(space.dtype)
 
 
 def _time_single(env: Any, steps: int, seed: int) -> float:
     """Environment steps/s of ``env`` (reset on every end)."""
-    rng = np.random.default_rng(seed)
     env.reset(seed=seed)
-    space = env.action_space
-    actions = rng.uniform(space.low, space.high, (steps + 10, *space.shape)).astype(space.dtype)
+    actions = _actions(env.action_space, steps, seed)
     for a in actions[:10]:
         _, _, te, tr, _ = env.step(a)
         if te or tr:
@@ -59,10 +62,8 @@ def _time_single(env: Any, steps: int, seed: int) -> float:
 
 def _time_vector(venv: Any, steps: int, seed: int) -> float:
     """Environment steps/s of a vector env (N x vector steps per second; autoreset inside)."""
-    rng = np.random.default_rng(seed)
     venv.reset(seed=seed)
-    space = venv.action_space
-    actions = rng.uniform(space.low, space.high, (steps + 10, *space.shape)).astype(space.dtype)
+    actions = _actions(venv.action_space, steps, seed)
     for a in actions[:10]:
         venv.step(a)
     t0 = time.perf_counter()

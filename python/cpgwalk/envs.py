@@ -60,7 +60,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from .exceptions import InvalidParameterError, ParameterTypeError
-from .sim import EpisodeOptions, Model, WalkParams, _describe, _model, _params
+from .sim import EpisodeOptions, Model, WalkParams, _describe, _model, _params, _seed
 
 __all__ = [
     "CPG_ACTION_NAMES",
@@ -137,12 +137,6 @@ def _core_kwargs(
         "fall_penalty": fall_penalty,
         "alive_bonus": alive_bonus,
     }
-
-
-def _seed_arg(seed: Any, name: str = "seed") -> int:
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < _MAX_SEED:
-        raise InvalidParameterError(f"invalid parameter `{name}` = {_describe(seed)}: must be an integer in [0, 2**64)")
-    return int(seed)
 
 
 class _RerunEpisodes:
@@ -232,7 +226,7 @@ class _WalkEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         """A new episode: of ``seed``, or the next of the sequence (the first from Gymnasium's RNG)."""
         if options:
             raise InvalidParameterError(f"invalid parameter `options` = {options!r}: reset takes no options")
-        episode_seed: int | None = None if seed is None else _seed_arg(seed)
+        episode_seed: int | None = None if seed is None else _seed(seed)
         super().reset(seed=seed)
         if seed is None and not self._seeded:
             episode_seed = int(self.np_random.integers(0, 2**63))
@@ -359,10 +353,10 @@ class _WalkVectorEnv(VectorEnv[NDArray[np.float64], NDArray[np.float32], NDArray
                 raise InvalidParameterError(
                     f"invalid parameter `seed`: {len(seed)} seeds for {self.num_envs} environments"
                 )
-            seeds: list[int | None] = [None if s is None else _seed_arg(s, f"seed[{i}]") for i, s in enumerate(seed)]
+            seeds: list[int | None] = [None if s is None else _seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
             super().reset(seed=next((s for s in seeds if s is not None), None))
         else:
-            base = None if seed is None else _seed_arg(seed)
+            base = None if seed is None else _seed(seed)
             super().reset(seed=seed)
             if base is not None:
                 seeds = [(base + i) % _MAX_SEED for i in range(self.num_envs)]

@@ -261,12 +261,10 @@ def walk(
     return _core.walk(_params(params), _options(options, steps, max_time, overrides), seed, _model(model))
 
 
-def _seed(s: Any, i: int) -> int:
-    """Seed ``i`` of a list: an integer >= 0 (a float such as 1.5 is refused, not truncated)."""
+def _seed(s: Any, name: str = "seed") -> int:
+    """The seed argument ``name``: an integer in [0, 2**64) (a float such as 1.5 is refused, not truncated)."""
     if isinstance(s, bool) or not isinstance(s, numbers.Integral) or not 0 <= int(s) < 2**64:
-        raise InvalidParameterError(
-            f"invalid parameter `seeds[{i}]` = {_describe(s)}: must be an integer in [0, 2**64)"
-        )
+        raise InvalidParameterError(f"invalid parameter `{name}` = {_describe(s)}: must be an integer in [0, 2**64)")
     return int(s)
 
 
@@ -297,7 +295,7 @@ def walk_many(
             raise ParameterTypeError(f"{name}: expected a sequence, got {_describe(value)}")
     ps = [_params(p, f"params[{i}]") for i, p in enumerate(params)]
     opts = _options(options, steps, max_time, overrides)
-    ss = [_seed(s, i) for i, s in enumerate(seeds)]
+    ss = [_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
     m = _model(model)
     evaluator, close = evaluator_for(executor)
     if evaluator is None:

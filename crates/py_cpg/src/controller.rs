@@ -42,10 +42,6 @@ pub struct PyController {
     last: Option<Tick>,
 }
 
-fn vec6(x: &[f64]) -> Vec<f64> {
-    x.to_vec()
-}
-
 #[pymethods]
 impl PyController {
     #[new]
@@ -155,19 +151,19 @@ impl PyController {
     /// (6,) oscillator inner states u_i now.
     #[getter]
     fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        conv::pyarray1(py, vec6(self.inner.network().u()))
+        conv::pyarray1(py, self.inner.network().u().to_vec())
     }
 
     /// (6,) oscillator adaptation states v_i now.
     #[getter]
     fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        conv::pyarray1(py, vec6(self.inner.network().v()))
+        conv::pyarray1(py, self.inner.network().v().to_vec())
     }
 
     /// (6,) oscillator outputs o_i = max(u_i, 0) now.
     #[getter]
     fn outputs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        conv::pyarray1(py, vec6(self.inner.network().outputs()))
+        conv::pyarray1(py, self.inner.network().outputs().to_vec())
     }
 
     /// (5,) the last step's commanded trajectories `[PLX, PRX, PLZ, PRZ, PCOHY]`, m (ramped); `None`
