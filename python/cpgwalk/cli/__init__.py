@@ -31,7 +31,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=_common.OUT_RULE,
     )
     parser.add_argument("--version", action="version", version=f"cpgwalk {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    # Required: `cpgwalk` alone prints the usage and exits 2, argparse's status for a missing argument.
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for command in COMMANDS:
         command.add_parser(sub)
     return parser
@@ -41,12 +42,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (argument errors raise SystemExit with status 2)."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    handler = getattr(args, "handler", None)
-    if handler is None:
-        parser.print_help()
-        return 0
     try:
-        return int(handler(args) or 0)
+        return int(args.handler(args) or 0)
     except (CpgwalkError, OSError) as exc:
         print(f"cpgwalk {args.command}: error: {_common.message(exc)}", file=sys.stderr)
         return 2

@@ -37,6 +37,13 @@ class CliError(CpgwalkError):
     other :class:`~cpgwalk.CpgwalkError`, as one line with exit status 2."""
 
 
+def plain_help(text: str) -> str:
+    """``text`` as argparse help that is not a template: argparse %-formats help strings (for ``%(default)s``), so
+    a literal ``%`` ("95 % intervals") must be doubled or ``--help`` crashes. Help taken from data (a benchmark's or
+    an experiment's summary) goes through this."""
+    return text.replace("%", "%%")
+
+
 def message(exc: BaseException) -> str:
     """An exception's text on one line, so that every error the CLI reports is one line."""
     text = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)

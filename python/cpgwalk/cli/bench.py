@@ -251,7 +251,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     p = sub.add_parser("bench", help="timing runs: " + ", ".join(BENCHMARKS), description="Timing runs (not tests).")
     what = p.add_subparsers(dest="what", metavar="WHAT", required=True)
     for name, b in BENCHMARKS.items():
-        q = what.add_parser(name, help=b.help, description=b.help)
+        q = what.add_parser(name, help=_common.plain_help(b.help), description=b.help)
         b.add_arguments(q)
         q.add_argument("--json", action="store_true", help="print the result as JSON")
         q.set_defaults(handler=b.run)

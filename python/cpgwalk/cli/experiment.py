@@ -57,7 +57,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         defaults = e.config_type()
         q = names.add_parser(
             name,
-            help=e.summary,
+            help=_common.plain_help(e.summary),
             description=(e.module.__doc__ or e.summary).replace("``", ""),
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )

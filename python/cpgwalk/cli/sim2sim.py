@@ -36,7 +36,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     """Register ``sim2sim`` on the ``cpgwalk`` subcommand parsers."""
     p = sub.add_parser(
         "sim2sim",
-        help="the same controller in rapier and in MuJoCo: metrics side by side with 95 % intervals",
+        help="the same controller in rapier and in MuJoCo: metrics side by side with 95 %% intervals",
         description=DESCRIPTION,
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
