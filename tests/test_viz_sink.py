@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import socket
 import subprocess
 import sys
 from collections import Counter
@@ -142,3 +143,61 @@ def test_cpgwalk_imports_without_rerun() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "pip install 'cpgwalk[viz]'" in out.stdout
+
+
+def _free_port() -> int:
+    with socket.create_server(("127.0.0.1", 0)) as s:
+        return s.getsockname()[1]
+
+
+def _listening_hosts(port: int) -> set[str]:
+    """The local addresses of this machine's TCP sockets listening on ``port`` (Linux: /proc/net/tcp, state 0A)."""
+    hosts = set()
+    for line in Path("/proc/net/tcp").read_text().splitlines()[1:]:
+        local, state = line.split()[1], line.split()[3]
+        addr, hex_port = local.split(":")
+        if state == "0A" and int(hex_port, 16) == port:
+            hosts.add(socket.inet_ntoa(bytes.fromhex(addr)[::-1]))
+    return hosts
+
+
+def test_serve_listens_on_loopback_unless_bind_says_otherwise(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The real web viewer is started; BROWSER=true makes the "open a browser" step a no-op.
+    monkeypatch.setenv("BROWSER", "true")
+    for argv, expected in (([], "127.0.0.1"), (["--bind", "0.0.0.0"], "0.0.0.0")):
+        grpc_port, web_port = _free_port(), _free_port()
+        args = _parse(["--serve", "--grpc-port", str(grpc_port), "--web-port", str(web_port), *argv])
+        rec = viz.open_sink(args, "cpgwalk_test")
+        try:
+            assert f":{grpc_port}/" in args.serve_url
+            assert _listening_hosts(grpc_port) == {expected}
+        finally:
+            rec.disconnect()
+
+
+@pytest.mark.parametrize("which", ["--grpc-port", "--web-port"])
+def test_serve_on_a_taken_port_names_the_port_and_the_flag(which: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("BROWSER", "true")
+    ports = {"--grpc-port": _free_port(), "--web-port": _free_port()}
+    with socket.create_server(("0.0.0.0", ports[which])):
+        args = _parse(["--serve", *(x for k, p in ports.items() for x in (k, str(p)))])
+        with pytest.raises(cpgwalk.ViewerConnectionError, match=rf"{ports[which]}.*{which}"):
+            viz.open_sink(args, "cpgwalk_test")
+
+
+def test_walk_serve_on_a_taken_port_is_one_line_exit_2(monkeypatch: pytest.MonkeyPatch) -> None:
+    port = _free_port()
+    with socket.create_server(("0.0.0.0", port)):
+        cmd = [sys.executable, "-m", "cpgwalk", "walk", "--steps", "1", "--max-time", "0.5", "--serve"]
+        out = subprocess.run([*cmd, "--web-port", str(port)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 2
+    errors = [line for line in out.stderr.splitlines() if line.startswith("cpgwalk walk: error: ")]
+    assert len(errors) == 1 and "Traceback" not in out.stderr, out.stderr
+    assert str(port) in errors[0] and "--web-port" in errors[0]
+
+
+@pytest.mark.parametrize("bad", ["0", "70000", "http"])
+def test_serve_ports_out_of_range_are_argument_errors(bad: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        _parse(["--serve", "--web-port", bad])
+    assert exit_.value.code == 2 and "--web-port" in capsys.readouterr().err

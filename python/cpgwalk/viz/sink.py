@@ -10,6 +10,7 @@ Shared by ``cpgwalk walk``, ``optimize`` and ``experiment``.
 from __future__ import annotations
 
 import argparse
+import socket
 import sys
 import time
 from pathlib import Path
@@ -20,8 +21,13 @@ from ._rerun import import_rerun
 
 #: Where ``--connect`` without a URL streams to: a viewer on this machine (Rerun's default port).
 DEFAULT_CONNECT_URL = "rerun+http://127.0.0.1:9876/proxy"
-#: Port of the web viewer ``--serve`` opens (Rerun's default).
+#: Ports ``--serve`` opens by default (Rerun's defaults): the gRPC server that holds the recording, and the web
+#: viewer's page.
+GRPC_PORT = 9876
 WEB_VIEWER_PORT = 9090
+#: Where ``--serve``'s gRPC server listens by default: this machine only, so nobody else on the network can read
+#: the recording. ``--bind 0.0.0.0`` serves every interface.
+DEFAULT_BIND = "127.0.0.1"
 #: Longest wait for a viewer to take the data when closing a streaming sink, s.
 FLUSH_TIMEOUT_S = 30.0
 
@@ -46,6 +52,28 @@ def add_sink_args(parser: argparse.ArgumentParser, *, default_save: str | None =
         help=f"stream to a running Rerun viewer (default URL: {DEFAULT_CONNECT_URL})",
     )
     sinks.add_argument("--serve", action="store_true", help="serve over gRPC and open the web viewer (Ctrl-C ends)")
+    group.add_argument(
+        "--bind",
+        metavar="ADDR",
+        default=DEFAULT_BIND,
+        help=f"with --serve: the address the gRPC server (the recording) listens on (default: {DEFAULT_BIND}, this "
+        "machine only; 0.0.0.0 for every interface). The web viewer's page is served on every interface whatever "
+        "this says (Rerun's serve_web_viewer takes no address); it holds no data",
+    )
+    group.add_argument(
+        "--grpc-port",
+        type=_port,
+        metavar="PORT",
+        default=GRPC_PORT,
+        help=f"with --serve: the gRPC server's port (default: {GRPC_PORT})",
+    )
+    group.add_argument(
+        "--web-port",
+        type=_port,
+        metavar="PORT",
+        default=WEB_VIEWER_PORT,
+        help=f"with --serve: the web viewer's port (default: {WEB_VIEWER_PORT})",
+    )
     parser.set_defaults(sink_default_save=default_save)
 
 
@@ -95,9 +123,18 @@ def open_sink(args: argparse.Namespace, app_id: str, *, blueprint: Any = None, r
     elif args.connect:
         rec.connect_grpc(args.connect, default_blueprint=blueprint)
     elif args.serve:
-        url = rec.serve_grpc(default_blueprint=blueprint)
-        rr.serve_web_viewer(web_port=WEB_VIEWER_PORT, open_browser=True, connect_to=url)
-        args.serve_url = url
+        # Rerun logs a taken gRPC port and carries on serving nothing, so the port is tried first.
+        _check_port(args.bind, args.grpc_port, "--grpc-port")
+        server = rr.GrpcServerSink(bind_ip=args.bind, port=args.grpc_port)
+        rec.set_sinks(server, default_blueprint=blueprint)
+        try:
+            rr.serve_web_viewer(web_port=args.web_port, open_browser=True, connect_to=server.uri)
+        except RuntimeError as exc:  # rerun's error for a taken port
+            rec.disconnect()
+            raise ViewerConnectionError(
+                f"cannot serve the web viewer on port {args.web_port} ({exc}); pick another with --web-port"
+            ) from None
+        args.serve_url = server.uri
     else:
         rec.save(path, default_blueprint=blueprint)
     return rec
@@ -133,13 +170,35 @@ def close_sink(rec: Any, args: argparse.Namespace, *, out: TextIO = sys.stderr) 
         raise ViewerConnectionError(f"the recording did not reach the viewer: {exc}") from None
     if args.serve:
         url = getattr(args, "serve_url", "?")
-        print(f"serving {url} with the web viewer at http://localhost:{WEB_VIEWER_PORT}; Ctrl-C stops", file=out)
+        print(f"serving {url} with the web viewer at http://localhost:{args.web_port}; Ctrl-C stops", file=out)
         try:
             while True:
                 time.sleep(1.0)
         except KeyboardInterrupt:
             pass
     rec.disconnect()
+
+
+def _port(text: str) -> int:
+    """A TCP port number, 1-65535, as argparse's ``type``."""
+    try:
+        port = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+    if not 1 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 1-65535, not {port}")
+    return port
+
+
+def _check_port(host: str, port: int, flag: str) -> None:
+    """Raise ViewerConnectionError naming ``port`` and ``flag`` if ``host:port`` cannot be listened on."""
+    try:
+        with socket.create_server((host, port)):
+            pass
+    except OSError as exc:
+        raise ViewerConnectionError(
+            f"cannot serve the recording on {host}:{port} ({exc.strerror or exc}); pick another port with {flag}"
+        ) from None
 
 
 def _save_path(args: argparse.Namespace) -> Path | None:
