@@ -30,10 +30,17 @@ pub(crate) fn params_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<PyWalkP
 /// episode runs this same Rust controller, so driving a `Simulation` with it reproduces `cpgwalk.walk`
 /// bit for bit.
 ///
-/// Arguments: `params` (a `WalkParams` or a preset name), `model` (the robot whose legs and joint limits the
-/// IK uses; default the built-in robot), `control_period` s (8 ms, the paper's), `stand_time` s and
-/// `ramp_time` s (the start-up: standing, then amplitudes ramped from 0 to 1), `init_perturbation` (each
-/// oscillator inner state u_i starts moved by U(-a, a) drawn from the `reset` seed, as in an episode).
+/// Args:
+///     params: a `WalkParams` or a preset name; `None` = `WalkParams()`.
+///     model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
+///     control_period: s (8 ms, the paper's).
+///     stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
+///     init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
+///         `reset` seed, as in an episode.
+///
+/// Raises:
+///     InvalidParameterError: a parameter out of range or an unknown preset name.
+///     ParameterTypeError: `params` of the wrong type.
 #[pyclass(name = "Controller", module = "cpgwalk._core")]
 pub struct PyController {
     inner: CpgController,
@@ -94,6 +101,9 @@ impl PyController {
     /// `Simulation.sole_forces`), and returns the (12,) servo targets, rad, to hold until the next step.
     /// `time` (s since `reset`), if given, is when the forces were read: it must be the controller's own
     /// clock (`time`) within half a control period, a check that the caller steps once per period.
+    ///
+    /// Raises:
+    ///     InvalidParameterError: wrong shape, non-finite forces, or `time` off the controller's clock.
     #[pyo3(signature = (sole_forces, time = None))]
     fn step<'py>(
         &mut self,

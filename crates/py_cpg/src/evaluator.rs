@@ -192,9 +192,9 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
     )
 }
 
-/// Worker side: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of `setup` on `model`, with
-/// the GIL released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`,
-/// `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, `Metrics::LEN`) in `Metrics` order
+/// Worker side of `cpgwalk.parallel`: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of
+/// the driver's `setup` on the worker's `model` (checked against the setup's fingerprint), with the GIL
+/// released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`, `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, M) in `Metrics.keys()` order
 /// and `error` (n, None or the message of an episode that could not be simulated).
 #[pyfunction]
 #[pyo3(signature = (setup, x, seeds, model, threads = None))]
@@ -236,7 +236,7 @@ fn score_episodes<'py>(
     Ok(d)
 }
 
-/// The fingerprint a worker's model must match (see [`fingerprint`]).
+/// The fingerprint a worker's model must match: everything an episode reads, the source path excluded.
 #[pyfunction]
 fn model_fingerprint(#[pyo3(from_py_with = arg)] model: Bound<'_, PyModel>) -> u64 {
     fingerprint(&model.get().inner)

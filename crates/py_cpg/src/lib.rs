@@ -23,6 +23,10 @@ mod rollout;
 mod sim;
 mod simulation;
 
+/// The compiled extension `cpgwalk._core` (built from `crates/py_cpg`): cpgwalk's Rust core for Python.
+///
+/// Units: SI (m, s, rad, N) unless a docstring says otherwise. Bad input raises `ValueError` naming the
+/// argument; wrong types raise `TypeError`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

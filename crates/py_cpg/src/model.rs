@@ -10,17 +10,17 @@ use pyo3::types::{PyDict, PyTuple};
 use crate::conv::{self, arg};
 use crate::errors::sim_err_for;
 
-/// A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot.
+/// A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot,
+/// and its servo config, validated when loaded.
 ///
-/// `urdf`: a URDF path; `None` is the built-in model (`assets/hsr9/hsr9.urdf`). `servo`: a servo config,
-/// a path or a JSON string; `None` uses `servo.json` next to the URDF if there is one, else the built-in
-/// config. Raises `MissingFileError` for a missing file and `ModelError` for a model that cannot be
-/// simulated (missing joint or sensor, invalid numbers, parse error).
+/// Args:
+///     urdf: a URDF path; `None` is the built-in model (`assets/hsr9/hsr9.urdf`).
+///     servo: a servo config, a path or a JSON string; `None` uses `servo.json` next to the URDF if there
+///         is one, else the built-in config.
 ///
-/// `joint_names`: the 12 leg joints, in the column order of every joint array; `link_names`: every URDF
-/// link, in the order of the link-pose arrays; `sensor_names`: `[foot][corner]` (left, right; FL, FR, BL,
-/// BR); `legs`: leg dimensions read from the model, m; `joint_limits`: (12, 2) lower and upper, rad;
-/// `total_mass`: kg; `source`: the URDF path, `builtin:hsr9` or `<string>`.
+/// Raises:
+///     MissingFileError: a file that does not exist (a `FileNotFoundError`).
+///     ModelError: a model that cannot be simulated (missing joint or sensor, invalid numbers, parse error).
 #[pyclass(name = "Model", module = "cpgwalk._core", frozen)]
 pub struct PyModel {
     pub(crate) inner: Arc<RobotModel>,
@@ -43,6 +43,7 @@ fn quat([x, y, z, w]: [f64; 4]) -> Quat {
 pub struct PyVisual {
     #[pyo3(get)]
     link: String,
+    /// 0 left, 1 right for a leg's links, `None` for the torso's.
     #[pyo3(get)]
     leg: Option<usize>,
     #[pyo3(get)]
@@ -50,12 +51,16 @@ pub struct PyVisual {
     size: Vec<f64>,
     #[pyo3(get)]
     xyz: Xyz,
+    /// `(qx, qy, qz, qw)`.
     #[pyo3(get)]
     quat: Quat,
+    /// Material colour in [0, 1] as written, `None` if the visual names none.
     #[pyo3(get)]
     rgba: Option<Quat>,
+    /// The mesh `filename` as written.
     #[pyo3(get)]
     mesh_filename: Option<String>,
+    /// The mesh file, absolute, if found (relative paths in the URDF's folder; not `package://`).
     #[pyo3(get)]
     mesh_path: Option<String>,
 }
@@ -81,16 +86,20 @@ impl PyVisual {
 pub struct PySoleSensor {
     #[pyo3(get)]
     name: String,
+    /// 0 left, 1 right.
     #[pyo3(get)]
     foot: usize,
+    /// 0 FL, 1 FR, 2 BL, 3 BR.
     #[pyo3(get)]
     corner: usize,
     #[pyo3(get)]
     link: String,
+    /// The sphere's centre.
     #[pyo3(get)]
     position: Xyz,
     #[pyo3(get)]
     radius: f64,
+    /// The lowest point with the sole level: the centre minus the radius along the link's z.
     #[pyo3(get)]
     contact_point: Xyz,
 }
@@ -165,31 +174,37 @@ impl PyModel {
         Ok(PyModel { inner: Arc::new(inner) })
     }
 
+    /// URDF robot name.
     #[getter]
     fn name(&self) -> String {
         self.inner.name.clone()
     }
 
+    /// The URDF path, `builtin:hsr9` or `<string>`.
     #[getter]
     fn source(&self) -> String {
         self.inner.source.clone()
     }
 
+    /// Total mass, kg.
     #[getter]
     fn total_mass(&self) -> f64 {
         self.inner.total_mass()
     }
 
+    /// The 12 leg joints, in the column order of every joint array.
     #[getter]
     fn joint_names(&self) -> Vec<&'static str> {
         LEG_JOINT_NAMES.to_vec()
     }
 
+    /// Sole sensor names, `[foot][corner]` (feet left, right; corners FL, FR, BL, BR).
     #[getter]
     fn sensor_names(&self) -> Vec<Vec<&'static str>> {
         SENSOR_NAMES.iter().map(|f| f.to_vec()).collect()
     }
 
+    /// Every URDF link, in the order of the link-pose arrays.
     #[getter]
     fn link_names(&self) -> Vec<String> {
         self.inner.links.iter().map(|l| l.name.clone()).collect()
@@ -241,6 +256,7 @@ impl PyModel {
         self.inner.sole_sensors().into_iter().map(PySoleSensor::from).collect()
     }
 
+    /// Leg dimensions read from the model, m: `hip_offset_y`, `thigh`, `shank`, `ankle_height`.
     #[getter]
     fn legs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let l = &self.inner.legs;
@@ -252,6 +268,7 @@ impl PyModel {
         Ok(d)
     }
 
+    /// (12, 2) lower and upper joint limits, rad.
     #[getter]
     fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let v: Vec<f64> = self.inner.joints.iter().flat_map(|j| [j.lower, j.upper]).collect();

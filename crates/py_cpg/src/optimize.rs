@@ -128,7 +128,8 @@ fn qea_from(
     Ok((qea, termination))
 }
 
-/// The whole optimization; the GIL is released except in the per-generation callback.
+/// The walking optimization: the QEA on eq. (15) of simulated episodes; the GIL is released except in the
+/// per-generation callback. An argument left `None` takes the core's default.
 #[pyfunction]
 #[pyo3(signature = (params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
@@ -276,7 +277,8 @@ fn optimize_walk<'py>(
     PyOptimizeResult::new(py, &result, &objective, &opts)
 }
 
-/// Eq. (15) of each row of `x` (n, D) in parallel, with the same code path as the optimization.
+/// Eq. (15) of each row of `x` (n, D; cm for lengths) in parallel, with the same code path as the
+/// optimization.
 #[pyfunction]
 #[pyo3(signature = (x, params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
     episodes_per_candidate = None, seed = 0, threads = None, model = None, evaluator = None))]

@@ -69,7 +69,7 @@ pub const PERTURBATION_KEYS: [&str; 16] = [
     "push_window",
 ];
 
-/// The named perturbation sets: name -> the value of each of [`PERTURBATION_KEYS`] (SI units).
+/// The named perturbation sets: name -> the value of each perturbation option (SI units).
 #[pyfunction]
 pub fn perturbation_sets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let out = PyDict::new(py);

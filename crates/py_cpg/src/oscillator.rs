@@ -129,6 +129,9 @@ type StatePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// The deterministic default initial state `(u, v)` of an `n`-neuron network: u = 0.1 on the even
 /// (0-based) neurons, 0 elsewhere; v = 0.
+///
+/// Raises:
+///     InvalidParameterError: n < 1.
 #[pyfunction]
 fn default_initial_state(py: Python<'_>, #[pyo3(from_py_with = arg)] n: i64) -> PyResult<StatePair<'_>> {
     if n < 1 {
@@ -145,9 +148,9 @@ fn default_initial_state(py: Python<'_>, #[pyo3(from_py_with = arg)] n: i64) -> 
 /// Args:
 ///     variant: the paper's 6x6 weights in this reading, `"printed"` or `"w15"` (default: printed).
 ///     weights: an explicit (N, N) array instead (`W[i, j]` = weight of neuron j on neuron i).
-///     tau: time constant of u, s (> 0) [0.105 * 1.5]. tau_prime: time constant of v, s (> 0)
-///         [0.132 * 1.5].
-///     beta: self-inhibition weight (>= 0) [2.5]. u0: tonic input [1.0].
+///     tau: time constant of u, s (> 0) [0.1575 = 0.105 * 1.5]. tau_prime: time constant of v, s (> 0)
+///         [0.198 = 0.132 * 1.5].
+///     beta: self-inhibition weight (>= 0) [2.5]. u0: tonic input (finite) [1.0].
 ///     u: initial inner state (N,) [0.1 on the even (0-based) neurons, 0 elsewhere]. v: initial
 ///         self-inhibition state (N,) [zeros].
 ///     integrator: `"rk4"` [default] or `"euler"`.

@@ -11,7 +11,7 @@ use crate::errors::{sim_err, sim_renamed, wrong_type};
 
 /// The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
 ///
-/// AX, AY, AZ, Zc are the paper's centimetres (`cpg_core::generator`, the one place they are converted);
+/// AX, AY, AZ, Zc are the paper's centimetres (the Rust core's pattern generator is the one place they are converted);
 /// everything else is dimensionless. Every field is checked when the parameters are made
 /// (`InvalidParameterError` naming it). Keyword-only fields default to the core's values.
 ///

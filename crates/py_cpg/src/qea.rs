@@ -36,6 +36,21 @@ fn bounds_from(bounds: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
 /// NaN is scored +inf and counted in `nan_evaluations`. Defaults follow Han & Kim (IEEE TEC 2002; the
 /// H-epsilon gate from TEC 2004): population 10, rotation angle 0.01 pi, local migration in groups of 2
 /// every generation, global migration every 100 generations, plain rotation gate and binary code, 16 bits.
+///
+/// Args:
+///     bounds: (D, 2) array-like of `(lo, hi)`, finite, `lo < hi`.
+///     bits: bits per parameter, 1..=52.
+///     population: number of individuals P, 1..=100000.
+///     seed: 0 <= seed < 2**64.
+///     delta: rotation angle, rad, in (0, pi/2].
+///     local_group: local-migration group size, >= 1.
+///     local_period: local migration period in generations (>= 1); `None` disables it.
+///     global_period: global migration period in generations (>= 1); `None` disables it.
+///     h_epsilon: epsilon of the H-epsilon gate, in (0, 0.5); `None` for the plain rotation gate.
+///     gray: read the bits as a reflected Gray code.
+///
+/// Raises:
+///     InvalidParameterError: an invalid argument, named in the message.
 #[pyclass(name = "QEA", module = "cpgwalk._core")]
 pub struct PyQea {
     inner: Qea,
@@ -79,7 +94,7 @@ impl PyQea {
         Ok(PyQea { inner })
     }
 
-    /// The population P(t) to evaluate, shape (P, D).
+    /// The population P(t) to evaluate, shape (P, D); pure (the same until `tell`).
     fn ask<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         PyArray2::from_vec2(py, &self.inner.ask()).map_err(|e| crate::errors::invalid(e.to_string()))
     }
@@ -125,7 +140,8 @@ impl PyQea {
         qea_result(py, &self.inner, reason)
     }
 
-    /// Runs generations, calling `f` on each (D,) row, until a criterion holds; returns the stop reason.
+    /// Runs generations, calling `f` on each (D,) row (GIL held), until a criterion holds; returns the stop
+    /// reason ("target", "generations" or "evaluations").
     #[pyo3(signature = (f, *, generations=None, max_evaluations=None, target=None))]
     fn run(
         &mut self,
@@ -169,7 +185,7 @@ impl PyQea {
         self.inner.dimension()
     }
 
-    /// Resolution floor per parameter, (hi - lo) / (2^N - 1).
+    /// Resolution floor per parameter, (hi - lo) / (2**bits - 1).
     #[getter]
     fn resolution<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.inner.resolution())
@@ -188,14 +204,14 @@ impl PyQea {
         PyArray2::from_vec2(py, &rows).map_err(|e| crate::errors::invalid(e.to_string()))
     }
 
-    /// Q-bit angles theta, rad, shape (P, D * N); P(bit = 1) = sin(theta)^2.
+    /// Q-bit angles theta, rad, shape (P, D * bits); P(bit = 1) = sin(theta)**2.
     #[getter]
     fn theta<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let m = self.inner.encoding().qbits();
         PyArray1::from_slice(py, self.inner.theta()).reshape([self.inner.population(), m])
     }
 
-    /// The complete state as JSON (a checkpoint).
+    /// The complete state as JSON: a checkpoint that resumes the run exactly.
     fn state_json(&self) -> PyResult<String> {
         self.inner.to_json().map_err(core_err)
     }

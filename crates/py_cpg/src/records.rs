@@ -265,7 +265,7 @@ fn episode(py: Python<'_>, e: &EpisodeScore) -> PyResult<Py<PyEpisodeScore>> {
     )
 }
 
-/// One generation: what the progress callback receives, and one row of a [`PyHistory`].
+/// One generation: what the progress callback receives, and one row of a `History`.
 #[pyclass(name = "GenerationRecord", module = "cpgwalk._core", frozen, get_all)]
 pub struct PyGenerationRecord {
     /// Generation index (0 = the initial population).
@@ -308,7 +308,7 @@ impl PyGenerationRecord {
 /// The names of the [`PyHistory`] columns (and of the CSV a run writes).
 pub const HISTORY_COLUMNS: [&str; 6] = ["generation", "best", "mean", "worst", "nfev", "wall_time_s"];
 
-/// Every generation, as read-only column arrays with the names of [`PyGenerationRecord`].
+/// Every generation, as read-only column arrays with the names of `GenerationRecord`.
 #[pyclass(name = "History", module = "cpgwalk._core", frozen, get_all)]
 pub struct PyHistory {
     /// Generation index t.
@@ -383,7 +383,7 @@ impl PyHistory {
     }
 }
 
-/// The outcome of `qea_minimize` or `QEA.result()`.
+/// The outcome of `qea_minimize` or `QEA.result()` (scipy's names).
 #[pyclass(name = "QeaResult", module = "cpgwalk._core", frozen, get_all)]
 pub struct PyQeaResult {
     /// Best parameters, shape (D,).
@@ -630,7 +630,7 @@ impl PyOptimizeResult {
         text.map_err(|e| invalid(format!("cannot render the result as JSON: {e}")))
     }
 
-    /// Writes [`to_json`](Self::to_json) to `path` (`cpgwalk walk --params PATH` replays the best gait);
+    /// Writes `to_json()` to `path` (`cpgwalk walk --params PATH` replays the best gait);
     /// returns the path.
     fn save(&self, #[pyo3(from_py_with = arg)] path: std::path::PathBuf) -> PyResult<std::path::PathBuf> {
         let text = self.to_json(Some(2))? + "\n";
@@ -659,7 +659,7 @@ impl PyOptimizeResult {
     }
 }
 
-/// The `Metrics` of `values` in `Metrics::NAMES` order (the unpickler of `Metrics`).
+/// The `Metrics` of `values` in `Metrics.keys()` order (the unpickler of `Metrics`).
 #[pyfunction]
 fn _metrics_from_values(#[pyo3(from_py_with = arg)] values: Vec<f64>) -> PyResult<PyMetrics> {
     let v: [f64; Metrics::LEN] = values.try_into().map_err(|v: Vec<f64>| {

@@ -72,7 +72,11 @@ fn walk_many(
         .collect()
 }
 
-/// The URDF text of a built-in model, so a wheel install can draw the robot without the source tree.
+/// The URDF text of a built-in model (`"hsr9"`), so a wheel install can draw the robot without the source
+/// tree.
+///
+/// Raises:
+///     InvalidParameterError: an unknown name.
 #[pyfunction]
 fn builtin_model_urdf(#[pyo3(from_py_with = arg)] name: String) -> PyResult<&'static str> {
     match name.as_str() {

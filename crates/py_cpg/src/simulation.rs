@@ -147,8 +147,12 @@ impl PySimulation {
         self.inner.reset(seed).map_err(sim_err)
     }
 
-    /// Holds the (12,) servo targets (rad, clamped into the joint limits) for one control period.
-    /// Raises `SimulationError` if the physics state stops being finite.
+    /// Holds the (12,) servo targets (rad, clamped into the joint limits) for one control period; returns
+    /// the `Observation`.
+    ///
+    /// Raises:
+    ///     InvalidParameterError: wrong shape or non-finite targets.
+    ///     SimulationError: the physics state stopped being finite.
     fn step(&mut self, py: Python<'_>, joint_targets: &Bound<'_, PyAny>) -> PyResult<PyObservation> {
         let q: [f64; 12] = conv::fixed(joint_targets, "joint_targets")?;
         let o = self.inner.step(&q).map_err(sim_err)?;
@@ -157,6 +161,9 @@ impl PySimulation {
 
     /// Steps once per row of the `(T, 12)` servo targets (rad) with the GIL released, the same as `step`
     /// in a loop (bit-identical); returns the rows simulated as a `Replay`.
+    ///
+    /// Raises:
+    ///     InvalidParameterError: wrong shape or a non-finite target (named by row), `max_speed` <= 0.
     #[pyo3(signature = (joint_targets, max_speed = 100.0))]
     fn replay<'py>(
         &mut self,
