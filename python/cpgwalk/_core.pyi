@@ -1,7 +1,7 @@
-"""Type stubs of the compiled extension ``cpgwalk._core`` (built from ``crates/py_cpg``).
+"""The compiled extension `cpgwalk._core` (built from `crates/py_cpg`): cpgwalk's Rust core for Python.
 
-Units: SI (m, s, rad, N) unless a docstring says otherwise. Bad input raises ``ValueError`` naming the
-argument; wrong types raise ``TypeError``.
+Units: SI (m, s, rad, N) unless a docstring says otherwise. Bad input raises `ValueError` naming the
+argument; wrong types raise `TypeError`.
 """
 
 __version__: str
@@ -13,17 +13,19 @@ WEIGHT_VARIANTS: tuple[str, ...]
 """The weight readings of section 2.2, default first: ``"printed"``, ``"w15"``."""
 
 def paper_weights(variant: str | None = None) -> NDArray[np.float64]:
-    """The paper's 6x6 weight matrix (section 2.2), ``W[i, j]`` = weight of neuron j's output on neuron i.
+    """The paper's 6x6 weight matrix (section 2.2), `W[i, j]` = weight of neuron j's output on neuron i
+    (0-based; the paper is 1-based).
 
     Args:
-        variant: ``"printed"`` (default: as printed) or ``"w15"`` (w1,5 in place of w1,4).
+        variant: `"printed"` (section 2.2 as printed) [default] or `"w15"` (w1,5 in place of w1,4).
 
     Raises:
-        InvalidParameterError: unknown variant. ParameterTypeError: not a str.
+        InvalidParameterError: unknown variant. ParameterTypeError: variant is not a str.
     """
 
 def default_initial_state(n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The deterministic initial state (u, v) of an n-neuron network: u = 0.1 on even (0-based) neurons.
+    """The deterministic default initial state `(u, v)` of an `n`-neuron network: u = 0.1 on the even
+    (0-based) neurons, 0 elsewhere; v = 0.
 
     Raises:
         InvalidParameterError: n < 1.
@@ -31,19 +33,22 @@ def default_initial_state(n: int) -> tuple[NDArray[np.float64], NDArray[np.float
 
 @typing.final
 class MatsuokaNetwork:
-    """A network of N Matsuoka neurons (eqs. 1-3) with state (u, v).
+    """A network of N Matsuoka neurons (eqs. 1-3) with explicit state (u, v), integrated in Rust.
 
     Args:
-        variant: the paper's 6x6 weights in this reading, ``"printed"`` (default) or ``"w15"``.
-        weights: an explicit (N, N) array instead (``W[i, j]`` = weight of neuron j on neuron i).
-        tau: time constant of u, s (> 0) [0.1575]. tau_prime: time constant of v, s (> 0) [0.198].
+        variant: the paper's 6x6 weights in this reading, `"printed"` or `"w15"` (default: printed).
+        weights: an explicit (N, N) array instead (`W[i, j]` = weight of neuron j on neuron i).
+        tau: time constant of u, s (> 0) [0.1575 = 0.105 * 1.5]. tau_prime: time constant of v, s (> 0)
+            [0.198 = 0.132 * 1.5].
         beta: self-inhibition weight (>= 0) [2.5]. u0: tonic input (finite) [1.0].
-        u, v: initial state (N,) each; default: u = 0.1 on even (0-based) neurons, v = 0.
-        integrator: ``"rk4"`` (default) or ``"euler"``.
+        u: initial inner state (N,) [0.1 on the even (0-based) neurons, 0 elsewhere]. v: initial
+            self-inhibition state (N,) [zeros].
+        integrator: `"rk4"` [default] or `"euler"`.
 
     Raises:
-        InvalidParameterError: invalid values or shapes, or both variant and weights, naming the argument.
-        ParameterTypeError: wrong types.
+        InvalidParameterError: a non-positive or non-finite time constant, negative beta, non-finite values,
+            wrong shapes, an unknown name, or both `variant` and `weights` (the message names the argument).
+        ParameterTypeError: wrong argument types.
     """
 
     def __new__(
@@ -71,46 +76,52 @@ class MatsuokaNetwork:
         v: ArrayLike | None = None,
         integrator: str | None = None,
     ) -> MatsuokaNetwork:
-        """tau = 0.105 a_tau s, tau' = 0.132 a_tau s (a_tau > 0)."""
+        """The paper's time constants `tau = 0.105 a_tau` s, `tau' = 0.132 a_tau` s (a_tau > 0); the other
+        arguments as for the constructor.
+        """
 
     def step(self, dt: float, feed: ArrayLike | None = None) -> NDArray[np.float64]:
-        """One step of dt s (> 0) with feed (N,) held over it; returns the outputs (N,)."""
+        """Advances one step of `dt` s (> 0) with the external input `feed` (N,) held over the step (`None`:
+        zero); returns the outputs (N,) after the step.
+        """
 
     def run(self, n_steps: int, dt: float, feed: ArrayLike | None = None) -> NDArray[np.float64]:
-        """n_steps steps of dt s (GIL released); feed None, (N,) or (n_steps, N). Returns (n_steps, N) outputs."""
+        """Advances `n_steps` (>= 0) steps of `dt` s with the GIL released; `feed` is `None`, (N,) constant or
+        (n_steps, N) with row k applied during step k. Returns the (n_steps, N) outputs after each step.
+        """
 
     def set_state(self, u: ArrayLike, v: ArrayLike) -> None:
-        """Replace the state, (N,) each, finite."""
+        """Replaces the state: `u` and `v` are (N,) each, finite."""
 
     def reset(self) -> None:
         """Back to the default initial state."""
 
     def copy(self) -> MatsuokaNetwork:
-        """An independent copy."""
+        """An independent copy with the same parameters and state."""
 
     @property
     def u(self) -> NDArray[np.float64]:
-        """Inner states (N,)."""
+        """Inner states (N,) (a copy)."""
 
     @property
     def v(self) -> NDArray[np.float64]:
-        """Self-inhibition states (N,)."""
+        """Self-inhibition states (N,) (a copy)."""
 
     @property
     def outputs(self) -> NDArray[np.float64]:
-        """Outputs max(0, u) (N,)."""
+        """Outputs max(0, u) (N,) of the current state."""
 
     @property
     def weights(self) -> NDArray[np.float64]:
-        """(N, N) weights."""
+        """(N, N) weights (a copy)."""
 
     @property
     def variant(self) -> str | None:
-        """``"printed"`` or ``"w15"``; None for explicit weights."""
+        """The weight reading, `"printed"` or `"w15"`; `None` for explicit `weights`."""
 
     @property
     def n(self) -> int:
-        """Number of neurons."""
+        """Number of neurons N."""
 
     @property
     def tau(self) -> float:
@@ -130,7 +141,7 @@ class MatsuokaNetwork:
 
     @property
     def integrator(self) -> str:
-        """``"rk4"`` or ``"euler"``."""
+        """`"rk4"` or `"euler"`."""
 
     def __len__(self) -> int: ...
 
@@ -143,10 +154,16 @@ GAIT_PRESETS: dict[str, GaitPreset]
 
 @typing.final
 class GaitPreset:
-    """A parameter set of the paper (lengths in cm)."""
+    """A parameter set of the paper (sections 3.1, 3.2, 3.4); lengths in cm.
+
+    Attributes:
+        name: e.g. `"sec3.1"`. description: where the numbers come from and what was assumed.
+        ax, ay, az: AX, AY, AZ, cm. zc: Zc, cm. a_tau: A_tau (tau = 0.105 A_tau s). lateral: eq. (8) on.
+    """
 
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """e.g. `"sec3.1"`."""
     @property
     def description(self) -> str:
         """Where the numbers come from and what was assumed."""
@@ -163,18 +180,26 @@ class GaitPreset:
     def zc(self) -> float:
         """Zc, cm."""
     @property
-    def a_tau(self) -> float: ...
+    def a_tau(self) -> float:
+        """A_tau."""
     @property
-    def lateral(self) -> bool: ...
+    def lateral(self) -> bool:
+        """Whether eq. (8) is on."""
     def __eq__(self, value: object, /) -> bool: ...
 
 @typing.final
 class GaitTrajectory:
-    """Output of ``PatternGenerator.run``: T rows, the state after each step, as read-only arrays."""
+    """Output of `PatternGenerator.run`: T rows, the state after each step, as read-only arrays.
+
+    Attributes:
+        time: (T,) s. dt: the step, s. oscillator: (T, 6) oscillator outputs o1..o6.
+        plx, prx, plz, prz, pcohy: (T,) eqs. (4)-(8), m. commanded: (T, 5) the five as columns
+        (`COMMANDED_COLUMNS`), as in `Rollout.commanded`.
+    """
 
     @property
     def time(self) -> NDArray[np.float64]:
-        """(T,) s."""
+        """(T,) time after each step, s."""
     @property
     def dt(self) -> float:
         """The step, s."""
@@ -198,22 +223,27 @@ class GaitTrajectory:
         """(T,) PCOHY, m."""
     @property
     def commanded(self) -> NDArray[np.float64]:
-        """(T, 5) PLX, PRX, PLZ, PRZ, PCOHY, m (``COMMANDED_COLUMNS``)."""
+        """(T, 5) PLX, PRX, PLZ, PRZ, PCOHY, m (`COMMANDED_COLUMNS`)."""
     def __len__(self) -> int: ...
 
 @typing.final
 class PatternGenerator:
-    """The 6-neuron network driving eqs. (4)-(8). Defaults: the section-3.1 preset.
+    """The paper's 6-neuron Matsuoka network driving eqs. (4)-(8). Defaults: the section-3.1 preset (AX 2,
+    AY 3, AZ 1, Zc 20 cm, A_tau 1.5, lateral on).
 
     Args:
-        ax, ay, az: amplitudes AX, AY, AZ, cm (finite) [2, 3, 1]. zc: Zc, cm (> 0) [20]. a_tau: A_tau (> 0)
-            [1.5].
-        lateral: eq. (8) on (False: PCOHY = 0). variant: ``"printed"`` (default) or ``"w15"``. weights: an
-            explicit (6, 6) array instead.
-        beta, u0, u, v, integrator: as for ``MatsuokaNetwork``.
+        ax: AX, cm per unit of o1 - o2. ay: AY, cm per unit of o5 - o6. az: AZ, cm per unit of o3 - o4
+            (finite, |.| <= 50). zc: Zc, nominal hip-to-ankle height, cm (> 0).
+        a_tau: A_tau (> 0): tau = 0.105 a_tau s, tau' = 0.132 a_tau s.
+        lateral: eq. (8) on; False gives PCOHY = 0.
+        variant: weight reading, `"printed"` [default] or `"w15"`. weights: an explicit (6, 6) array instead.
+        beta: self-inhibition weight [2.5]. u0: tonic input [1.0].
+        u, v: initial oscillator state (6,) each [the network's default state].
+        integrator: `"rk4"` [default] or `"euler"`.
 
     Raises:
-        InvalidParameterError: invalid values or shapes, naming the argument. ParameterTypeError: wrong types.
+        InvalidParameterError: invalid values or shapes (the message names the argument).
+        ParameterTypeError: wrong types.
     """
 
     def __new__(
@@ -251,20 +281,29 @@ class PatternGenerator:
         v: ArrayLike | None = None,
         integrator: str | None = None,
     ) -> PatternGenerator:
-        """A generator with ``GAIT_PRESETS[name]``'s values; any keyword replaces the preset's value.
+        """A generator with the values of `GAIT_PRESETS[name]`; any keyword argument replaces the preset's
+        value or the constructor's default.
 
         Raises:
-            InvalidParameterError: unknown name (or as the constructor).
+            InvalidParameterError: unknown preset name (or as the constructor).
         """
 
     def run(self, duration: float, dt: float | None = None) -> GaitTrajectory:
-        """floor(duration / dt) steps without feed (GIL released); dt defaults to 1 ms."""
+        """Runs without feedback for `floor(duration / dt)` steps (GIL released); time continues from the
+        generator's current time.
+
+        Args:
+            duration: s (> 0, at least one step). dt: step, s (> 0) [0.001].
+
+        Returns:
+            A `GaitTrajectory`.
+        """
 
     def step(self, dt: float, feed: ArrayLike | None = None) -> NDArray[np.float64]:
-        """One step of dt s with feed (6,); returns (5,) PLX, PRX, PLZ, PRZ, PCOHY, m."""
+        """One step of `dt` s with an optional feed (6,) (eqs. 9-14); returns (5,) PLX, PRX, PLZ, PRZ, PCOHY, m."""
 
     def set_state(self, u: ArrayLike, v: ArrayLike) -> None:
-        """Replace the oscillator state, (6,) each."""
+        """Replaces the oscillator state, (6,) each."""
 
     @property
     def command(self) -> NDArray[np.float64]:
@@ -272,7 +311,7 @@ class PatternGenerator:
 
     @property
     def oscillator(self) -> NDArray[np.float64]:
-        """(6,) oscillator outputs."""
+        """(6,) oscillator outputs of the current state."""
 
     @property
     def u(self) -> NDArray[np.float64]:
@@ -288,11 +327,11 @@ class PatternGenerator:
 
     @property
     def variant(self) -> str | None:
-        """``"printed"`` or ``"w15"``; None for explicit weights."""
+        """The weight reading, `"printed"` or `"w15"`; `None` for explicit `weights`."""
 
     @property
     def time(self) -> float:
-        """Time since construction, s."""
+        """Simulated time since construction, s."""
 
     @property
     def ax(self) -> float:
@@ -336,19 +375,25 @@ class PatternGenerator:
 
     @property
     def integrator(self) -> str:
-        """``"rk4"`` or ``"euler"``."""
+        """`"rk4"` or `"euler"`."""
 
 # --- feedback ---
 def feedback(fsr_left: ArrayLike, fsr_right: ArrayLike, k1: float, k2: float, k3: float) -> NDArray[np.float64]:
-    """Feed1..Feed6 (6,) of eqs. (9)-(14) from two (4,) sole readings (front_left, front_right, back_left,
-    back_right) and the gains.
+    """Feed1..Feed6 of eqs. (9)-(14), one per Matsuoka neuron, (6,).
+
+    Args:
+        fsr_left: (4,) left-sole readings, corner order front_left, front_right, back_left, back_right.
+        fsr_right: (4,) right-sole readings, same order.
+        k1: gain of the sagittal pathway (eq. 9). k2: left-right load (eq. 11). k3: lateral (eq. 13).
 
     Raises:
-        InvalidParameterError: wrong shapes or non-finite values, naming the argument.
+        InvalidParameterError: wrong shapes or non-finite values (named). ParameterTypeError: not numeric.
     """
 
 def derived_forces(fsr_left: ArrayLike, fsr_right: ArrayLike) -> dict[str, float]:
-    """FL, FR, FLf, FLb, FRf, FRb, FLl, FLr, FRl, FRr from two (4,) sole readings."""
+    """The forces the paper names, as a dict: FL, FR (totals), FLf, FLb, FRf, FRb (front, back), FLl, FLr,
+    FRl, FRr (left, right edge), in the unit of the (4,) readings.
+    """
 
 # --- ik ---
 from typing import Literal, overload  # noqa: E402  (section imports; see the markers)
@@ -361,20 +406,33 @@ LEG_JOINT_NAMES: tuple[str, ...]
 
 @typing.final
 class LegGeometry:
-    """Link lengths of one leg, m (validated: finite; thigh, shank > 0; the others >= 0). Defaults: the
-    HSR-IX-like (OP3) leg, hip_offset_y 0.035, thigh 0.110, shank 0.110, ankle_height 0.0305."""
+    """Link lengths of one leg, metres (both legs are the same). Defaults: the HSR-IX-like (OP3) leg
+    (hip_offset_y 0.035, thigh 0.110, shank 0.110, ankle_height 0.0305).
+
+    Validated on construction: lengths must be finite, `thigh` and `shank` > 0, the others >= 0.
+
+    Attributes:
+        hip_offset_y: lateral distance of each hip joint centre from the pelvis origin, m.
+        thigh: hip joint centre to knee axis, m.
+        shank: knee axis to ankle joint centre, m.
+        ankle_height: ankle joint centre to sole, m.
+    """
 
     def __new__(
         cls, hip_offset_y: float = ..., thigh: float = ..., shank: float = ..., ankle_height: float = ...
     ) -> LegGeometry: ...
     @property
-    def hip_offset_y(self) -> float: ...
+    def hip_offset_y(self) -> float:
+        """Lateral distance of each hip joint centre from the pelvis origin, m."""
     @property
-    def thigh(self) -> float: ...
+    def thigh(self) -> float:
+        """Hip joint centre to knee axis, m."""
     @property
-    def shank(self) -> float: ...
+    def shank(self) -> float:
+        """Knee axis to ankle joint centre, m."""
     @property
-    def ankle_height(self) -> float: ...
+    def ankle_height(self) -> float:
+        """Ankle joint centre to sole, m."""
     def __eq__(self, value: object, /) -> bool: ...
 
 def leg_ik(
@@ -384,21 +442,26 @@ def leg_ik(
     foot_rotation: ArrayLike | None = None,
     geometry: LegGeometry | None = None,
 ) -> NDArray[np.float64]:
-    """Closed-form leg IK (knee-forward branch), one target or a batch (GIL released for batches).
+    """Joint angles that place the ankle joint centre at `ankle_pos` with the foot at `foot_rotation`: the
+    knee-forward solution, whatever the servo limits (compare with `leg_joint_limits()`); batches release
+    the GIL.
 
     Args:
         ankle_pos: (3,) or (n, 3) ankle joint centre in the pelvis frame, m.
-        side: "left"/"right"/"l"/"r" (any case).
-        foot_rotation: (3, 3) or (n, 3, 3) foot orientation in the pelvis frame; None = level.
-        geometry: leg lengths; None = the default (HSR-IX-like) leg.
+        side: "left" or "right" ("l"/"r", any case).
+        foot_rotation: foot (sole) orientation in the pelvis frame, (3, 3) for every target or (n, 3, 3) one
+            per target; None = level, toes forward. Must be a rotation matrix within 1e-6; it is projected
+            onto the nearest rotation.
+        geometry: a `LegGeometry`; None = `LegGeometry()`.
 
     Returns:
-        (6,) or (n, 6) joint angles, rad.
+        (6,) or (n, 6) joint angles, rad, in `LEG_JOINT_NAMES` order.
 
     Raises:
-        UnreachableError: target out of reach (message names the side and the row).
-        InvalidParameterError: wrong shape, NaN/inf, non-rotation matrix, unknown side.
-        ParameterTypeError: non-numeric input, geometry not a LegGeometry.
+        UnreachableError: a target farther from the hip joint centre than thigh + shank or closer than
+            |thigh - shank|; the message names the side and, for (n, 3) input, the row.
+        InvalidParameterError: wrong shapes, NaN/inf, a non-rotation `foot_rotation`, an unknown `side`.
+        ParameterTypeError: arguments that are not numeric arrays, strings or a `LegGeometry`.
     """
 
 @overload
@@ -419,21 +482,23 @@ def leg_fk(
     point: Literal["ankle", "sole"] | None = None,
     return_rotation: Literal[True],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Leg FK: ankle centre (or sole, ``point="sole"``) positions, m, and optionally foot rotations.
+    """Forward kinematics: where the ankle joint centre (or the sole point) is for the given joint angles.
 
     Args:
-        joints: (6,) or (n, 6) joint angles, rad.
-        side: "left"/"right"/"l"/"r" (any case).
-        geometry: leg lengths; None = the default leg.
-        point: "ankle" (None) or "sole".
-        return_rotation: also return (3, 3) or (n, 3, 3) foot orientations.
+        joints: (6,) or (n, 6) joint angles, rad, in `LEG_JOINT_NAMES` order.
+        side: "left" or "right" ("l"/"r", any case).
+        geometry: a `LegGeometry`; None = `LegGeometry()`.
+        point: "ankle" [default] for the ankle joint centre (what `leg_ik` places), "sole" for the point
+            `ankle_height` below it along the foot's -z axis.
+        return_rotation: also return the foot orientation.
 
     Returns:
-        (3,) or (n, 3) positions, m (and the rotations).
+        (3,) or (n, 3) positions in the pelvis frame, m; with `return_rotation` a tuple (positions,
+        rotations) with rotations (3, 3) or (n, 3, 3), the foot frame's axes as columns.
 
     Raises:
-        InvalidParameterError: wrong shape, NaN/inf, unknown side or point.
-        ParameterTypeError: non-numeric input, geometry not a LegGeometry.
+        InvalidParameterError: wrong shapes, NaN/inf, an unknown `side` or `point`.
+        ParameterTypeError: arguments that are not numeric arrays, strings or a `LegGeometry`.
     """
 
 @overload
@@ -446,25 +511,35 @@ def leg_fk(
     return_rotation: bool = False,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 def leg_joint_limits() -> NDArray[np.float64]:
-    """The OP3 joint limits, (6, 2) rad: lower and upper bound per joint in LEG_JOINT_NAMES order."""
+    """The ROBOTIS OP3 joint limits used for the HSR-IX-like model, the same for both legs: hip yaw ±81°,
+    hip roll ±54°, hip pitch ±72°, knee 0..126°, ankle pitch ±81°, ankle roll ±81°.
+
+    Returns:
+        (6, 2) lower and upper bound per joint, rad, in `LEG_JOINT_NAMES` order.
+    """
 
 # --- analysis ---
 def period(x: ArrayLike, dt: float) -> float:
-    """Period (s) of the 1-D signal x sampled every dt s (> 0), from its upward mean-crossings.
+    """Period of `x` (1-D, sampled every `dt` s), s: the mean spacing of its upward mean-crossings.
 
     Raises:
-        InvalidParameterError: non-finite samples, fewer than 3 samples or fewer than two whole periods.
+        InvalidParameterError: dt <= 0, non-finite samples, fewer than 3 samples, or fewer than two whole
+            periods.
     """
 
 def phase_lag(a: ArrayLike, b: ArrayLike, dt: float) -> float:
-    """Lag (rad, in (-pi, pi]) of b behind a, from the fundamental over a's whole periods.
+    """Lag of `b` behind `a` (same length, sampled every `dt` s), rad in (-pi, pi]: the phase of the
+    fundamental over the whole periods of `a`.
 
     Raises:
-        InvalidParameterError: as ``period`` for a; b of another length, non-finite or without a's period.
+        InvalidParameterError: as `period` for `a`; `b` of another length, non-finite, or without a
+            component at `a`'s period.
     """
 
 def upward_crossings(x: ArrayLike, dt: float) -> NDArray[np.float64]:
-    """Times (s) of the upward mean-crossings of x (5% hysteresis)."""
+    """Times (s from the first sample) of the upward mean-crossings of `x` sampled every `dt` s; a crossing
+    counts only after the signal dipped 5% of its peak-to-peak range below the mean.
+    """
 
 # --- qea ---
 import os  # noqa: E402
@@ -475,65 +550,91 @@ from typing import Any, final  # noqa: E402
 
 @final
 class History:
-    """Every generation, as read-only column arrays."""
+    """Every generation, as read-only column arrays with the names of `GenerationRecord`."""
 
     generation: NDArray[np.uint64]
+    """Generation index t."""
     best: NDArray[np.float64]
+    """Best fitness so far."""
     mean: NDArray[np.float64]
+    """Mean fitness of each generation."""
     worst: NDArray[np.float64]
+    """Worst fitness of each generation."""
     nfev: NDArray[np.uint64]
+    """Evaluations so far."""
     wall_time_s: NDArray[np.float64]
+    """Wall time since the start, s."""
     columns: tuple[str, str, str, str, str, str]
+    """The column names, in order."""
     def __len__(self) -> int: ...
-    def to_dict(self) -> dict[str, NDArray[Any]]: ...
+    def to_dict(self) -> dict[str, NDArray[Any]]:
+        """`{column: array}`."""
 
 @final
 class GenerationRecord:
-    """One generation (the progress callback's argument, a row of :class:`History`)."""
+    """One generation: what the progress callback receives, and one row of a `History`."""
 
     generation: int
+    """Generation index (0 = the initial population)."""
     best: float
+    """Best fitness so far."""
     mean: float
+    """Mean fitness of this generation's population (+inf if any was NaN or +inf)."""
     worst: float
+    """Worst fitness of this generation's population."""
     nfev: int
+    """Objective evaluations so far, this generation included."""
     wall_time_s: float
+    """Wall time since the optimization started, s (summed over resumed runs; not reproducible)."""
 
 @final
 class QeaResult:
-    """The outcome of :func:`qea_minimize` or ``QEA.result()`` (scipy's names)."""
+    """The outcome of `qea_minimize` or `QEA.result()` (scipy's names)."""
 
     x: NDArray[np.float64]
+    """Best parameters, shape (D,)."""
     fun: float
+    """Best fitness."""
     nit: int
+    """Generations evaluated (generation 0 included)."""
     nfev: int
+    """Objective evaluations."""
     nan_evaluations: int
+    """Evaluations that returned NaN (scored +inf)."""
     stop_reason: str
+    """Why the run ended: "target", "generations", "evaluations" or "stopped"."""
     history: History
+    """Per-generation history."""
     resolution: NDArray[np.float64]
+    """Resolution floor per parameter, (hi - lo) / (2**bits - 1)."""
 
 HISTORY_COLUMNS: list[str]
 
 @final
 class QEA:
-    """Han & Kim's Quantum-inspired Evolutionary Algorithm with an ask/tell interface (minimisation).
+    """The QEA with an ask/tell interface: minimises a function of real parameters within box bounds.
 
-    Parameters are binary-encoded within ``bounds``: ``x = lo + (hi - lo) * k / (2**bits - 1)``. Every random
-    draw is a pure function of (seed, generation, individual). NaN fitness is scored +inf and counted.
+    Each parameter is encoded with `bits` observed bits, decoded as `x = lo + (hi - lo) k / (2**bits - 1)`,
+    so no result is finer than `resolution`. Every random draw is a pure function of (seed, generation,
+    individual): runs are reproducible, and `state_json()` resumes a run exactly. Lower fitness is better;
+    NaN is scored +inf and counted in `nan_evaluations`. Defaults follow Han & Kim (IEEE TEC 2002; the
+    H-epsilon gate from TEC 2004): population 10, rotation angle 0.01 pi, local migration in groups of 2
+    every generation, global migration every 100 generations, plain rotation gate and binary code, 16 bits.
 
     Args:
-        bounds: (D, 2) array-like of ``(lo, hi)``, finite, ``lo < hi``.
-        bits: Bits per parameter, 1..52.
-        population: Number of individuals P, 1..=100000.
-        seed: Seed, 0 <= seed < 2**64.
-        delta: Rotation angle, rad, in (0, pi/2].
-        local_group: Local-migration group size, >= 1.
-        local_period: Local migration period in generations (>= 1), ``None`` disables it.
-        global_period: Global migration period in generations (>= 1), ``None`` disables it.
-        h_epsilon: H-epsilon gate epsilon in (0, 0.5), ``None`` for the plain rotation gate.
-        gray: Read the bits as a reflected Gray code.
+        bounds: (D, 2) array-like of `(lo, hi)`, finite, `lo < hi`.
+        bits: bits per parameter, 1..=52.
+        population: number of individuals P, 1..=100000.
+        seed: 0 <= seed < 2**64.
+        delta: rotation angle, rad, in (0, pi/2].
+        local_group: local-migration group size, >= 1.
+        local_period: local migration period in generations (>= 1); `None` disables it.
+        global_period: global migration period in generations (>= 1); `None` disables it.
+        h_epsilon: epsilon of the H-epsilon gate, in (0, 0.5); `None` for the plain rotation gate.
+        gray: read the bits as a reflected Gray code.
 
     Raises:
-        InvalidParameterError: An invalid argument, named in the message.
+        InvalidParameterError: an invalid argument, named in the message.
     """
 
     def __new__(
@@ -551,21 +652,24 @@ class QEA:
         gray: bool = False,
     ) -> QEA: ...
     def ask(self) -> NDArray[np.float64]:
-        """The population P(t) to evaluate, shape (P, D); pure (the same until ``tell``)."""
+        """The population P(t) to evaluate, shape (P, D); pure (the same until `tell`)."""
 
     def tell(self, fitness: ArrayLike) -> None:
-        """Scores the population ``ask()`` returned, shape (P,), and advances one generation."""
+        """Scores the population `ask()` returned (shape (P,)) and advances one generation."""
 
     @property
     def best(self) -> tuple[NDArray[np.float64], float] | None:
-        """``(x, fun)`` of the best solution so far, ``None`` before the first ``tell``."""
+        """`(x, fun)` of the best solution so far, or `None` before the first `tell`."""
 
     @property
     def history(self) -> History:
         """The per-generation history."""
 
     def result(self, stop_reason: str = "stopped") -> QeaResult:
-        """The best solution and history so far."""
+        """The best solution and history so far; `stop_reason` names why the run ended.
+
+        Raises `InvalidParameterError` before the first `tell` (there is no result yet).
+        """
 
     def run(
         self,
@@ -575,12 +679,13 @@ class QEA:
         max_evaluations: int | None = None,
         target: float | None = None,
     ) -> str:
-        """Runs generations calling ``f`` on each (D,) row (GIL held) until a criterion holds; returns the stop
-        reason ("target", "generations" or "evaluations")."""
+        """Runs generations, calling `f` on each (D,) row (GIL held), until a criterion holds; returns the stop
+        reason ("target", "generations" or "evaluations").
+        """
 
     @property
     def generation(self) -> int:
-        """Generations told so far."""
+        """Generations told so far (the index of the population `ask()` returns)."""
 
     @property
     def nfev(self) -> int:
@@ -608,14 +713,14 @@ class QEA:
 
     @property
     def theta(self) -> NDArray[np.float64]:
-        """Q-bit angles, rad, shape (P, D * bits); P(bit = 1) = sin(theta)**2."""
+        """Q-bit angles theta, rad, shape (P, D * bits); P(bit = 1) = sin(theta)**2."""
 
     def state_json(self) -> str:
         """The complete state as JSON: a checkpoint that resumes the run exactly."""
 
     @staticmethod
     def from_state_json(state: str) -> QEA:
-        """Restores an optimizer from ``state_json()`` output."""
+        """Restores an optimizer from `state_json()` output."""
 
 def qea_minimize(
     f: Callable[[NDArray[np.float64]], float],
@@ -634,20 +739,29 @@ def qea_minimize(
     h_epsilon: float | None = None,
     gray: bool = False,
 ) -> QeaResult:
-    """Minimises ``f`` over ``bounds`` with the QEA."""
+    """Minimises `f` over `bounds` with the QEA.
+
+    `f` is called from Python, sequentially, with one (D,) float array per candidate and must return a
+    float (NaN is scored +inf and counted). The run stops at the first of `generations` (counting the
+    initial one; `generations * population` evaluations), `max_evaluations` (a generation runs only if it
+    fits) and `target` (best fitness <= target). The options are those of `QEA`. Whatever `f` raises
+    propagates unchanged (`ParameterTypeError` if it returns a non-number).
+    """
 
 # --- sim ---
 @final
 class Model:
-    """A validated robot model (URDF + servo config).
+    """A robot model: a URDF with the 12 leg joints and 8 sole sensors of the built-in HSR-IX-like robot,
+    and its servo config, validated when loaded.
 
     Args:
-        urdf: URDF path; ``None`` is the built-in HSR-IX-like robot.
-        servo: Servo config path or JSON string; ``None``: ``servo.json`` next to the URDF, else built-in.
+        urdf: a URDF path; `None` is the built-in model (`assets/hsr9/hsr9.urdf`).
+        servo: a servo config, a path or a JSON string; `None` uses `servo.json` next to the URDF if there
+            is one, else the built-in config.
 
     Raises:
-        FileNotFoundError: The file does not exist.
-        ModelError: Missing joint or sensor, invalid numbers, or a parse error.
+        MissingFileError: a file that does not exist (a `FileNotFoundError`).
+        ModelError: a model that cannot be simulated (missing joint or sensor, invalid numbers, parse error).
     """
 
     def __new__(
@@ -655,31 +769,31 @@ class Model:
     ) -> Model: ...
     @staticmethod
     def from_string(text: str, servo: str | None = None) -> Model:
-        """A model from URDF text."""
+        """A model from URDF text (`servo`: a JSON string or a path)."""
     @property
     def name(self) -> str:
         """URDF robot name."""
     @property
     def source(self) -> str:
-        """Path, ``builtin:hsr9`` or ``<string>``."""
+        """The URDF path, `builtin:hsr9` or `<string>`."""
     @property
     def total_mass(self) -> float:
         """Total mass, kg."""
     @property
     def joint_names(self) -> list[str]:
-        """The 12 leg joints."""
+        """The 12 leg joints, in the column order of every joint array."""
     @property
     def sensor_names(self) -> list[list[str]]:
-        """Sole sensor names, ``[foot][corner]``."""
+        """Sole sensor names, `[foot][corner]` (feet left, right; corners FL, FR, BL, BR)."""
     @property
     def link_names(self) -> list[str]:
-        """Every URDF link."""
+        """Every URDF link, in the order of the link-pose arrays."""
     @property
     def legs(self) -> dict[str, float]:
-        """hip_offset_y, thigh, shank, ankle_height, m."""
+        """Leg dimensions read from the model, m: `hip_offset_y`, `thigh`, `shank`, `ankle_height`."""
     @property
     def joint_limits(self) -> NDArray[np.float64]:
-        """(12, 2) joint limits, rad."""
+        """(12, 2) lower and upper joint limits, rad."""
     @property
     def visuals(self) -> list[Visual]:
         """Every link's visual elements, links in URDF order."""
@@ -689,13 +803,13 @@ class Model:
 
 @final
 class Visual:
-    """One ``<visual>`` element of a link, as the model loader read it (SI units, link frame)."""
+    """One `<visual>` element of a link, as the model loader read it (SI units, link frame)."""
 
     @property
     def link(self) -> str: ...
     @property
     def leg(self) -> int | None:
-        """0 left, 1 right for a leg's links, None for the torso's."""
+        """0 left, 1 right for a leg's links, `None` for the torso's."""
     @property
     def kind(self) -> Literal["box", "cylinder", "sphere", "capsule", "mesh"]: ...
     @property
@@ -705,16 +819,16 @@ class Visual:
     def xyz(self) -> tuple[float, float, float]: ...
     @property
     def quat(self) -> tuple[float, float, float, float]:
-        """(qx, qy, qz, qw)."""
+        """`(qx, qy, qz, qw)`."""
     @property
     def rgba(self) -> tuple[float, float, float, float] | None:
-        """Material colour in [0, 1] as written, None if the visual names none."""
+        """Material colour in [0, 1] as written, `None` if the visual names none."""
     @property
     def mesh_filename(self) -> str | None:
-        """The mesh ``filename`` as written."""
+        """The mesh `filename` as written."""
     @property
     def mesh_path(self) -> str | None:
-        """The mesh file, absolute, if found (relative paths in the URDF's folder; not ``package://``)."""
+        """The mesh file, absolute, if found (relative paths in the URDF's folder; not `package://`)."""
 
 @final
 class SoleSensor:
@@ -740,11 +854,28 @@ class SoleSensor:
         """The lowest point with the sole level: the centre minus the radius along the link's z."""
 
 def builtin_model_urdf(name: str) -> str:
-    """The URDF text of a built-in model (``"hsr9"``); unknown names raise ValueError."""
+    """The URDF text of a built-in model (`"hsr9"`), so a wheel install can draw the robot without the source
+    tree.
+
+    Raises:
+        InvalidParameterError: an unknown name.
+    """
 
 @final
 class WalkParams:
-    """The CPG controller's parameters (AX, AY, AZ, Zc in cm), checked when made."""
+    """The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
+
+    AX, AY, AZ, Zc are the paper's centimetres (the Rust core's pattern generator is the one place they are converted);
+    everything else is dimensionless. Every field is checked when the parameters are made
+    (`InvalidParameterError` naming it). Keyword-only fields default to the core's values.
+
+    Fields: `ax` (AX, cm per unit of o1 - o2; positive walks forward), `ay` (AY, cm per unit of o5 - o6;
+    lateral hip sway), `az` (AZ, cm per unit of o3 - o4; foot lift), `zc` (Zc, hip-centre-to-ankle height,
+    cm), `a_tau` (tau = 0.105 A_tau s, tau' = 0.132 A_tau s), `k1`, `k2`, `k3` (feedback gains of eqs. 9,
+    11, 13, per unit body weight), `lateral` (eq. 8 on), `feedback` (eqs. 9-14 on), `variant` (reading of
+    the paper's weights: "printed" or "w15"), `beta` and `u0` (Matsuoka self-inhibition and tonic input;
+    not in the paper).
+    """
 
     def __new__(
         cls,
@@ -764,19 +895,34 @@ class WalkParams:
         u0: float | None = None,
     ) -> WalkParams: ...
     @staticmethod
-    def preset(name: str) -> WalkParams: ...
+    def preset(name: str) -> WalkParams:
+        """A named parameter set: "walk" (a gait that walks this robot 15 steps), "sec3.1", "sec3.2",
+        "sec3.4" (the paper's sections; see the README for what was assumed).
+        """
     @staticmethod
-    def preset_names() -> list[str]: ...
+    def preset_names() -> list[str]:
+        """The preset names."""
     @staticmethod
-    def from_dict(d: dict[str, Any]) -> WalkParams: ...
-    def replace(self, **changes: Any) -> WalkParams: ...
-    def to_dict(self) -> dict[str, Any]: ...
-    def validate(self) -> WalkParams: ...
-    def commanded_gait(self, control_period: float = 0.008) -> dict[str, float]: ...
+    def from_dict(d: dict[str, Any]) -> WalkParams:
+        """Parameters from a dict of fields (e.g. the `params` of `best.json`); missing keyword fields take
+        the core's defaults.
+        """
+    def replace(self, **changes: Any) -> WalkParams:
+        """A copy with some fields changed (checked again)."""
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a dict, in order."""
+    def validate(self) -> WalkParams:
+        """Returns `self` (the fields were checked when the parameters were made)."""
+    def commanded_gait(self, control_period: float = 0.008) -> dict[str, float]:
+        """The open-loop gait the pattern commands: `period` (s), `stride` (peak-to-peak sagittal ankle
+        excursion, m) and `speed` = 2 stride / period (m/s), from the network alone at step
+        `control_period` (s).
+        """
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
     @property
-    def zc_m(self) -> float: ...
+    def zc_m(self) -> float:
+        """Zc in metres: the standing height an episode starts at."""
     @property
     def ax(self) -> float: ...
     @property
@@ -806,26 +952,44 @@ class WalkParams:
 
 @final
 class Metrics:
-    """An episode's scalar metrics, by attribute or key (counts as whole floats)."""
+    """An episode's scalar metrics: `m.steps` or `m["steps"]`; a candidate scored on several episodes holds
+    their means. Counts are whole floats.
+    """
 
     steps: float
+    """Steps counted, min(n, target)."""
     T1: float
+    """T1: walking time after the standing phase, s."""
     distance: float
+    """d: forward distance of the hip centre along the initial heading, m."""
     T1_over_d: float
+    """T1 / d, s/m (d floored at 1 cm/s times T1)."""
     mean_speed: float
+    """d / T1, m/s."""
     perr_sum: float
+    """Sum over the walking ticks of |Perr|, m."""
     perr_max: float
+    """Largest |Perr|, m."""
     heading_drift: float
+    """Change of the torso's heading from start to end, rad."""
     commanded_speed: float
+    """2 stride / period of the open-loop pattern, m/s."""
     speed_ratio: float
+    """mean_speed / commanded_speed."""
     duration: float
+    """Simulated time at the end, s."""
     ik_reach_clamps: float
+    """Ankle targets moved onto the reachable shell by the IK."""
     ik_limit_clamps: float
+    """Joint targets clamped into the joint limits."""
     torque_limited_steps: float
+    """Joint-steps in which a servo's torque limit may have bound."""
     foot_clearance_min: float
-    """Smallest signed distance between the feet after the standing phase, m (negative: overlapping)."""
-    def keys(self) -> list[str]: ...
-    def to_dict(self) -> dict[str, float]: ...
+    """Smallest signed foot-to-foot distance after the standing phase, m (negative: overlapping)."""
+    def keys(self) -> list[str]:
+        """The metric names, in order."""
+    def to_dict(self) -> dict[str, float]:
+        """`{name: value}`."""
     def __getitem__(self, key: str, /) -> float: ...
     def __contains__(self, key: str, /) -> bool: ...
     def __len__(self) -> int: ...
@@ -837,7 +1001,21 @@ FEET: tuple[str, ...]
 
 @final
 class Rollout:
-    """One walking episode: read-only arrays over T control ticks."""
+    """One walking episode, T control ticks.
+
+    Arrays: `time` (T,) s; `oscillator` (T, 6) Matsuoka outputs o1..o6; `commanded` (T, 5) PLX, PRX, PLZ,
+    PRZ, PCOHY of eqs. 4-8, m (`COMMANDED_COLUMNS`); `joint_targets`, `joint_angles` (T, 12) rad in the
+    order of `joint_names`; `sole_forces` (T, 2, 4) N (`FEET` x `SENSOR_CORNERS`); `ankle_positions`
+    (T, 2, 3) measured ankle positions in the pelvis frame, m; `torso_pose` (T, 7); `link_poses` (T, L, 7)
+    in the order of `link_names` (empty unless recorded); `perr` (T,) lateral error of the hip centre
+    from the walking line, m, + left; `step_times` (S,) s, `step_feet` (S,) 0 left / 1 right,
+    `step_positions` (S, 3) m of the detected touchdowns. `end_reason`: "steps", "fall", "time_limit",
+    "numerical_failure", or with early ends "stalled" / "falling". `pushes` (P, 5) every push planned on
+    the torso, `[time s, duration s, fx, fy, fz N]` (ground frame; those after the end did not act).
+    `conditions`: what the episode's perturbations set or drew (`friction`, `slope` [pitch, roll] rad,
+    `payload` kg, `kp_scale` and `strength_scale` per servo, `initial_u`, `roughness` m); `terrain`: `None`
+    on flat ground, else `origin` (x, y) m of vertex (0, 0), `cell` m and `heights` (ny, nx) m.
+    """
 
     time: NDArray[np.float64]
     oscillator: NDArray[np.float64]
@@ -858,15 +1036,23 @@ class Rollout:
     conditions: dict[str, Any]
     terrain: dict[str, Any] | None
     end_reason: str
+    """Why the episode ended."""
     metrics: Metrics
+    """Scalar metrics."""
     model_path: str
+    """The URDF the episode used (`builtin:hsr9` for the built-in robot)."""
     params: WalkParams
+    """The walking parameters of the episode."""
     @property
-    def n_ticks(self) -> int: ...
-    def replace(self, **changes: Any) -> Rollout: ...
+    def n_ticks(self) -> int:
+        """Number of control ticks T."""
+    def replace(self, **changes: Any) -> Rollout:
+        """A copy with some fields replaced by the given objects, unchecked (for tests of code that reads
+        rollouts, e.g. the viewer's checks of inconsistent input).
+        """
 
 def walk(params: WalkParams, options: dict[str, Any], seed: int = 0, model: Model | None = None) -> Rollout:
-    """One walking episode (GIL released)."""
+    """One episode; the GIL is released while it runs."""
 
 def walk_many(
     params: list[WalkParams],
@@ -875,11 +1061,14 @@ def walk_many(
     threads: int | None = None,
     model: Model | None = None,
 ) -> list[Rollout]:
-    """Episodes in parallel (one world each; ``threads`` None or 0 = all cores)."""
+    """Many episodes in parallel (one world per episode, `threads` None or 0: all cores); the GIL is released."""
 
 @final
 class Observation:
-    """What the robot senses after a control period."""
+    """What the robot senses after a control period: `time` s, `joint_angles` (12,) rad, `joint_velocities`
+    (12,) rad/s, `sole_forces` (2, 4) mean normal force of each sole sensor over the period, N (feet x
+    corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s.
+    """
 
     time: float
     joint_angles: NDArray[np.float64]
@@ -890,7 +1079,11 @@ class Observation:
 
 @final
 class Replay:
-    """What ``Simulation.replay`` simulated, one row per control tick."""
+    """What `Simulation.replay` simulated, one row per control tick: `time` (T,) s, `sole_forces` (T, 2, 4) N,
+    `torso_pose` (T, 7), `joint_angles` (T, 12) rad; `end_reason` "completed" or "numerical_failure" (a
+    non-finite state, whose row is left out, or a generalized speed above `max_speed`, whose row is kept),
+    and `message` (why it stopped early, else "").
+    """
 
     time: NDArray[np.float64]
     sole_forces: NDArray[np.float64]
@@ -901,7 +1094,7 @@ class Replay:
 
 @final
 class _EnvCore:
-    """One environment's core (``cpgwalk.envs``): ``kind`` "cpg" or "joints"."""
+    """One environment (the core of `cpgwalk.envs.CPGWalkEnv` and `JointWalkEnv`)."""
 
     def __new__(
         cls,
@@ -919,28 +1112,41 @@ class _EnvCore:
         fall_penalty: float = 10.0,
         alive_bonus: float = 0.0,
     ) -> _EnvCore: ...
-    def reset(self, seed: int | None = None) -> NDArray[np.float64]: ...
-    def step(self, action: ArrayLike) -> tuple[NDArray[np.float64], float, bool, bool, str | None]: ...
-    def rollout(self) -> Rollout: ...
-    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    def reset(self, seed: int | None = None) -> NDArray[np.float64]:
+        """A new episode, of `seed` or of the next seed of the sequence; returns the observation."""
+    def step(self, action: ArrayLike) -> tuple[NDArray[np.float64], float, bool, bool, str | None]:
+        """One control period; returns `(observation, reward, terminated, truncated, end_reason or None)`."""
+    def rollout(self) -> Rollout:
+        """The episode so far as a `Rollout` (its `params` are the base gait's)."""
+    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """`(low, high)`: the bounds of each observation component."""
     @property
-    def observation_len(self) -> int: ...
+    def observation_len(self) -> int:
+        """Length of an observation."""
     @property
-    def action_len(self) -> int: ...
+    def action_len(self) -> int:
+        """Length of an action."""
     @property
-    def seed(self) -> int: ...
+    def seed(self) -> int:
+        """The seed of the current episode."""
     @property
-    def steps(self) -> int: ...
+    def steps(self) -> int:
+        """Steps counted in the current episode."""
     @property
-    def progress(self) -> tuple[float, float]: ...
+    def progress(self) -> tuple[float, float]:
+        """`(d, Perr)`: the hip centre's progress along the initial heading and its lateral offset, m."""
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """Simulated time of the current episode, s."""
     @property
-    def current_params(self) -> WalkParams: ...
+    def current_params(self) -> WalkParams:
+        """The walking parameters the controller used in the last tick."""
 
 @final
 class _VecEnvCore:
-    """Many environments' core, stepped in Rust threads with next-step autoreset."""
+    """Many environments stepped together in Rust threads, with next-step autoreset (the core of
+    `cpgwalk.envs.CPGWalkVectorEnv`).
+    """
 
     def __new__(
         cls,
@@ -960,31 +1166,52 @@ class _VecEnvCore:
         fall_penalty: float = 10.0,
         alive_bonus: float = 0.0,
     ) -> _VecEnvCore: ...
-    def reset(self, seeds: list[int | None]) -> NDArray[np.float64]: ...
+    def reset(self, seeds: list[int | None]) -> NDArray[np.float64]:
+        """Resets every environment (i to `seeds[i]`, or its next seed where None); returns the (N, O)
+        observations.
+        """
     def step(
         self, actions: ArrayLike
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], list[str | None]]: ...
-    def observations(self) -> NDArray[np.float64]: ...
-    def rollout(self, index: int) -> Rollout: ...
-    def episode_state(self) -> tuple[NDArray[np.uint32], NDArray[np.float64], NDArray[np.uint64]]: ...
-    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_], list[str | None]]:
+        """One control period of every environment with the (N, A) actions; returns `(observations (N, O),
+        rewards (N,), terminated (N,), truncated (N,), end reasons (list of str or None))`.
+        """
+    def observations(self) -> NDArray[np.float64]:
+        """The (N, O) observations now."""
+    def rollout(self, index: int) -> Rollout:
+        """Environment `index`'s episode so far as a `Rollout`."""
+    def episode_state(self) -> tuple[NDArray[np.uint32], NDArray[np.float64], NDArray[np.uint64]]:
+        """`(steps (N,), progress d (N,) m, seeds (N,))` of the current episodes."""
+    def observation_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """`(low, high)`: the bounds of each observation component."""
     @property
-    def num_envs(self) -> int: ...
+    def num_envs(self) -> int:
+        """Number of environments."""
     @property
-    def observation_len(self) -> int: ...
+    def observation_len(self) -> int:
+        """Length of an observation."""
     @property
-    def action_len(self) -> int: ...
+    def action_len(self) -> int:
+        """Length of an action."""
 
 @final
 class Controller:
-    """The paper's closed loop (eqs. 9-14, 1-3, 4-8, leg IK), one control period per ``step``.
+    """The CPG controller of the paper: sole forces -> feedback (eqs. 9-14) -> Matsuoka network (eqs. 1-3) ->
+    pattern generator (eqs. 4-8) -> leg IK -> servo targets, one control period per `step`. cpgwalk's own
+    episode runs this same Rust controller, so driving a `Simulation` with it reproduces `cpgwalk.walk`
+    bit for bit.
 
-    Args: ``params`` (a WalkParams or a preset name, default "walk"), ``model`` (default the built-in
-    robot), ``control_period`` s, ``stand_time`` s, ``ramp_time`` s, ``init_perturbation`` (u_i moved by
-    U(-a, a) from the ``reset`` seed).
+    Args:
+        params: a `WalkParams` or a preset name; `None` = `WalkParams()`.
+        model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
+        control_period: s (8 ms, the paper's).
+        stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
+        init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
+            `reset` seed, as in an episode.
 
     Raises:
-        ValueError: A parameter out of range. TypeError: ``params`` of the wrong type.
+        InvalidParameterError: a parameter out of range or an unknown preset name.
+        ParameterTypeError: `params` of the wrong type.
     """
 
     def __new__(
@@ -998,103 +1225,124 @@ class Controller:
         init_perturbation: float = 0.01,
     ) -> Controller: ...
     def reset(self, seed: int = 0) -> None:
-        """Back to time 0, standing; ``seed`` draws the oscillator's initial state as an episode's does."""
+        """Back to the start (time 0, standing); `seed` draws the oscillator's initial state as an episode of
+        that seed does.
+        """
     def step(self, sole_forces: ArrayLike, time: float | None = None) -> NDArray[np.float64]:
-        """(2, 4) sole forces, N -> (12,) servo targets, rad; ``time`` (s) if given must be the clock.
+        """One control period: reads the (2, 4) sole forces, N (feet left, right x the four corners, as
+        `Simulation.sole_forces`), and returns the (12,) servo targets, rad, to hold until the next step.
+        `time` (s since `reset`), if given, is when the forces were read: it must be the controller's own
+        clock (`time`) within half a control period, a check that the caller steps once per period.
 
         Raises:
-            ValueError: Wrong shape, non-finite forces, or ``time`` off the controller's clock.
+            InvalidParameterError: wrong shape, non-finite forces, or `time` off the controller's clock.
         """
     def set_params(self, params: WalkParams | str) -> None:
-        """New walking parameters from the next step on; the oscillator's state is kept."""
+        """Replaces the walking parameters from the next step on, keeping the oscillator's state."""
     @property
-    def params(self) -> WalkParams: ...
+    def params(self) -> WalkParams:
+        """The walking parameters in use."""
     @property
     def time(self) -> float:
-        """The controller's clock, s."""
+        """The controller's clock, s since `reset` (one control period per step)."""
     @property
-    def control_period(self) -> float: ...
+    def control_period(self) -> float:
+        """Control period, s."""
     @property
     def weight(self) -> float:
-        """m g of the model, N."""
+        """Body weight m g of the model, N: the feedback divides the sole forces by it."""
     @property
-    def u(self) -> NDArray[np.float64]: ...
+    def u(self) -> NDArray[np.float64]:
+        """(6,) oscillator inner states u_i now."""
     @property
-    def v(self) -> NDArray[np.float64]: ...
+    def v(self) -> NDArray[np.float64]:
+        """(6,) oscillator adaptation states v_i now."""
     @property
-    def outputs(self) -> NDArray[np.float64]: ...
+    def outputs(self) -> NDArray[np.float64]:
+        """(6,) oscillator outputs o_i = max(u_i, 0) now."""
     @property
     def command(self) -> NDArray[np.float64] | None:
-        """(5,) [PLX, PRX, PLZ, PRZ, PCOHY] of the last step, m."""
+        """(5,) the last step's commanded trajectories `[PLX, PRX, PLZ, PRZ, PCOHY]`, m (ramped); `None`
+        before the first step.
+        """
     @property
     def feed(self) -> NDArray[np.float64] | None:
-        """(6,) feedback terms of the last step."""
+        """(6,) the last step's feedback terms fed to the neurons (eqs. 9-14, ramped; zero without feedback);
+        `None` before the first step.
+        """
     @property
     def targets(self) -> NDArray[np.float64] | None:
-        """(12,) servo targets of the last step, rad."""
+        """(12,) the last step's servo targets, rad; `None` before the first step."""
     def stand_targets(self) -> NDArray[np.float64]:
-        """(12,) servo targets of the standing posture, rad."""
+        """(12,) servo targets of the gait's standing posture (ankles below the hips at Zc), rad."""
     @property
-    def reach_clamps(self) -> int: ...
+    def reach_clamps(self) -> int:
+        """Ankle targets moved onto the leg's reachable shell since `reset`."""
     @property
-    def limit_clamps(self) -> int: ...
+    def limit_clamps(self) -> int:
+        """Joint targets clamped into the joint limits since `reset`."""
 
 @final
 class Simulation:
-    """The robot on flat ground, stepped one control period at a time.
+    """The robot on flat ground, stepped one control period at a time (the low-level interface).
 
-    Keyword options: dt (s), control_period (s), solver_iterations, friction, gravity (m/s^2), sensor_noise
-    (N), friction_jitter, stand_height (m), fixed_base, fixed_base_lift (m).
-
-    Raises:
-        ValueError: An option out of range (e.g. dt <= 0). TypeError: unknown option.
+    Starts standing on the nominal posture (ankles below the hips at `stand_height`). Keyword options, each
+    defaulting to the core's value: `physics` (a profile name, default "accurate"), `dt` s,
+    `control_period` s (a multiple of `dt`), `solver_iterations`, `stabilization_iterations`,
+    `servo_solver`, `collisions`, `friction`, `gravity` m/s^2, `sensor_noise` N, `friction_jitter`,
+    `stand_height` m (hip-centre-to-ankle height of the starting posture, 0.20), `fixed_base` (hold the
+    torso in the air: a test mode), `fixed_base_lift` m. Unknown options raise `ParameterTypeError`,
+    values out of range `InvalidParameterError`.
     """
 
     def __new__(cls, model: Model | None = None, **options: Any) -> Simulation: ...
     def reset(self, seed: int = 0) -> None:
-        """Back to the standing posture at t = 0."""
+        """Back to the standing posture at t = 0; `seed` drives the sensor noise and friction jitter."""
     def step(self, joint_targets: ArrayLike) -> Observation:
-        """(12,) servo targets (rad) for one control period; returns the observation.
+        """Holds the (12,) servo targets (rad, clamped into the joint limits) for one control period; returns
+        the `Observation`.
 
         Raises:
-            ValueError: Wrong shape or non-finite targets. RuntimeError: non-finite physics state.
+            InvalidParameterError: wrong shape or non-finite targets.
+            SimulationError: the physics state stopped being finite.
         """
     def replay(self, joint_targets: ArrayLike, max_speed: float = 100.0) -> Replay:
-        """(T, 12) servo targets (rad), one control period per row, GIL released; returns the rows simulated:
-        ``time`` (T,), ``sole_forces`` (T, 2, 4), ``torso_pose`` (T, 7), ``joint_angles`` (T, 12), ``end_reason``
-        (``"completed"`` or ``"numerical_failure"``) and ``message``.
+        """Steps once per row of the `(T, 12)` servo targets (rad) with the GIL released, the same as `step`
+        in a loop (bit-identical); returns the rows simulated as a `Replay`.
 
         Raises:
-            ValueError: Wrong shape or a non-finite target (named by row), ``max_speed`` <= 0.
+            InvalidParameterError: wrong shape or a non-finite target (named by row), `max_speed` <= 0.
         """
     def observe(self) -> Observation:
-        """The observation now."""
+        """The observation now, without stepping."""
     def sole_forces(self) -> NDArray[np.float64]:
-        """(2, 4) sole forces of the last control period, N."""
+        """(2, 4) sole sensor forces of the last control period, N."""
     def joint_angles(self) -> NDArray[np.float64]:
-        """(12,) joint angles, rad."""
+        """(12,) measured joint angles, rad."""
     def link_poses(self) -> NDArray[np.float64]:
-        """(L, 7) link poses, world frame."""
+        """(L, 7) every link's pose `[x, y, z, qx, qy, qz, qw]` in the world frame (order: `link_names`)."""
     def ankle_positions(self) -> NDArray[np.float64]:
-        """(2, 3) ankle centres in the pelvis frame, m."""
+        """(2, 3) measured ankle centres in the pelvis frame, m (left, right)."""
     def stand_posture(self) -> NDArray[np.float64]:
-        """(12,) starting posture, rad."""
+        """(12,) joint angles of the starting posture, rad."""
     def servo_torques(self) -> NDArray[np.float64]:
-        """(12,) servo torques now, N m."""
+        """(12,) torques the servo loops ask for now, clamp(kp (q* - q) - kd qdot, +-limit), N m."""
     def apply_force(self, force: ArrayLike) -> None:
-        """Pushes the torso with a (3,) world-frame force, N."""
+        """Pushes the torso with a (3,) world-frame force, N, until `clear_forces`."""
     def clear_forces(self) -> None:
         """Removes the external force."""
     @property
     def servo_params(self) -> dict[str, Any]:
-        """Per leg joint (joint order): (12,) arrays ``kp``, ``kd``, ``armature``, ``damping``, ``friction``,
-        ``effort``, ``velocity``, ``lower``, ``upper``, and the ``torque_model`` names."""
+        """The servo and joint constants the world uses, per leg joint (joint order): arrays (12,) of `kp`,
+        `kd`, `armature`, `damping`, `friction`, `effort` (torque limit), `velocity`, `lower`, `upper`, and
+        `torque_model`, a list of names ("constant" or "dc_motor").
+        """
     @property
     def time(self) -> float:
         """Simulated time, s."""
     @property
     def total_mass(self) -> float:
-        """Total mass, kg."""
+        """Total mass of the robot, kg."""
     @property
     def dt(self) -> float:
         """Physics time step, s."""
@@ -1103,74 +1351,119 @@ class Simulation:
         """Control period, s."""
     @property
     def link_names(self) -> list[str]:
-        """Every link."""
+        """Every link (row order of `link_poses`)."""
     @property
     def joint_names(self) -> list[str]:
-        """The 12 leg joints."""
+        """The 12 leg joints (column order of the joint arrays)."""
 
 # --- optimize ---
 # Callable, Any, np, ArrayLike and NDArray come from the imports above (qea and ik sections).
 
 def optimize_defaults() -> dict[str, Any]:
-    """``names`` (every optimizable name), ``default`` (the paper's eight) and ``bounds`` (name -> default
-    ``(lo, hi)``, cm for ax, ay, az, zc)."""
+    """`names` (every optimizable name), `default` (the paper's eight) and `bounds` (name -> default
+    `(lo, hi)`, cm for ax, ay, az, zc).
+    """
 
 def perturbation_sets() -> dict[str, dict[str, Any]]:
     """The named perturbation sets: name -> the value of each perturbation option (SI units)."""
 
 def physics_profiles() -> dict[str, dict[str, Any]]:
-    """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,
-    ``servo_solver`` ("motor" or "implicit"), ``collisions`` ("all" or "feet")."""
+    """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
+    `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").
+    """
 
 @final
 class EpisodeScore:
-    """One episode of a scored candidate."""
+    """One episode of a scored candidate: its seed, eq. (15) `fitness`, end reason, metrics and, for an
+    episode that could not be simulated, the error.
+    """
 
     seed: int
+    """The episode seed."""
     fitness: float
+    """Eq. (15) of this episode."""
     end_reason: str
+    """Why it ended."""
     metrics: Metrics
+    """Its metrics."""
     error: str | None
+    """The error of an episode that could not be simulated (scored as a numerical failure)."""
 
 @final
 class RescoredCandidate:
-    """A search candidate re-scored with full episodes on the re-scoring profile."""
+    """A candidate of the search re-scored on the re-scoring profile with full episodes."""
 
     x: NDArray[np.float64]
+    """The candidate vector."""
     search_fun: float
+    """Its fitness in the search."""
     fun: float
+    """Its fitness re-scored."""
     metrics: Metrics
+    """Its mean metrics re-scored."""
     episodes: list[EpisodeScore]
+    """Its re-scored episodes."""
 
 @final
 class OptimizeResult:
-    """The outcome of the walking optimization (scipy's names); ``save`` writes ``best.json``."""
+    """The outcome of `cpgwalk.optimize`: the QEA's result fields plus the walking set-up. `save(path)` writes
+    `best.json` (`cpgwalk walk --params best.json` replays it).
+    """
 
     x: NDArray[np.float64]
+    """The best candidate vector over `names` (cm for ax, ay, az, zc)."""
     fun: float
+    """Its fitness in the search (eq. 15, mean over its episodes; lower is better)."""
     nit: int
+    """Generations evaluated (generation 0 included)."""
     nfev: int
+    """Candidates evaluated (each `episodes_per_candidate` episodes)."""
     stop_reason: str
+    """Why the run ended: "generations", "evaluations", "target" or "stopped" (Ctrl-C)."""
     history: History
+    """Per-generation history."""
     resolution: NDArray[np.float64]
+    """Resolution floor of the encoding per name, (hi - lo) / (2**bits - 1)."""
     params: WalkParams
+    """The best candidate's walking parameters."""
     names: tuple[str, ...]
+    """The optimized names, in the order of `x`."""
     bounds: dict[str, tuple[float, float]]
+    """`name -> (lo, hi)` as optimized."""
     metrics: Metrics
+    """The best candidate's search metrics (the mean over its episodes)."""
     episodes: list[EpisodeScore]
+    """The best candidate's search episodes."""
     rescored: list[RescoredCandidate]
+    """With re-scoring: the re-scored candidates, best search fitness first. The result is the one with
+    the best re-scored fitness.
+    """
     rescore_fun: float | None
+    """The result's fitness re-scored (`None` without re-scoring)."""
     rescore_metrics: Metrics | None
+    """The result's mean metrics re-scored (`None` without re-scoring)."""
     reevaluation_fun: float | None
+    """The result's fitness on fresh episodes (`None` without re-evaluation)."""
     reevaluation_fall_rate: float | None
+    """The share of the re-evaluation episodes that fell (`None` without re-evaluation)."""
     reevaluation_metrics: Metrics | None
+    """The result's mean metrics on fresh episodes (`None` without re-evaluation)."""
     reevaluation_episodes: list[EpisodeScore]
+    """The re-evaluation episodes (empty without re-evaluation)."""
     search_stats: dict[str, Any]
+    """What the search simulated: `episodes`, `simulated_s`, `full_length_s`, `saved_share`, `ends`."""
     seed: int
+    """The run seed."""
     settings: dict[str, Any]
-    def to_dict(self) -> dict[str, Any]: ...
-    def to_json(self, indent: int | None = 2) -> str: ...
-    def save(self, path: str | os.PathLike[str]) -> str | os.PathLike[str]: ...
+    """The set-up (weights, names, bounds, base, model, episode seeds and options, QEA, re-scoring)."""
+    def to_dict(self) -> dict[str, Any]:
+        """The `best.json` record as a dict (non-finite numbers are `None`)."""
+    def to_json(self, indent: int | None = 2) -> str:
+        """The `best.json` text."""
+    def save(self, path: str | os.PathLike[str]) -> str | os.PathLike[str]:
+        """Writes `to_json()` to `path` (`cpgwalk walk --params PATH` replays the best gait);
+        returns the path.
+        """
 
 def optimize_walk(
     params: WalkParams | None,
@@ -1199,8 +1492,9 @@ def optimize_walk(
     seed_schedule: str | None = None,
     evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
 ) -> OptimizeResult:
-    """The walking optimization: the QEA on eq. (15) of simulated episodes (GIL released); ``None`` takes the
-    core's default."""
+    """The walking optimization: the QEA on eq. (15) of simulated episodes; the GIL is released except in the
+    per-generation callback. An argument left `None` takes the core's default.
+    """
 
 def walking_objective(
     x: ArrayLike,
@@ -1218,7 +1512,9 @@ def walking_objective(
     model: Model | None = None,
     evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
 ) -> NDArray[np.float64]:
-    """Eq. (15) of each row of ``x`` (n, D; cm for lengths) in parallel, as :func:`optimize_walk` scores them."""
+    """Eq. (15) of each row of `x` (n, D; cm for lengths) in parallel, with the same code path as the
+    optimization.
+    """
 
 def score_episodes(
     setup: dict[str, Any],
@@ -1227,15 +1523,18 @@ def score_episodes(
     model: Model,
     threads: int | None = None,
 ) -> dict[str, Any]:
-    """Worker side of :mod:`cpgwalk.parallel`: row i of ``x`` (n, D) on ``seeds[i]`` with the objective of the
-    driver's ``setup``, on the worker's ``model`` (checked against the setup's fingerprint). Returns ``seed``,
-    ``fitness`` (n,), ``end_reason``, ``ticks``, ``metrics`` (n, 14) and ``error``."""
+    """Worker side of `cpgwalk.parallel`: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of
+    the driver's `setup` on the worker's `model` (checked against the setup's fingerprint), with the GIL
+    released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`,
+    `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, M) in `Metrics.keys()` order
+    and `error` (n, None or the message of an episode that could not be simulated).
+    """
 
 def model_fingerprint(model: Model) -> int:
     """The fingerprint a worker's model must match: everything an episode reads, the source path excluded."""
 
 def _metrics_from_values(values: list[float]) -> Metrics:
-    """The unpickler of :class:`Metrics` (its 14 values in ``Metrics`` order)."""
+    """The `Metrics` of `values` in `Metrics.keys()` order (the unpickler of `Metrics`)."""
 
 def _rollout_from_fields(d: dict[str, Any]) -> Rollout:
-    """The unpickler of :class:`Rollout` (the fields of ``Rollout.__reduce__``, arrays made read-only)."""
+    """The unpickler of `Rollout`: the fields of `Rollout.__reduce__`, arrays read-only again."""

@@ -194,7 +194,8 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
 
 /// Worker side of `cpgwalk.parallel`: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of
 /// the driver's `setup` on the worker's `model` (checked against the setup's fingerprint), with the GIL
-/// released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`, `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, M) in `Metrics.keys()` order
+/// released and `threads` threads (`None` = 1: a worker is one core). Returns a dict of `seed`,
+/// `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, M) in `Metrics.keys()` order
 /// and `error` (n, None or the message of an episode that could not be simulated).
 #[pyfunction]
 #[pyo3(signature = (setup, x, seeds, model, threads = None))]
