@@ -1202,7 +1202,7 @@ class Controller:
     bit for bit.
 
     Args:
-        params: a `WalkParams` or a preset name; `None` = `WalkParams()`.
+        params: a `WalkParams` or a preset name; `None` = the `walk` preset.
         model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
         control_period: s (8 ms, the paper's).
         stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
