@@ -1,0 +1,79 @@
+site_name: cpgwalk
+site_description: Biped walking with an evolutionary optimized Matsuoka CPG (Park et al.), simulated in rapier3d
+repo_url: https://github.com/cpgwalk/cpgwalk
+edit_uri: ""
+docs_dir: docs
+theme:
+  name: readthedocs
+  navigation_depth: 3
+strict: true
+exclude_docs: |
+  hooks/
+  *.rrd
+  *.csv
+  *.json
+  *.npy
+validation:
+  nav:
+    omitted_files: info
+  links:
+    not_found: warn
+    anchors: warn
+    absolute_links: warn
+    unrecognized_links: warn
+hooks:
+  - docs/hooks/cli_reference.py
+markdown_extensions:
+  - toc:
+      permalink: true
+  - tables
+  - attr_list
+  - admonition
+  - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: [docs]
+      check_paths: true
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [python]
+          options:
+            docstring_style: google
+            # The stub's classes document pyo3's __new__ arguments in the class docstring, some grouped on one
+            # line ("u, v: ..."): griffe cannot match those to a signature, so it would warn on each.
+            docstring_options:
+              warn_unknown_params: false
+              warn_missing_types: false
+            show_source: false
+            show_root_heading: false
+            show_root_toc_entry: false
+            members_order: source
+            show_signature_annotations: true
+            separate_signature: true
+            heading_level: 2
+            show_submodules: false
+            merge_init_into_class: true
+            # Read cpgwalk._core from its stub, never by importing the built extension.
+            allow_inspection: false
+nav:
+  - Home: index.md
+  - Command line: cli.md
+  - API reference:
+      - cpgwalk: api/index.md
+      - cpgwalk.sim: api/sim.md
+      - cpgwalk.rollout: api/rollout.md
+      - cpgwalk.controller: api/controller.md
+      - cpgwalk.optimize: api/optimize.md
+      - cpgwalk.qea: api/qea.md
+      - cpgwalk.oscillator: api/oscillator.md
+      - cpgwalk.generator: api/generator.md
+      - cpgwalk.feedback: api/feedback.md
+      - cpgwalk.ik: api/ik.md
+      - cpgwalk.analysis: api/analysis.md
+      - cpgwalk.exceptions: api/exceptions.md
+      - cpgwalk.parallel: api/parallel.md
+      - cpgwalk.envs: api/envs.md
+      - cpgwalk.viz: api/viz.md
