@@ -23,6 +23,7 @@ validation:
     unrecognized_links: warn
 hooks:
   - docs/hooks/cli_reference.py
+  - docs/hooks/results_figures.py
 markdown_extensions:
   - toc:
       permalink: true
@@ -61,6 +62,22 @@ plugins:
 nav:
   - Home: index.md
   - Command line: cli.md
+  - Results:
+      - Overview: results/README.md
+      - Fig. 3 (lateral trajectory): results/fig3/summary.md
+      - Fig. 3, pushed: results/fig3-push/summary.md
+      - Fig. 4 (feedback): results/fig4/summary.md
+      - Fig. 4, pushed: results/fig4-push/summary.md
+      - Fig. 5 (ky 100 vs 200): results/fig5/summary.md
+      - Sec. 3.4 (hardware set-up): results/sec34/summary.md
+      - Survival curves: results/robustness/summary.md
+      - Sim-to-sim (MuJoCo): results/sim2sim/summary.md
+      - Sim-to-sim, presets: results/sim2sim/presets/summary.md
+      - Sim-to-sim, Fig. 3: results/sim2sim/fig3/summary.md
+      - Sim-to-sim, Fig. 4: results/sim2sim/fig4/summary.md
+      - Sim-to-sim, optimized gait: results/sim2sim/optimized/summary.md
+      - Random search on CPGWalk-v0: results/random-search/README.md
+      - QEA vs CMA-ES: qea_vs_cma.md
   - API reference:
       - cpgwalk: api/index.md
       - cpgwalk.sim: api/sim.md
