@@ -61,7 +61,22 @@ plugins:
             allow_inspection: false
 nav:
   - Home: index.md
+  - User guide:
+      - Install and test: guide/install.md
+      - Walking, the command line, Rerun: guide/walking.md
+      - Parameters and units: guide/units.md
+      - The Controller: guide/controller.md
+      - Gymnasium environments: guide/envs.md
+      - Optimization: guide/optimize.md
+      - Many cores or a cluster: guide/parallel.md
+      - The paper's experiments: guide/experiments.md
   - Command line: cli.md
+  - Model and physics:
+      - The equations and the leg: model/equations.md
+      - The simulated robot: model/robot.md
+      - Physics profiles: model/physics.md
+      - Speed: model/speed.md
+      - A rapier patch, not adopted: upstream/README.md
   - Results:
       - Overview: results/README.md
       - Fig. 3 (lateral trajectory): results/fig3/summary.md
