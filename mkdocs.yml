@@ -1,8 +1,7 @@
 site_name: cpgwalk
 site_description: Biped walking with an evolutionary optimized Matsuoka CPG (Park et al.), simulated in rapier3d
-repo_url: https://github.com/cpgwalk/cpgwalk
-edit_uri: ""
 docs_dir: docs
+# The built-in readthedocs theme: navigation sidebar and search without a theme dependency.
 theme:
   name: readthedocs
   navigation_depth: 3
@@ -30,10 +29,6 @@ markdown_extensions:
   - tables
   - attr_list
   - admonition
-  - pymdownx.superfences
-  - pymdownx.snippets:
-      base_path: [docs]
-      check_paths: true
 plugins:
   - search
   - mkdocstrings:

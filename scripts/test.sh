@@ -14,13 +14,18 @@ echo "== rust: tests (release profile: the physics tests simulate seconds of wal
 cargo test --release
 cargo bench --no-run
 
-echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench, ray and gym extras"
-python -m pip install --quiet -e ".[dev,viz,bench,ray,gym]"
+echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench, ray, gym and docs extras"
+python -m pip install --quiet -e ".[dev,viz,bench,ray,gym,docs]"
 
 echo "== python: lints and stubs"
 ruff check python tests
 ruff format --check python tests
 python -m mypy.stubtest cpgwalk._core --allowlist .mypy-stubtest-allowlist
+
+echo "== docs: the site, warnings as errors (a broken link or reference fails)"
+site_dir="$(mktemp -d)"
+mkdocs build --strict --site-dir "$site_dir"
+rm -rf "$site_dir"
 
 echo "== python: tests"
 python -m pytest -q
