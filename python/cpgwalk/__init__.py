@@ -1,7 +1,7 @@
 """cpgwalk: biped walking with an evolutionary optimized Matsuoka CPG (Park et al.), simulated in rapier3d.
 
 Units: SI inside (m, s, rad, N); the paper's amplitudes AX, AY, AZ are in centimetres at the API edges
-(see the README's "Units" section).
+(see "Parameters and units" in docs/guide/units.md).
 """
 
 from importlib.util import find_spec as _find_spec

@@ -10,7 +10,7 @@ blows up numerically or cannot be simulated scores ``kx / 0.01 + ky sum|Perr| + 
 Multi-fidelity (the default): the search simulates on the ``fast`` physics profile with early ends of hopeless
 episodes (``stalled``, ``falling``: scored as the full episodes they stand for), and the ``rescore_top`` best
 distinct candidates are then re-scored on the ``accurate`` profile with full episodes; the result is the best of
-them by that score, and both fitnesses are reported (README "Optimizing the walk").
+them by that score, and both fitnesses are reported (docs/guide/optimize.md, "Optimizing the walk").
 
 Units: AX, AY, AZ, Zc in centimetres (names, bounds, vectors), the rest as in :class:`~cpgwalk.sim.WalkParams`.
 

@@ -28,7 +28,7 @@ PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
 #: ``dt`` s, ``solver_iterations``, ``stabilization_iterations``, ``servo_solver`` ("motor": rapier joint
 #: motors with the torque limit; "implicit": implicit joint springs wherever the limit cannot bind) and
 #: ``collisions`` ("all", or "feet": only the feet collide). ``reference`` is the yardstick, ``accurate`` the
-#: default, ``fast`` the optimizer's search (README "Physics profiles" has their speed and deviation).
+#: default, ``fast`` the optimizer's search (docs/model/physics.md has their speed and deviation).
 PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
 
 #: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> the value of each
@@ -66,8 +66,8 @@ class EpisodeOptions:
         sensor_dropout: Probability that a sole-sensor reading is lost in a tick (reads 0 N), from the seed [0].
         sensor_delay: Delay of the sole-sensor readings, s, a whole number of control periods [0].
         fsr_time_constant: First-order response of the sole sensors, s [0.010; 0: the contact force itself].
-        fsr_saturation: Largest sole-sensor reading, N [30; 0: none]. README "Sole sensors" says
-            why these defaults.
+        fsr_saturation: Largest sole-sensor reading, N [30; 0: none]. docs/model/robot.md, "Sole sensors",
+            says why these defaults.
         roughness: Uneven ground: the height range of a seeded height field, m (0.005 = 5 mm) [0: flat].
         slope_pitch: Ground slope, rad, > 0 uphill along the walking direction +x [0].
         slope_roll: Ground slope, rad, > 0 rising to the robot's left (+y) [0].

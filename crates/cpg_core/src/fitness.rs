@@ -33,7 +33,7 @@
 //! # Early ends
 //! An optimizer may end hopeless episodes early (`hsr_sim::episode::EarlyStop`); each early end is
 //! scored as the full-length episode it stands for, so that candidates rank as they would on full
-//! episodes (measured: README "Optimizing the walk", "Multi-fidelity search with early ends"):
+//! episodes (measured: docs/guide/optimize.md, "Multi-fidelity search with early ends"):
 //!
 //! - **Falling** (the torso past the point of no return): scored as a fall with the steps walked so far.
 //! - **Stalled** (no step for a while, `stalled_horizon_s` set): scored as if it had stood to the time

@@ -1,4 +1,4 @@
-//! Foot clearance of the presets (README "Foot clearance"): per preset and seed, the episode's end, steps
+//! Foot clearance of the presets (docs/model/robot.md, "Foot clearance"): per preset and seed, the episode's end, steps
 //! and speed, its `foot_clearance_min` and how many walking ticks have the feet touching or overlapping;
 //! and where the gap goes: the smallest lateral ankle distance in the pelvis frame (commanded: twice the
 //! hip offset at every tick, since PCOHY moves both ankles together) and the roll sag of the stance hip

@@ -1,4 +1,4 @@
-//! The physics-settings study behind the defaults (README "Physics profiles"): for each physics dt and
+//! The physics-settings study behind the defaults (docs/model/physics.md): for each physics dt and
 //! rapier solver-iteration count, standing (the eight sensors' sum against m g, the largest per-sensor
 //! change between control ticks) and the `walk` preset over seeds 0-3 (steps, speed), with the real-time
 //! factor of one core. Run: `cargo run --release -p hsr_sim --example dt_study`.

@@ -1,5 +1,5 @@
-//! Does the optimizer's cheap objective rank candidates as the exact one does? (README "Early
-//! termination and multi-fidelity".)
+//! Does the optimizer's cheap objective rank candidates as the exact one does? (docs/guide/optimize.md,
+//! "Multi-fidelity search with early ends".)
 //!
 //! N candidates drawn uniformly from the paper's default search space (around the `walk` preset), one
 //! episode each (seed 0), scored with eq. (15) four ways: the search objective (`fast` profile with early

@@ -1,4 +1,4 @@
-//! The physics profiles against the `reference` profile (README "Physics profiles"): for each profile,
+//! The physics profiles against the `reference` profile (docs/model/physics.md): for each profile,
 //! the `walk` gait (feedback on and off) and the paper's presets over seeds, the mean speed, distance,
 //! steps, falls, per-foot force RMS and how often a servo's torque limit could bind; and each profile's
 //! speed (real-time factor on one core, median of the episodes' own timings with their spread).

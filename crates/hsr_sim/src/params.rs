@@ -9,7 +9,7 @@
 //!   section gives none and Zc 20 cm, from `cpg_core::generator::PRESETS`). 3.1 runs without feedback;
 //!   3.2 and 3.4 with the feedback gains of `walk` (the paper's optimized gains are not printed).
 //! - `walk`: a gait of this simulated robot that walks 15 steps (found by a seeded random search around
-//!   the MuJoCo prototype's region; see the README "Presets").
+//!   the MuJoCo prototype's region; see docs/model/robot.md, "Presets").
 
 use cpg_core::feedback::FeedbackGains;
 use cpg_core::generator::{PatternParams, pattern};

@@ -3,11 +3,11 @@
 //! | profile | dt | iterations | servos | contacts | use |
 //! |---|---|---|---|---|---|
 //! | `reference` | 0.5 ms | 4 | motors | every collider | the yardstick the others are measured against |
-//! | `accurate` (default) | 1 ms | 1 | motors | every collider | every result the README reports |
+//! | `accurate` (default) | 1 ms | 1 | motors | every collider | every result the docs report |
 //! | `fast` | see [`FAST_DT`] | 1 | implicit where the torque limit cannot bind | feet only | the optimizer's search; re-scored on `accurate` |
 //!
 //! `accurate` is the simulation every test and table was built on. `fast` changes three things, each
-//! measured against `reference` on the `walk` gait and the paper's presets (README "Physics profiles";
+//! measured against `reference` on the `walk` gait and the paper's presets (docs/model/physics.md;
 //! `cargo run --release -p hsr_sim --example profile_study`): a coarser time step, servos as implicit
 //! joint springs wherever the torque limit cannot bind ([`ServoSolver::Implicit`]: the limit is still
 //! applied where it may bind, and [`crate::world::World::torque_limited_steps`] counts those), and only

@@ -5,7 +5,7 @@
 //! # Defaults and why
 //! Physics dt 1 ms, control period 8 ms (the OP2/OP3 servo bus period), 1 rapier solver iteration: the
 //! `accurate` profile of [`crate::profile`], which also names a reference and a faster setting
-//! (`examples/dt_study.rs` and `examples/profile_study.rs` measure them; README "Physics profiles"):
+//! (`examples/dt_study.rs` and `examples/profile_study.rs` measure them; docs/model/physics.md):
 //! standing, the eight sensors sum to
 //! m g within 0.001 % at every dt from 0.5 to 4 ms; walking, the `walk` preset's speed at 1 ms / 1
 //! iteration is within 3 % of the 0.5 ms / 4 iterations reference (2 ms: 5 %, 4 ms: 8 % slower), and

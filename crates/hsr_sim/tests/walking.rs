@@ -1,6 +1,6 @@
 //! Walking: the `walk` preset walks 15 steps forward without falling, at least a quarter as fast as its
 //! pattern commands; of the paper's presets, sec3.2 walks 15 steps forward, sec3.1 steps in place occasionally
-//! and sec3.4 stands without a step, neither falling (recorded in the README, "Presets").
+//! and sec3.4 stands without a step, neither falling (recorded in docs/model/robot.md, "Presets").
 
 use std::sync::Arc;
 

@@ -145,7 +145,7 @@ impl PyWalkParams {
     }
 
     /// A named parameter set: "walk" (a gait that walks this robot 15 steps), "sec3.1", "sec3.2",
-    /// "sec3.4" (the paper's sections; see the README for what was assumed).
+    /// "sec3.4" (the paper's sections; see docs/model/robot.md, "Presets", for what was assumed).
     #[staticmethod]
     fn preset(#[pyo3(from_py_with = arg)] name: String) -> PyResult<Self> {
         // The core names the preset `preset`; this argument is `name`.
