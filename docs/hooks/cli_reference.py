@@ -8,6 +8,7 @@ from the command line. A help string argparse cannot format (a bare ``%``) fails
 from __future__ import annotations
 
 import argparse
+import html
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -37,9 +38,14 @@ def _anchor(path: tuple[str, ...]) -> str:
     return "-".join(path)
 
 
+def _escape(text: str) -> str:
+    """Help text as text in Markdown: ``<command>`` is a placeholder, not an HTML tag."""
+    return html.escape(text, quote=False)
+
+
 def _text(parser: argparse.ArgumentParser, text: str) -> str:
     """A description or epilog as ``--help`` prints it (argparse fills in %(prog)s)."""
-    return text % {"prog": parser.prog} if "%(prog)" in text else text
+    return _escape(text % {"prog": parser.prog} if "%(prog)" in text else text)
 
 
 def _section(path: tuple[str, ...], parser: argparse.ArgumentParser) -> str:
@@ -58,7 +64,7 @@ def _section(path: tuple[str, ...], parser: argparse.ArgumentParser) -> str:
         metavar = formatter._format_args(action, action.dest.upper()) if action.nargs != 0 else ""
         arg = f"{names} `{metavar}`" if action.option_strings and metavar else names
         help_ = formatter._expand_help(action) if action.help else ""
-        help_ = help_.replace("|", "\\|").replace("\n", " ")
+        help_ = _escape(help_).replace("|", "\\|").replace("\n", " ")
         arg = arg.replace("|", "\\|")
         rows.append(f"| {arg} | {help_} |")
     if rows:
