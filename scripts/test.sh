@@ -18,8 +18,8 @@ echo "== python: build and install cpgwalk (maturin, release) with its dev, viz,
 python -m pip install --quiet -e ".[dev,viz,bench,ray,gym,docs]"
 
 echo "== python: lints and stubs"
-ruff check python tests
-ruff format --check python tests
+ruff check python tests docs/hooks
+ruff format --check python tests docs/hooks
 python -m mypy.stubtest cpgwalk._core --allowlist .mypy-stubtest-allowlist
 
 echo "== docs: the site, warnings as errors (a broken link or reference fails)"
