@@ -897,7 +897,7 @@ class WalkParams:
     @staticmethod
     def preset(name: str) -> WalkParams:
         """A named parameter set: "walk" (a gait that walks this robot 15 steps), "sec3.1", "sec3.2",
-        "sec3.4" (the paper's sections; see the README for what was assumed).
+        "sec3.4" (the paper's sections; see docs/model/robot.md, "Presets", for what was assumed).
         """
     @staticmethod
     def preset_names() -> list[str]:
