@@ -192,9 +192,15 @@ class GaitTrajectory:
     """Output of `PatternGenerator.run`: T rows, the state after each step, as read-only arrays.
 
     Attributes:
-        time: (T,) s. dt: the step, s. oscillator: (T, 6) oscillator outputs o1..o6.
-        plx, prx, plz, prz, pcohy: (T,) eqs. (4)-(8), m. commanded: (T, 5) the five as columns
-        (`COMMANDED_COLUMNS`), as in `Rollout.commanded`.
+        time: (T,) s.
+        dt: the step, s.
+        oscillator: (T, 6) oscillator outputs o1..o6.
+        plx: (T,) eq. (4), sagittal distance hip centre to left ankle, m.
+        prx: (T,) eq. (5), sagittal distance hip centre to right ankle, m.
+        plz: (T,) eq. (6), vertical distance hip centre down to left ankle, m.
+        prz: (T,) eq. (7), vertical distance hip centre down to right ankle, m.
+        pcohy: (T,) eq. (8), lateral distance hip centre to the centre between the ankles, m.
+        commanded: (T, 5) the five as columns (`COMMANDED_COLUMNS`), as in `Rollout.commanded`.
     """
 
     @property
