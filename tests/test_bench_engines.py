@@ -93,7 +93,7 @@ def test_missing_mujoco_says_how_to_install(
 
 def test_mujoco_model_matches_the_robot() -> None:
     pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
-    from cpgwalk.mujoco_model import CONTACT_BITS, build
+    from cpgwalk.mujoco.model import CONTACT_BITS, build
 
     robot = build()
     sim = cpgwalk.Simulation()

@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from .exceptions import InvalidParameterError
-from .mujoco_model import MujocoRobot, build, import_mujoco
+from .mujoco.model import MujocoRobot, build, import_mujoco
 from .sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
 
 #: Default physics time steps, s.

@@ -2,9 +2,9 @@
 engine, the side-by-side table with 95 % intervals, the figure, and the paper's claims judged per engine.
 
 Trial ``i`` of a condition has seed ``seed + i`` in both engines. The rapier trial is ``cpgwalk.walk_many``
-(the episodes of ``cpgwalk walk``); the MuJoCo trial is :func:`cpgwalk.sim2sim.mujoco_episode` on the ground
+(the episodes of ``cpgwalk walk``); the MuJoCo trial is :func:`cpgwalk.mujoco.episode.mujoco_episode` on the ground
 friction the rapier trial drew, so both engines start from the same oscillator state on the same ground and
-differ only in physics and in the sensor-noise values (see :mod:`cpgwalk.sim2sim`).
+differ only in physics and in the sensor-noise values (see :mod:`cpgwalk.mujoco.episode`).
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ from .exceptions import InvalidParameterError
 from .experiments import fig3, fig4, onoff
 from .experiments.common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge, select
 from .experiments.stats import MeanCI, mean_ci, welch_difference, wilson_interval
-from .mujoco_model import build
+from .mujoco.episode import Episode, derived, mujoco_episode, settings_of
+from .mujoco.model import build
 from .sim import EpisodeOptions, Model, WalkParams, walk_many
-from .sim2sim import Episode, derived, mujoco_episode, settings_of
 
 ENGINES = ("rapier", "mujoco")
 #: The compared quantities: (row column, heading).

@@ -120,7 +120,7 @@ def _engines_args(p: argparse.ArgumentParser) -> None:
 def _engines(args: argparse.Namespace) -> int:
     """0 if both engines hold the same robot, 1 if not, 2 without MuJoCo."""
     from ..bench_engines import format_report, measure
-    from ..mujoco_model import MujocoMissingError
+    from ..mujoco.model import MujocoMissingError
 
     try:
         res = measure(

@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``cpgwalk sim2sim`` with parsed arguments; returns the exit status."""
     from .. import sim2sim_report as rep
     from ..experiments.common import write_csv
-    from ..mujoco_model import import_mujoco
+    from ..mujoco.model import import_mujoco
     from ..sim import EpisodeOptions
 
     if args.trials < 1:
@@ -113,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
         from ..sim import Model
 
         model = Model(os.fspath(args.model))
-    from ..sim2sim import settings_of
+    from ..mujoco.episode import settings_of
 
     settings = settings_of(options, steps=args.steps, max_time=args.max_time)  # refuses before the run
     _common.prepare_out(args.out, (TRIALS_CSV, RESULT_JSON, SUMMARY_MD), force=args.force)

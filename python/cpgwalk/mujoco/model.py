@@ -39,9 +39,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
-from .exceptions import CpgwalkError, InvalidParameterError, ModelError
-from .sim import Model, Simulation
+from .. import _core
+from ..exceptions import CpgwalkError, InvalidParameterError, ModelError
+from ..sim import Model, Simulation
 
 __all__ = [
     "CONTACT_BITS",

@@ -14,8 +14,8 @@ import pytest
 import cpgwalk
 from cpgwalk.bench_engines import count_steps
 from cpgwalk.cli import main
-from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco
-from cpgwalk.sim2sim import FsrModel, Settings, mujoco_episode, settings_of
+from cpgwalk.mujoco.episode import FsrModel, Settings, mujoco_episode, settings_of
+from cpgwalk.mujoco.model import MujocoMissingError, import_mujoco
 
 #: MuJoCo is the optional `mujoco` (or `bench`) extra, which `scripts/test.sh` installs.
 pytest.importorskip("mujoco", reason='MuJoCo is the optional extra `pip install ".[mujoco]"`')

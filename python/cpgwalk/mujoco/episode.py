@@ -1,7 +1,7 @@
 """The sim-to-sim check: the paper's closed loop in MuJoCo, episode for episode against cpgwalk's rapier world.
 
 :func:`mujoco_episode` runs one episode of :class:`~cpgwalk.Controller` on the MuJoCo robot of
-:mod:`cpgwalk.mujoco_model` (same URDF, servo model, contact bits and sole sensors; see its module doc) with
+:mod:`cpgwalk.mujoco.model` (same URDF, servo model, contact bits and sole sensors; see its module doc) with
 the rules of cpgwalk's episode (``crates/hsr_sim/src/episode.rs``):
 
 - start: the standing posture at the gait's Zc, at rest, t = 0; the controller stands ``stand_time`` s, then
@@ -38,10 +38,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .controller import Controller
-from .exceptions import InvalidParameterError
-from .mujoco_model import MujocoMissingError, MujocoRobot, build
-from .sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _params
+from ..controller import Controller
+from ..exceptions import InvalidParameterError
+from ..sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _params
+from .model import MujocoMissingError, MujocoRobot, build
 
 __all__ = [
     "SUPPORTED_PERTURBATIONS",
