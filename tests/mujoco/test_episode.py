@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.bench_engines import count_steps
+from cpgwalk.bench.engines import count_steps
 from cpgwalk.cli import main
 from cpgwalk.mujoco.episode import FsrModel, Settings, mujoco_episode, settings_of
 from cpgwalk.mujoco.model import MujocoMissingError, import_mujoco

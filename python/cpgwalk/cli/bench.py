@@ -1,5 +1,5 @@
-"""``cpgwalk bench WHAT``: timing runs (not tests). Each benchmark lives in a library module (``cpgwalk.bench``,
-``bench_sim``, ``bench_qea``, ``bench_engines``, ``bench_parallel``, ``bench_viz``) that measures and formats;
+"""``cpgwalk bench WHAT``: timing runs (not tests). Each benchmark lives in a library module (``cpgwalk.bench.cpg``,
+``.sim``, ``.qea``, ``.engines``, ``.parallel``, ``.envs``, ``.viz``) that measures and formats;
 this module only parses its flags and prints the text or, with ``--json``, the numbers."""
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _cpg_args(p: argparse.ArgumentParser) -> None:
 
 
 def _cpg(args: argparse.Namespace) -> int:
-    from ..bench import bench_cpg, format_cpg
+    from ..bench.cpg import bench_cpg, format_cpg
 
     r = bench_cpg(steps=args.steps, numpy_steps=args.numpy_steps, repeats=args.repeats)
     return _print(args, r.to_dict(), lambda: format_cpg(r))
@@ -61,7 +61,7 @@ def _sim_args(p: argparse.ArgumentParser) -> None:
 
 
 def _sim(args: argparse.Namespace) -> int:
-    from ..bench_sim import format_report, measure
+    from ..bench.sim import format_report, measure
 
     res = measure(args.physics, args.repeats, args.episodes)
     return _print(args, res, lambda: format_report(res))
@@ -79,7 +79,7 @@ def _qea_args(p: argparse.ArgumentParser) -> None:
 
 
 def _qea(args: argparse.Namespace) -> int:
-    from ..bench_qea import format_report, measure_objective, measure_paper
+    from ..bench.qea import format_report, measure_objective, measure_paper
 
     res: dict[str, Any] = {"objective": measure_objective(args.candidates, args.seed, args.dt)}
     if args.paper:
@@ -119,7 +119,7 @@ def _engines_args(p: argparse.ArgumentParser) -> None:
 
 def _engines(args: argparse.Namespace) -> int:
     """0 if both engines hold the same robot, 1 if not, 2 without MuJoCo."""
-    from ..bench_engines import format_report, measure
+    from ..bench.engines import format_report, measure
     from ..mujoco.model import MujocoMissingError
 
     try:
@@ -149,7 +149,7 @@ def _viz_args(p: argparse.ArgumentParser) -> None:
 
 
 def _viz(args: argparse.Namespace) -> int:
-    from ..bench_viz import measure, report
+    from ..bench.viz import measure, report
 
     b = measure(preset=args.preset, steps=args.steps, seed=args.seed, repeat=args.repeats, max_time=args.max_time)
     return _print(args, b.to_dict(), lambda: report(b))
@@ -169,7 +169,7 @@ def _parallel_args(p: argparse.ArgumentParser) -> None:
 
 
 def _parallel(args: argparse.Namespace) -> int:
-    from ..bench_parallel import format_report, measure
+    from ..bench.parallel import format_report, measure
 
     res = measure(population=args.population, rounds=args.rounds, cost_scale=args.cost_scale, seed=args.seed)
     return _print(args, res, lambda: format_report(res))
@@ -191,7 +191,7 @@ def _envs_args(p: argparse.ArgumentParser) -> None:
 
 def _envs(args: argparse.Namespace) -> int:
     """2 without Gymnasium (or without MuJoCo for the anchor)."""
-    from ..bench_envs import format_report, measure
+    from ..bench.envs import format_report, measure
 
     try:
         res = measure(

@@ -18,10 +18,10 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import Any
 
-from ._core import EpisodeScore
-from .optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, SEARCH_PHYSICS, optimize, walking_objective
-from .qea import QEA
-from .sim import PHYSICS_PROFILES, EpisodeOptions
+from .._core import EpisodeScore
+from ..optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, SEARCH_PHYSICS, optimize, walking_objective
+from ..qea import QEA
+from ..sim import PHYSICS_PROFILES, EpisodeOptions
 
 #: Speed-up asked of 2 threads over 1.
 TARGET_SPEEDUP = 1.9

@@ -39,10 +39,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
-from .exceptions import InvalidParameterError
-from .mujoco.model import MujocoRobot, build, import_mujoco
-from .sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
+from .. import _core
+from ..exceptions import InvalidParameterError
+from ..mujoco.model import MujocoRobot, build, import_mujoco
+from ..sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
 
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)

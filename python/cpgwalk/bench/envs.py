@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import InvalidParameterError
+from ..exceptions import InvalidParameterError
 
 #: Gymnasium's MuJoCo humanoid, the anchor.
 ANCHOR = "Humanoid-v5"
@@ -33,7 +33,7 @@ def _gym() -> Any:
         import gymnasium
     except ImportError:
         raise ImportError('Gymnasium is not installed: `pip install "cpgwalk[gym]"`') from None
-    from . import envs  # noqa: F401  (registers the environments)
+    from .. import envs  # noqa: F401  (registers the environments)
 
     return gymnasium
 

@@ -1,6 +1,6 @@
 """``cpgwalk bench engines`` and what it stands on: ``Simulation.replay`` (bit-identical to a ``step`` loop),
-the MuJoCo model of the robot (same mass, standing on m g), the touchdown counter, and the command at a tiny
-size (not timing-asserted)."""
+both engines standing on m g, the touchdown counter, and the command at a tiny size (not timing-asserted); the
+MuJoCo model itself is tested in ``tests/mujoco/test_model.py``."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.bench_engines import count_steps, outcome, same_robot
+from cpgwalk.bench.engines import count_steps, outcome, same_robot
 from cpgwalk.cli import main
 
 #: Why a MuJoCo test may skip: MuJoCo is the optional `bench` extra, which `scripts/test.sh` (the README's test
@@ -89,30 +89,6 @@ def test_missing_mujoco_says_how_to_install(
     monkeypatch.setitem(sys.modules, "mujoco", None)  # import mujoco -> ImportError
     assert main(["bench", "engines", "--ticks", "5", "--repeats", "1"]) == 2
     assert 'pip install "cpgwalk[bench]"' in capsys.readouterr().err
-
-
-def test_mujoco_model_matches_the_robot() -> None:
-    pytest.importorskip("mujoco", reason=MUJOCO_MISSING)
-    from cpgwalk.mujoco.model import CONTACT_BITS, build
-
-    robot = build()
-    sim = cpgwalk.Simulation()
-    assert robot.total_mass == pytest.approx(sim.total_mass, abs=1e-6)
-    assert robot.total_mass == pytest.approx(3.85, abs=1e-9)
-    m, mj = robot.model, robot.mujoco
-    assert m.opt.timestep == 0.001 and m.opt.integrator == mj.mjtIntegrator.mjINT_EULER
-    assert m.nu == 12 and np.allclose(m.actuator_gainprm[:, 0], 21.1)
-    assert np.allclose(m.actuator_forcerange, [[-4.1, 4.1]] * 12)
-    assert np.allclose(m.dof_armature[robot.dof_adr], 0.045)
-    assert np.allclose(m.dof_frictionloss[robot.dof_adr], 0.03)
-    assert np.allclose(m.dof_damping[robot.dof_adr], 1.084)
-    assert np.allclose(m.dof_damping[:6], 0.0)
-    assert np.allclose(robot.joint_angles(), sim.stand_posture())
-    assert np.allclose(robot.torso_pose(), sim.observe().torso_pose)
-    sensors = robot.sensor_geoms.ravel()
-    assert np.allclose(m.geom_size[sensors, 0], 0.004)
-    assert (m.geom_contype[sensors] == 0).all()
-    assert (m.geom_conaffinity[sensors] == CONTACT_BITS["ground"]).all()
 
 
 def test_standing_sole_sum_is_body_weight_in_both_engines() -> None:

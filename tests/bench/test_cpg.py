@@ -11,7 +11,7 @@ import pytest
 
 import cpgwalk
 from cpgwalk import MatsuokaNetwork
-from cpgwalk.bench import CpgBenchResult, bench_cpg, format_cpg, numpy_matsuoka_rk4
+from cpgwalk.bench.cpg import CpgBenchResult, bench_cpg, format_cpg, numpy_matsuoka_rk4
 from cpgwalk.cli import main
 
 

@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from .exceptions import InvalidParameterError
+from ..exceptions import InvalidParameterError
 
 #: The issue's target for log time / simulation time.
 TARGET_RATIO = 0.10

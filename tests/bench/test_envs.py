@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("gymnasium")
 pytest.importorskip("mujoco")
 
-from cpgwalk.bench_envs import ANCHOR, format_report, measure
+from cpgwalk.bench.envs import ANCHOR, format_report, measure
 from cpgwalk.cli import main
 
 

@@ -16,8 +16,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .exceptions import InvalidParameterError
-from .oscillator import MatsuokaNetwork
+from ..exceptions import InvalidParameterError
+from ..oscillator import MatsuokaNetwork
 
 __all__ = ["CpgBenchResult", "bench_cpg", "format_cpg", "numpy_matsuoka_rk4"]
 

@@ -17,8 +17,8 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from .exceptions import InvalidParameterError
-from .sim import PHYSICS_PROFILES, EpisodeOptions, walk, walk_many
+from ..exceptions import InvalidParameterError
+from ..sim import PHYSICS_PROFILES, EpisodeOptions, walk, walk_many
 
 
 def _one_episode(physics: str, seed: int = 0) -> tuple[float, dict[str, Any]]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from cpgwalk.bench_parallel import format_report, makespan
+from cpgwalk.bench.parallel import format_report, makespan
 
 
 def test_the_schedule_bound_is_the_work_or_the_slowest_episode():
