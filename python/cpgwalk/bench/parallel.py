@@ -30,10 +30,10 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .qea import _load
 from ..optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, walking_objective
 from ..parallel import INFLIGHT, RayEvaluator, _chunks, _ray, portable_source
 from ..qea import QEA
+from .qea import _load
 
 #: Speed-up asked of 2 Ray actors over 1.
 TARGET_SPEEDUP = 1.8

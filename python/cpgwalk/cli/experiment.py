@@ -22,6 +22,7 @@ EPILOG = f"""examples:
   cpgwalk experiment fig4 --trials 50 --out results/fig4
   cpgwalk experiment fig5 --runs 5 --generations 20 --population 12
   cpgwalk experiment sec34 --runs 3 --generations 10
+  cpgwalk experiment optimizers --budget 160 --seeds 1 2 3 --out docs   # QEA against CMA-ES
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
 _OPTIMIZATION_FLAGS = (
@@ -132,7 +133,33 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         if "ky" in fields and "seed_schedule" not in fields:
             q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {defaults.ky:g})")
         q.set_defaults(handler=run)
+    _add_optimizers(names)
     return p
+
+
+def _add_optimizers(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``experiment optimizers``: the QEA against CMA-ES at one budget (:mod:`cpgwalk.experiments.optimizers`)."""
+    from ..experiments import optimizers
+
+    q = names.add_parser(
+        "optimizers",
+        help="the QEA against CMA-ES on the walking objective, same budget and seeds (needs pycma)",
+        description=(optimizers.__doc__ or "").replace("``", ""),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    q.add_argument("--budget", type=int, default=200, help="objective evaluations per run (default: 200)")
+    q.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="run seeds (default: 1 2 3)")
+    _common.add_threads(q)
+    _common.add_out(q, "experiment-optimizers", what="folder of the JSON and PNG")
+    q.set_defaults(handler=run_optimizers)
+
+
+def run_optimizers(args: argparse.Namespace) -> int:
+    """Run ``cpgwalk experiment optimizers`` with parsed arguments; returns the exit status."""
+    from ..experiments.optimizers import study
+
+    print(study(args.budget, args.seeds, args.threads, args.out))
+    return 0
 
 
 def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:

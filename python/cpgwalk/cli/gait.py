@@ -33,7 +33,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 
 def run(args: argparse.Namespace) -> int:
     """Run ``cpgwalk gait``."""
-    from ..gait import run_gait
+    from ..experiments.gait import run_gait
 
     report = run_gait(
         preset=args.preset,

@@ -76,7 +76,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 def _conditions(args: argparse.Namespace) -> tuple[list[Any], str]:
     """The conditions to run and the run's title."""
     from ..experiments.common import Condition
-    from ..sim2sim_report import EXPERIMENTS, experiment_conditions
+    from ..experiments.sim2sim import EXPERIMENTS, experiment_conditions
 
     if args.experiment is not None:
         if args.no_feedback or args.no_lateral:
@@ -94,7 +94,7 @@ def _conditions(args: argparse.Namespace) -> tuple[list[Any], str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``cpgwalk sim2sim`` with parsed arguments; returns the exit status."""
-    from .. import sim2sim_report as rep
+    from ..experiments import sim2sim as rep
     from ..experiments.common import write_csv
     from ..mujoco.model import import_mujoco
     from ..sim import EpisodeOptions
@@ -168,7 +168,7 @@ def _command(args: argparse.Namespace) -> str:
 
 
 def _summary(title: str, command: str, comp: Any, conditions: list[Any], verdicts: Any, settings: Any) -> str:
-    from .. import sim2sim_report as rep
+    from ..experiments import sim2sim as rep
 
     lines = [
         f"# {title}",

@@ -19,13 +19,13 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import InvalidParameterError
-from .experiments import fig3, fig4, onoff
-from .experiments.common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge, select
-from .experiments.stats import MeanCI, mean_ci, welch_difference, wilson_interval
-from .mujoco.episode import Episode, derived, mujoco_episode, settings_of
-from .mujoco.model import build
-from .sim import EpisodeOptions, Model, WalkParams, walk_many
+from ..exceptions import InvalidParameterError
+from ..mujoco.episode import Episode, derived, mujoco_episode, settings_of
+from ..mujoco.model import build
+from ..sim import EpisodeOptions, Model, WalkParams, walk_many
+from . import fig3, fig4, onoff
+from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge, select
+from .stats import MeanCI, mean_ci, welch_difference, wilson_interval
 
 ENGINES = ("rapier", "mujoco")
 #: The compared quantities: (row column, heading).

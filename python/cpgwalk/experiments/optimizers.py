@@ -9,13 +9,12 @@ BoundTransform keeping candidates inside, its default population 4 + 3 ln 8 = 10
 population 20 and the papers' defaults otherwise (16 bits, delta 0.01 pi). The budget is counted in
 objective evaluations; the record is the best fitness found after each population.
 
-Run: ``python -m cpgwalk.compare_cma --budget 200 --seeds 1 2 3 --out docs`` (writes ``qea_vs_cma.json`` and
-``qea_vs_cma.png`` and prints a Markdown table).
+Run: ``cpgwalk experiment optimizers --budget 200 --seeds 1 2 3 --out docs`` (writes ``qea_vs_cma.json`` and
+``qea_vs_cma.png`` and prints a Markdown table; :func:`study` is that run as a function).
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from collections.abc import Sequence
@@ -26,9 +25,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, optimize, walking_objective
+from ..optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, optimize, walking_objective
 
-__all__ = ["Curve", "compare", "run_cma", "run_qea"]
+__all__ = ["Curve", "compare", "run_cma", "run_qea", "study"]
 
 
 @dataclass
@@ -150,27 +149,16 @@ def plot(curves: list[Curve], path: Path, title: str) -> Path:
     return path
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m cpgwalk.compare_cma``."""
-    ap = argparse.ArgumentParser(prog="python -m cpgwalk.compare_cma", description=__doc__.splitlines()[0])
-    ap.add_argument("--budget", type=int, default=200, help="objective evaluations per run (default: 200)")
-    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="run seeds (default: 1 2 3)")
-    ap.add_argument("--threads", type=int, default=None, help="worker threads (default: all cores)")
-    ap.add_argument("--out", type=Path, default=Path("docs"), help="folder of the JSON and PNG (default: docs)")
-    args = ap.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
+def study(budget: int, seeds: Sequence[int], threads: int | None, out: Path) -> str:
+    """Both optimizers on every seed, written into ``out`` (``qea_vs_cma.json``, ``qea_vs_cma.png``); returns the
+    Markdown table and the total wall time, to print."""
+    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    curves = compare(args.budget, args.seeds, args.threads)
+    curves = compare(budget, seeds, threads)
     wall = time.perf_counter() - t0
-    (args.out / "qea_vs_cma.json").write_text(
-        json.dumps({"budget": args.budget, "seeds": args.seeds, "wall_s": wall, "runs": [asdict(c) for c in curves]})
+    (out / "qea_vs_cma.json").write_text(
+        json.dumps({"budget": budget, "seeds": seeds, "wall_s": wall, "runs": [asdict(c) for c in curves]})
     )
-    title = f"QEA (population 20) vs CMA-ES (popsize 10), {args.budget} evaluations, seeds {args.seeds}"
-    plot(curves, args.out / "qea_vs_cma.png", title)
-    print(table(curves, args.budget))
-    print(f"\ntotal wall time {wall:.0f} s")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    title = f"QEA (population 20) vs CMA-ES (popsize 10), {budget} evaluations, seeds {seeds}"
+    plot(curves, out / "qea_vs_cma.png", title)
+    return f"{table(curves, budget)}\n\ntotal wall time {wall:.0f} s"

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import GaitPhases, gait_phases
-from .generator import GaitTrajectory, PatternGenerator
+from ..analysis import GaitPhases, gait_phases
+from ..generator import GaitTrajectory, PatternGenerator
 
 __all__ = ["CSV_COLUMNS", "GaitReport", "run_gait"]
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from cpgwalk.cli import main
-from cpgwalk.gait import CSV_COLUMNS, run_gait
+from cpgwalk.experiments.gait import CSV_COLUMNS, run_gait
 
 
 def test_gait_writes_csv_and_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
