@@ -241,11 +241,13 @@ def prepare_out(out: Path, results: tuple[str, ...] = (), *, force: bool = False
 
 
 def load_params(spec: str) -> WalkParams:
-    """The WalkParams ``--params`` names: a preset name, else a JSON file (see :func:`params_from_file`).
+    """The WalkParams ``--params`` names: a preset name, else a JSON file (see
+    :func:`cpgwalk.experiments.common.params_from_file`).
 
     Raises:
-        CliError: neither a preset nor a readable parameter file.
+        CliError: neither a preset nor a file. CpgwalkError: an unreadable or invalid parameter file.
     """
+    from ..experiments.common import params_from_file
     from ..sim import PRESETS, WalkParams
 
     if spec in PRESETS:
@@ -257,30 +259,6 @@ def load_params(spec: str) -> WalkParams:
         return WalkParams.preset(spec)
     except CpgwalkError as exc:
         raise CliError(f"--params {spec}: no such file, and {message(exc)}") from None
-
-
-def params_from_file(path: Path) -> WalkParams:
-    """WalkParams from a JSON file holding its fields, directly or under a ``"params"`` key (best.json).
-
-    Raises:
-        CliError: the file is missing or unreadable, not JSON, not an object, or has unknown or invalid fields.
-    """
-    from ..sim import WalkParams
-
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise CliError(f"--params {path}: cannot read: {exc.strerror or exc}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise CliError(f"--params {path}: not valid JSON: {exc}") from None
-    if isinstance(data, dict) and isinstance(data.get("params"), dict):
-        data = data["params"]
-    if not isinstance(data, dict):
-        raise CliError(f"--params {path}: expected a JSON object of WalkParams fields, got {type(data).__name__}")
-    try:
-        return WalkParams.from_dict(data)
-    except CpgwalkError as exc:
-        raise CliError(f"--params {path}: {message(exc)}") from None
 
 
 # --- recordings --------------------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ..exceptions import InvalidParameterError, _describe
+from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
 from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
@@ -206,6 +206,36 @@ def perr_mean(time: np.ndarray, perr: np.ndarray | None, metrics: Mapping[str, f
     stand = float(metrics["duration"]) - float(metrics["T1"])
     walking = np.abs(np.asarray(perr)[np.asarray(time) > stand + 1e-12])
     return float(walking.mean()) if walking.size else 0.0
+
+
+# --- gaits from files -------------------------------------------------------------------------------------
+
+
+def params_from_file(path: Path) -> WalkParams:
+    """WalkParams from a JSON file holding its fields, directly or under a ``"params"`` key (best.json).
+
+    The messages name the file as ``--params PATH``, the flag that reads it in the CLI.
+
+    Raises:
+        FileError: the file is missing or unreadable. InvalidParameterError: not JSON, not an object, or
+            unknown or invalid fields.
+    """
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise FileError(f"--params {path}: cannot read: {exc.strerror or exc}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InvalidParameterError(f"--params {path}: not valid JSON: {exc}") from None
+    if isinstance(data, dict) and isinstance(data.get("params"), dict):
+        data = data["params"]
+    if not isinstance(data, dict):
+        raise InvalidParameterError(
+            f"--params {path}: expected a JSON object of WalkParams fields, got {type(data).__name__}"
+        )
+    try:
+        return WalkParams.from_dict(data)
+    except CpgwalkError as exc:
+        raise InvalidParameterError(f"--params {path}: {' '.join(str(exc).split()) or type(exc).__name__}") from None
 
 
 # --- CSV ---------------------------------------------------------------------------------------------------

@@ -42,6 +42,7 @@ from .common import (
     column,
     flag_if,
     fmt_ci,
+    params_from_file,
     read_csv,
     run_trials,
     select,
@@ -115,8 +116,6 @@ def load_gait(spec: str) -> WalkParams:
     path = Path(spec)
     if not path.exists():
         raise InvalidParameterError(f"gait {spec!r}: neither a preset ({', '.join(PRESETS)}) nor a file")
-    from ..cli._common import params_from_file
-
     return params_from_file(path)
 
 

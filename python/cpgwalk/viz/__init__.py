@@ -14,10 +14,11 @@ Typical use::
 """
 
 from .blueprint import make_blueprint, make_optimization_blueprint
+from .entities import TIMELINE
 from .model_shapes import ModelShapes, SoleSensors, VisualShape, load_model_shapes, parse_model_shapes
 from .optimization_log import GENERATION_TIMELINE, log_optimization
 from .perturbation_log import log_pushes, log_terrain
-from .rollout_log import TIMELINE, log_rollout, measured_pattern
+from .rollout_log import log_rollout, measured_pattern
 from .sink import add_sink_args, check_sink_args, close_sink, open_sink, sink_description
 
 __all__ = [

@@ -6,7 +6,8 @@ from typing import Any
 
 from . import camera
 from ._rerun import import_rerun
-from .rollout_log import JOINT_KINDS, PLOTS, TIMELINE, WORLD
+from .entities import PLOTS, TIMELINE, WORLD
+from .rollout_log import JOINT_KINDS
 
 #: Spacing of the 3D view's grid on the ground, m.
 GRID_SPACING_M = 0.1

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidParameterError
 from ._rerun import import_rerun, resolve_recording
-from .rollout_log import GROUND, TIMELINE, TORSO_POSITION, WORLD
+from .entities import GROUND, TIMELINE, TORSO_POSITION, WORLD
 
 PUSHES = f"{TORSO_POSITION}/pushes"
 PUSH_EVENTS = "/events/pushes"

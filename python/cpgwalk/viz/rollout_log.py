@@ -48,18 +48,9 @@ from ..rollout import COMMANDED_COLUMNS, FEET, SENSOR_CORNERS, Rollout
 from . import camera
 from ._columns import arrow_columns, pose_columns, scalar_columns, translation_columns
 from ._rerun import import_rerun, resolve_recording
+from .entities import GROUND, PLOTS, ROBOT, SOLE_ARROWS, TIMELINE, TORSO, TORSO_PATH, TORSO_POSITION, WORLD
 from .model_shapes import ModelShapes, VisualShape, load_model_shapes
 
-#: The episode timeline: simulated time, a duration in seconds.
-TIMELINE = "sim_time"
-WORLD = "/world"
-ROBOT = "/world/robot"
-TORSO = "/world/torso"
-TORSO_POSITION = "/world/torso_position"
-TORSO_PATH = "/world/torso_path"
-GROUND = "/world/ground"
-SOLE_ARROWS = "/world/sole_forces"
-PLOTS = "/plots"
 #: Length of a sole-force arrow per newton of normal force, m/N: standing, each of the eight sensors carries
 #: about a eighth of the 37.8 N body weight, a 4.7 cm arrow; a heel strike of 30 N, 30 cm.
 FORCE_ARROW_M_PER_N = 0.01
