@@ -26,7 +26,9 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-import cpgwalk  # registers the environments
+import cpgwalk.envs
+
+gym.register_envs(cpgwalk.envs)  # importing cpgwalk.envs registers cpgwalk/CPGWalk-v0
 
 ENV_ID = "cpgwalk/CPGWalk-v0"
 

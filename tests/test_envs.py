@@ -3,6 +3,8 @@ ends, the vector form bit-identical to single environments, Rerun rendering, and
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +31,25 @@ def test_registered_on_import_with_their_vector_forms() -> None:
         v = gym.make_vec(env_id, num_envs=2, max_time=0.1)
         assert isinstance(v, vec)
         v.close()
+
+
+#: Gymnasium's two documented ways of reaching a third-party environment, each in a fresh interpreter.
+_REGISTRATION_SNIPPETS = {
+    "module prefix": 'import gymnasium as gym; print(gym.make("cpgwalk.envs:cpgwalk/CPGWalk-v0").spec.id)',
+    "register_envs": (
+        "import gymnasium as gym, cpgwalk; assert 'cpgwalk/CPGWalk-v0' not in gym.registry; "
+        "import cpgwalk.envs; gym.register_envs(cpgwalk.envs); print(gym.make('cpgwalk/CPGWalk-v0').spec.id)"
+    ),
+}
+
+
+@pytest.mark.parametrize("way", _REGISTRATION_SNIPPETS)
+def test_registered_by_importing_cpgwalk_envs_not_cpgwalk(way: str) -> None:
+    out = subprocess.run(
+        [sys.executable, "-c", _REGISTRATION_SNIPPETS[way]], capture_output=True, text=True, timeout=120
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "cpgwalk/CPGWalk-v0"
 
 
 def test_spaces_are_documented_sizes() -> None:

@@ -4,8 +4,6 @@ Units: SI inside (m, s, rad, N); the paper's amplitudes AX, AY, AZ are in centim
 (see the README's "Units" section).
 """
 
-from importlib.util import find_spec as _find_spec
-
 from ._core import __version__
 from .exceptions import (
     CpgwalkError,
@@ -134,7 +132,6 @@ __all__ = [  # noqa: RUF022  (grouped by concept, not sorted)
     "walking_objective",
 ]
 
-# The Gymnasium environments (cpgwalk/CPGWalk-v0, cpgwalk/JointWalk-v0) are registered on import when the
-# `gym` extra is installed: Gymnasium 1.x has no plugin entry points, so importing cpgwalk is the hook.
-if _find_spec("gymnasium") is not None:
-    from . import envs as envs
+# The Gymnasium environments (cpgwalk/CPGWalk-v0, cpgwalk/JointWalk-v0) register when `cpgwalk.envs` is imported,
+# as Gymnasium documents for third-party environments: `gymnasium.make("cpgwalk.envs:cpgwalk/CPGWalk-v0")`, or
+# `import cpgwalk.envs; gymnasium.register_envs(cpgwalk.envs)`. `import cpgwalk` imports no optional dependency.

@@ -1,6 +1,9 @@
 """Gymnasium environments (the ``gym`` extra: ``pip install "cpgwalk[gym]"``, Gymnasium >= 1.0).
 
-Registered when :mod:`cpgwalk` is imported with Gymnasium installed (or when this module is imported):
+Registered when this module is imported, the way Gymnasium documents for third-party environments:
+``gymnasium.make("cpgwalk.envs:cpgwalk/CPGWalk-v0")`` imports it, or ``import cpgwalk.envs`` then
+``gymnasium.register_envs(cpgwalk.envs)`` and ``gymnasium.make("cpgwalk/CPGWalk-v0")`` (``import cpgwalk`` alone
+does not import Gymnasium):
 
 - ``cpgwalk/CPGWalk-v0`` (:class:`CPGWalkEnv`): the action modulates the CPG. Its 8 components, in
   [-1, 1], set the paper's eight parameters of eq. (15) (:data:`CPG_ACTION_NAMES`: AX, AY, AZ, Zc in cm,

@@ -33,7 +33,9 @@ def _gym() -> Any:
         import gymnasium
     except ImportError:
         raise ImportError('Gymnasium is not installed: `pip install "cpgwalk[gym]"`') from None
-    from .. import envs  # noqa: F401  (registers the environments)
+    from .. import envs
+
+    gymnasium.register_envs(envs)
 
     return gymnasium
 
