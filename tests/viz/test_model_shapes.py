@@ -12,7 +12,7 @@ from cpgwalk import InvalidParameterError, MissingFileError, Model, ModelError
 from cpgwalk.viz import load_model_shapes, parse_model_shapes
 from cpgwalk.viz.rollout_log import quat_rotate
 
-HSR9 = Path(__file__).resolve().parents[1] / "assets" / "hsr9" / "hsr9.urdf"
+HSR9 = Path(__file__).resolve().parents[2] / "assets" / "hsr9" / "hsr9.urdf"
 
 
 def _rotation_matrix(q: np.ndarray) -> np.ndarray:

@@ -12,7 +12,7 @@ import pytest
 from cpgwalk.cli import main
 from cpgwalk.experiments.common import read_csv
 
-HSR9 = Path(__file__).resolve().parents[1] / "assets" / "hsr9" / "hsr9.urdf"
+HSR9 = Path(__file__).resolve().parents[2] / "assets" / "hsr9" / "hsr9.urdf"
 
 #: Short episodes and tiny optimizations: the command is under test, not the gaits.
 SHORT = ["--trials", "2", "--max-time", "1.0"]
