@@ -112,7 +112,7 @@ def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
 
 
 def test_steps_follow_the_rapier_rule() -> None:
-    # `walk` takes its first two steps within 2.2 s; bench_engines.count_steps is cpgwalk's rule written apart.
+    # `walk` takes its first two steps within 2.2 s; cpgwalk.bench.engines.count_steps is cpgwalk's rule written apart.
     e = mujoco_episode("walk", seed=1, options=TRIALS, max_time=2.2)
     assert e.metrics["steps"] == len(e.step_times) == count_steps(e.sole_forces, e.time, e.weight) >= 2
     assert e.step_times.min() > 0.5  # none while standing
