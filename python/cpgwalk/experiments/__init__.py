@@ -5,6 +5,9 @@ Each experiment is one module with a ``Config`` dataclass, ``run(config) -> Resu
 (which rewrites the figure and summary from the CSVs alone). :data:`EXPERIMENTS` lists them for the
 ``cpgwalk experiment`` command.
 
+The package also holds the studies that are not the paper's figures: :mod:`.gait` (``cpgwalk gait``),
+:mod:`.sim2sim` (``cpgwalk sim2sim``'s comparison) and :mod:`.optimizers` (``cpgwalk experiment optimizers``).
+
 Example:
     >>> from cpgwalk.experiments import fig3
     >>> result = fig3.run(fig3.Config(trials=5, out="out/fig3"))  # doctest: +SKIP
