@@ -76,7 +76,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 def _conditions(args: argparse.Namespace) -> tuple[list[Any], str]:
     """The conditions to run and the run's title."""
     from ..experiments.common import Condition
-    from ..sim2sim_report import EXPERIMENTS, experiment_conditions
+    from ..experiments.sim2sim import EXPERIMENTS, experiment_conditions
 
     if args.experiment is not None:
         if args.no_feedback or args.no_lateral:
@@ -94,9 +94,9 @@ def _conditions(args: argparse.Namespace) -> tuple[list[Any], str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``cpgwalk sim2sim`` with parsed arguments; returns the exit status."""
-    from .. import sim2sim_report as rep
+    from ..experiments import sim2sim as rep
     from ..experiments.common import write_csv
-    from ..mujoco_model import import_mujoco
+    from ..mujoco.model import import_mujoco
     from ..sim import EpisodeOptions
 
     if args.trials < 1:
@@ -113,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
         from ..sim import Model
 
         model = Model(os.fspath(args.model))
-    from ..sim2sim import settings_of
+    from ..mujoco.episode import settings_of
 
     settings = settings_of(options, steps=args.steps, max_time=args.max_time)  # refuses before the run
     _common.prepare_out(args.out, (TRIALS_CSV, RESULT_JSON, SUMMARY_MD), force=args.force)
@@ -168,7 +168,7 @@ def _command(args: argparse.Namespace) -> str:
 
 
 def _summary(title: str, command: str, comp: Any, conditions: list[Any], verdicts: Any, settings: Any) -> str:
-    from .. import sim2sim_report as rep
+    from ..experiments import sim2sim as rep
 
     lines = [
         f"# {title}",

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.bench_engines import count_steps
+from cpgwalk.bench.engines import count_steps
 from cpgwalk.cli import main
-from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco
-from cpgwalk.sim2sim import FsrModel, Settings, mujoco_episode, settings_of
+from cpgwalk.mujoco.episode import FsrModel, Settings, mujoco_episode, settings_of
+from cpgwalk.mujoco.model import MujocoMissingError, import_mujoco
 
 #: MuJoCo is the optional `mujoco` (or `bench`) extra, which `scripts/test.sh` installs.
 pytest.importorskip("mujoco", reason='MuJoCo is the optional extra `pip install ".[mujoco]"`')
@@ -112,7 +112,7 @@ def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
 
 
 def test_steps_follow_the_rapier_rule() -> None:
-    # `walk` takes its first two steps within 2.2 s; bench_engines.count_steps is cpgwalk's rule written apart.
+    # `walk` takes its first two steps within 2.2 s; cpgwalk.bench.engines.count_steps is cpgwalk's rule written apart.
     e = mujoco_episode("walk", seed=1, options=TRIALS, max_time=2.2)
     assert e.metrics["steps"] == len(e.step_times) == count_steps(e.sole_forces, e.time, e.weight) >= 2
     assert e.step_times.min() > 0.5  # none while standing
