@@ -104,3 +104,6 @@ nav:
       - cpgwalk.parallel: api/parallel.md
       - cpgwalk.envs: api/envs.md
       - cpgwalk.viz: api/viz.md
+      - cpgwalk.mujoco: api/mujoco.md
+      - cpgwalk.experiments: api/experiments.md
+      - cpgwalk.bench: api/bench.md
