@@ -22,16 +22,17 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use crate::clearance::ClearanceTracker;
 use cpg_core::generator::GaitCommand;
 
 use crate::controller::{CpgController, StartUp, Tick, initial_u};
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
+use crate::judge::{Counts, EpisodeJudge, Observed};
 use crate::model::RobotModel;
 use crate::params::WalkParams;
 use crate::random::Random;
-use crate::rollout::{EndReason, Metrics, Rollout, StepEvent, pose7};
+use crate::rollout::{EndReason, Metrics, Rollout, pose7};
 use crate::sim::{SimParams, Simulation};
+use crate::sole::SoleForces;
 
 /// Touchdown detection thresholds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -529,13 +530,6 @@ impl EpisodeOptions {
     }
 }
 
-/// Per-foot load state for touchdown detection.
-#[derive(Debug, Clone, Copy)]
-struct FootState {
-    loaded: bool,
-    unloaded_since: f64,
-}
-
 /// What drives the robot in an [`Episode`] tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Drive {
@@ -555,38 +549,15 @@ pub struct Episode {
     options: EpisodeOptions,
     sim: Simulation,
     ctl: CpgController,
+    judge: EpisodeJudge,
     dt: f64,
-    commanded_speed: f64,
-    weight: f64,
-    up_true: Vector3<f64>,
     pushes: Vec<Push>,
-    p0: Vector3<f64>,
-    yaw0: f64,
-    fwd: Vector3<f64>,
-    left: Vector3<f64>,
-    z0: f64,
-    n_max: usize,
     ticks: usize,
     r: Rollout,
-    feet: [FootState; 2],
-    steps: u32,
-    forces: [[f64; 4]; 2],
-    perr_sum: f64,
-    perr_max: f64,
-    last_pose: nalgebra::Isometry3<f64>,
+    /// The contact forces of the last tick's physics steps, N.
+    contacts: Vec<SoleForces>,
     pushing: bool,
-    walking_from: f64,
-    last_step_time: f64,
-    tilt: f64,
     last_tick: Option<Tick>,
-    clearance: ClearanceTracker,
-    end: Option<EndReason>,
-}
-
-/// The heading (yaw) of a pose's x axis, rad.
-fn heading(p: &nalgebra::Isometry3<f64>) -> f64 {
-    let x = p.rotation * Vector3::x();
-    x.y.atan2(x.x)
 }
 
 impl Episode {
@@ -602,12 +573,8 @@ impl Episode {
         let mut sim = Simulation::new(model.clone(), sp)?;
         sim.reset(seed)?;
         let dt = sp.control_period;
-        // A network that does not oscillate commands no motion.
-        let commanded_speed = params.commanded_gait(dt).map(|g| g.speed).unwrap_or(0.0);
         let initial_u = initial_u(seed, options.init_perturbation);
         let ctl = CpgController::new(model, params, options.startup, initial_u)?;
-        // Touchdown thresholds are fractions of the weight the feet carry: the robot's and its payload's.
-        let weight = (model.total_mass() + sp.world.payload) * 9.81;
         let mut pushes = options.pushes.clone();
         if let Some(rp) = &options.random_pushes {
             pushes.extend(rp.draw(seed));
@@ -615,8 +582,9 @@ impl Episode {
         pushes.sort_by(|a, b| a.time.total_cmp(&b.time));
 
         let start = sim.world().root_pose();
-        let p0 = start.translation.vector;
-        let yaw0 = heading(&start);
+        let mut judged = options.clone();
+        judged.sim = sp;
+        let judge = EpisodeJudge::new(model, params, &judged, seed, &start, Some(&sim.world().body_poses()))?;
         let n_max = options.max_ticks();
         let r = Rollout {
             link_names: model.links.iter().map(|l| l.name.clone()).collect(),
@@ -633,42 +601,17 @@ impl Episode {
             },
             ..Default::default()
         };
-        // Early ends: the time of the last step (or the end of the ramp).
-        let walking_from = options.startup.stand_time + options.startup.ramp_time;
-        let clearance = ClearanceTracker::new(model, &sim.world().body_poses(), options.startup.stand_time);
-        let forces = sim.sole_forces();
         Ok(Episode {
             model: model.clone(),
             options: options.clone(),
             dt,
-            commanded_speed,
-            weight,
-            up_true: sp.world.up(),
             pushes,
-            p0,
-            yaw0,
-            fwd: Vector3::new(yaw0.cos(), yaw0.sin(), 0.0),
-            left: Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0),
-            z0: p0.z,
-            n_max,
             ticks: 0,
             r,
-            feet: [FootState {
-                loaded: true,
-                unloaded_since: 0.0,
-            }; 2],
-            steps: 0,
-            forces,
-            perr_sum: 0.0,
-            perr_max: 0.0,
-            last_pose: start,
+            contacts: Vec::new(),
             pushing: false,
-            walking_from,
-            last_step_time: walking_from,
-            tilt: 0.0,
             last_tick: None,
-            clearance,
-            end: None,
+            judge,
             sim,
             ctl,
         })
@@ -677,31 +620,31 @@ impl Episode {
     /// One control tick driven by `drive`; returns why the episode ended if it ended now or before (an
     /// ended episode does not step again).
     pub fn step(&mut self, drive: Drive) -> Option<EndReason> {
-        if self.end.is_some() {
-            return self.end;
+        if self.judge.end_reason().is_none() {
+            self.tick(drive);
+            self.ticks += 1;
         }
-        if self.ticks >= self.n_max {
-            self.end = Some(EndReason::TimeLimit);
-            return self.end;
-        }
-        self.end = self.tick(drive);
-        self.ticks += 1;
-        if self.end.is_none() && self.ticks >= self.n_max {
-            self.end = Some(EndReason::TimeLimit);
-        }
-        self.end
+        self.judge.end_reason()
     }
 
-    fn tick(&mut self, drive: Drive) -> Option<EndReason> {
-        let options = &self.options;
+    /// The counters of the controller and the world so far.
+    fn counts(&self) -> Counts {
+        Counts {
+            ik_reach_clamps: Some(self.ctl.reach_clamps),
+            ik_limit_clamps: Some(self.ctl.limit_clamps),
+            torque_limited_steps: Some(self.sim.world().torque_limited_steps()),
+        }
+    }
+
+    fn tick(&mut self, drive: Drive) {
         let tick = match drive {
-            Drive::Cpg => match self.ctl.tick(self.dt, &self.forces) {
+            Drive::Cpg => match self.ctl.tick(self.dt, self.judge.sole_forces()) {
                 Ok(t) => t,
-                Err(_) => return Some(EndReason::NumericalFailure),
+                Err(_) => return self.judge.fail(&self.counts()),
             },
             Drive::Targets(q) => {
                 if !q.iter().all(|x| x.is_finite()) {
-                    return Some(EndReason::NumericalFailure);
+                    return self.judge.fail(&self.counts());
                 }
                 let mut t = self.last_tick.unwrap_or(Tick {
                     outputs: [0.0; 6],
@@ -729,91 +672,62 @@ impl Episode {
         if self.pushing {
             self.sim.world_mut().add_root_force(&push);
         }
-        let obs = match self.sim.step(&tick.targets) {
-            Ok(o) => o,
-            Err(_) => return Some(EndReason::NumericalFailure),
+        if self.sim.step_contacts(&tick.targets, &mut self.contacts).is_err() {
+            return self.judge.fail(&self.counts());
+        }
+        let counts = self.counts();
+        let world = self.sim.world();
+        let (speed, _) = world.health();
+        let pose = world.root_pose();
+        let poses = world.body_poses();
+        let points = std::array::from_fn(|f| std::array::from_fn(|k| self.model.sensor_point(&poses, f, k)));
+        let time = self.sim.time();
+        let observed = Observed {
+            time,
+            torso_pose: pose,
+            contact_forces: &self.contacts,
+            speed: Some(speed),
+            sensor_points: Some(points),
+            body_poses: Some(&poses),
+            counts,
         };
-        let (vmax, _) = self.sim.world().health();
-        if vmax > options.max_speed {
-            return Some(EndReason::NumericalFailure);
-        }
-        self.forces = obs.sole_forces;
-        let forces = self.forces;
-        let pose = obs.torso_pose;
-        self.last_pose = pose;
-        let p = pose.translation.vector;
-        let perr = (p - self.p0).dot(&self.left);
-        if obs.time > options.startup.stand_time + 1e-12 {
-            self.perr_sum += perr.abs();
-        }
-        self.perr_max = self.perr_max.max(perr.abs());
-        self.clearance
-            .observe(&self.model, obs.time, &self.sim.world().body_poses());
-
+        let judged = match self.judge.observe(&observed) {
+            Ok(Some(j)) => j,
+            Ok(None) => return,
+            Err(_) => return self.judge.fail(&counts),
+        };
         let r = &mut self.r;
-        r.time.push(obs.time);
+        r.time.push(time);
         r.oscillator.push(tick.outputs);
         r.commanded.push(tick.command.to_array());
         r.joint_targets.push(tick.targets);
-        r.joint_angles.push(obs.joint_angles);
-        r.sole_forces.push(forces);
+        r.joint_angles.push(world.joint_angles());
+        r.sole_forces.push(judged.sole_forces);
         r.ankle_positions
             .push(self.sim.ankle_positions().map(|a| [a.x, a.y, a.z]));
         r.torso_pose.push(pose7(&pose));
-        r.perr.push(perr);
-        if options.record_links {
+        r.perr.push(judged.perr);
+        if self.options.record_links {
             r.link_poses.push(self.sim.link_poses().iter().map(pose7).collect());
         }
-
-        // Touchdowns.
-        for (f, foot_forces) in forces.iter().enumerate() {
-            let load = foot_forces.iter().sum::<f64>() / self.weight;
-            let s = &mut self.feet[f];
-            if s.loaded && load < options.touchdown.off {
-                s.loaded = false;
-                s.unloaded_since = obs.time;
-            } else if !s.loaded && load > options.touchdown.on {
-                s.loaded = true;
-                if obs.time - s.unloaded_since >= options.touchdown.min_swing {
-                    self.steps += 1;
-                    self.last_step_time = obs.time;
-                    let poses = self.sim.world().body_poses();
-                    let c = (0..4)
-                        .map(|k| self.model.sensor_point(&poses, f, k))
-                        .sum::<Vector3<f64>>()
-                        / 4.0;
-                    r.steps.push(StepEvent {
-                        time: obs.time,
-                        foot: f,
-                        position: [c.x, c.y, c.z],
-                    });
-                }
-            }
-        }
-        // End conditions (the tilt from the true vertical, which a slope tilts away from the ground's z).
-        let up = pose.rotation * Vector3::z();
-        let tilt = up.dot(&self.up_true).clamp(-1.0, 1.0).acos();
-        let last_tilt = std::mem::replace(&mut self.tilt, tilt);
-        if p.z < options.fall_height * self.z0 || tilt > options.fall_tilt {
-            return Some(EndReason::Fall);
-        }
-        if self.steps >= options.max_steps {
-            return Some(EndReason::Steps);
-        }
-        if let Some(e) = &options.early_stop {
-            if tilt > e.falling_tilt && tilt > last_tilt {
-                return Some(EndReason::Falling);
-            }
-            if obs.time - self.last_step_time.max(self.walking_from) > e.no_step_time + 1e-9 {
-                return Some(EndReason::Stalled);
-            }
-        }
-        None
+        let steps = self.judge.step_events();
+        r.steps.extend_from_slice(&steps[r.steps.len()..]);
     }
 
     /// Why the episode ended (`None` while it runs).
     pub fn end_reason(&self) -> Option<EndReason> {
-        self.end
+        self.judge.end_reason()
+    }
+
+    /// The rules the episode is judged by (steps, ends, metrics, the sole sensors' reading).
+    pub fn judge(&self) -> &EpisodeJudge {
+        &self.judge
+    }
+
+    /// The raw contact force of each sole sensor at each physics step of the last tick, N,
+    /// `[step][foot][corner]` (what [`Episode::judge`] read; empty before the first tick).
+    pub fn contact_forces(&self) -> &[SoleForces] {
+        &self.contacts
     }
 
     /// The simulation (its world, time and sensors).
@@ -848,24 +762,23 @@ impl Episode {
 
     /// Steps counted so far.
     pub fn steps(&self) -> u32 {
-        self.steps
+        self.judge.steps()
     }
 
     /// The sole forces of the last tick (what the controller reads next), N, `[foot][corner]`.
     pub fn sole_forces(&self) -> &[[f64; 4]; 2] {
-        &self.forces
+        self.judge.sole_forces()
     }
 
     /// The torso's tilt from the true vertical after the last tick, rad.
     pub fn tilt(&self) -> f64 {
-        self.tilt
+        self.judge.tilt()
     }
 
     /// Displacement of the hip centre along the initial heading since the start, m; and its signed
     /// lateral offset from the walking line (Perr, + left), m. Both 0 before the first tick.
     pub fn progress(&self) -> (f64, f64) {
-        let d = self.last_pose.translation.vector - self.p0;
-        (d.dot(&self.fwd), d.dot(&self.left))
+        self.judge.progress()
     }
 
     /// The record so far (its metrics are set by [`Episode::finish`]).
@@ -877,7 +790,7 @@ impl Episode {
     pub fn record(&self) -> Rollout {
         let mut r = self.r.clone();
         r.metrics = self.metrics();
-        r.end_reason = Some(self.end.unwrap_or(EndReason::TimeLimit));
+        r.end_reason = Some(self.judge.end_reason().unwrap_or(EndReason::TimeLimit));
         r.pushes = self.pushes.clone();
         r
     }
@@ -888,50 +801,14 @@ impl Episode {
         let metrics = self.metrics();
         let mut r = self.r;
         r.metrics = metrics;
-        r.end_reason = Some(self.end.unwrap_or(EndReason::TimeLimit));
+        r.end_reason = Some(self.judge.end_reason().unwrap_or(EndReason::TimeLimit));
         r.pushes = self.pushes;
         r
     }
 
     /// The metrics of the episode so far.
     fn metrics(&self) -> Metrics {
-        let options = &self.options;
-        let t_end = self.r.time.last().copied().unwrap_or(0.0);
-        let last_pose = self.last_pose;
-        let finite_pose = last_pose.translation.vector.iter().all(|x| x.is_finite());
-        let (distance, drift) = if finite_pose {
-            let d = (last_pose.translation.vector - self.p0).dot(&self.fwd);
-            let mut dy = heading(&last_pose) - self.yaw0;
-            dy = (dy + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-            (d, dy)
-        } else {
-            (0.0, 0.0)
-        };
-        let t1 = (t_end - options.startup.stand_time).max(0.0);
-        let mean_speed = if t1 > 0.0 { distance / t1 } else { 0.0 };
-        let perr_sum = if self.perr_sum.is_finite() { self.perr_sum } else { 0.0 };
-        let commanded_speed = self.commanded_speed;
-        Metrics {
-            steps: self.steps.min(options.max_steps),
-            t1,
-            distance,
-            t1_over_d: if t1 > 0.0 { t1 / distance.max(0.01 * t1) } else { 0.0 },
-            mean_speed,
-            perr_sum,
-            perr_max: if self.perr_max.is_finite() { self.perr_max } else { 0.0 },
-            heading_drift: drift,
-            commanded_speed,
-            speed_ratio: if commanded_speed > 0.0 {
-                mean_speed / commanded_speed
-            } else {
-                0.0
-            },
-            duration: t_end,
-            ik_reach_clamps: self.ctl.reach_clamps,
-            ik_limit_clamps: self.ctl.limit_clamps,
-            torque_limited_steps: self.sim.world().torque_limited_steps(),
-            foot_clearance_min: self.clearance.min(),
-        }
+        self.judge.metrics()
     }
 }
 

@@ -7,7 +7,8 @@
 //!   ground.
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
-//! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
+//! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record; [`judge`]: its
+//!   rules for any engine; [`sole`]: the sole sensors' FSR model.
 //! - [`mod@env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
 //! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
@@ -21,6 +22,7 @@ pub mod controller;
 pub mod env;
 pub mod episode;
 pub mod error;
+pub mod judge;
 pub mod model;
 pub mod optimize;
 pub mod params;
@@ -28,6 +30,7 @@ pub mod profile;
 pub mod random;
 pub mod rollout;
 pub mod sim;
+pub mod sole;
 pub mod terrain;
 pub mod world;
 

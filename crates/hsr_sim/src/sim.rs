@@ -13,22 +13,11 @@
 //! (per-sensor forces jumped at dt >= 2 ms in their test).
 //!
 //! # Sole forces: the FSR model
-//! Each sole sensor is a force sensing resistor read once per control period. Its reading is built in
-//! this order, each stage a field of [`SimParams`]:
-//! 1. the contact's normal force at every physics step (the sum of the sensor's contact impulses / dt);
-//! 2. a first-order response with time constant `fsr_time_constant` (backward Euler at the physics dt):
-//!    the sensor's compliant pad and its conditioning filter. A rigid contact hands the whole touchdown
-//!    impulse to one 4 mm sphere within a step or two; a real sole spreads it over milliseconds;
-//! 3. saturation at `fsr_saturation` N (the sensor's range);
-//! 4. the mean over the control period (an ADC oversampling and averaging between two control ticks:
-//!    this removes the step-to-step redistribution between the sensors of a rigid four-point foot);
-//! 5. Gaussian noise of `sensor_noise` N (clipped at 0 N);
-//! 6. dropout: with probability `sensor_dropout` per sensor and tick the reading is lost and reads 0 N;
-//! 7. delay: the controller receives the reading of `sensor_delay` s earlier (whole control periods).
-//!
-//! With a time constant of 0, no saturation, no noise, dropout or delay ([`Fsr::IDEAL`]) a reading is the
-//! mean contact force over the period, exactly. [`Fsr::default`] is the physical choice; its docs give the
-//! numbers.
+//! Each sole sensor is a force sensing resistor read once per control period: the contact forces of the
+//! period's physics steps pass the FSR model of [`crate::sole`] (first-order response, saturation, mean,
+//! noise, dropout, delay; each stage a field of [`SimParams`]). With [`Fsr::IDEAL`] and no noise, dropout
+//! or delay a reading is the mean contact force over the period, exactly. [`Fsr::default`] is the
+//! physical choice; its docs give the numbers.
 
 use std::sync::Arc;
 
@@ -36,9 +25,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::RobotModel;
-use std::collections::VecDeque;
-
 use crate::random::Random;
+use crate::sole::{SoleForces, SolePressure};
 use crate::terrain::Terrain;
 use crate::world::{World, WorldParams};
 
@@ -229,6 +217,15 @@ impl SimParams {
     }
 }
 
+/// The torso pose a simulation starts in: upright above the origin with its hip centre `stand_height` m
+/// above the ankles (the feet flat on the ground).
+pub fn start_pose(model: &RobotModel, stand_height: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, stand_height + model.legs.ankle_height),
+        UnitQuaternion::identity(),
+    )
+}
+
 /// What one reset drew from its seed (and the ground it made): the record of an episode's conditions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Drawn {
@@ -266,13 +263,9 @@ pub struct Simulation {
     params: SimParams,
     substeps: usize,
     world: World,
-    noise: Random,
-    dropout: Random,
-    /// The FSR stage-2 state, N.
-    fsr_state: [[f64; 4]; 2],
-    /// Readings not yet delivered (the newest last), for the delay.
-    pending: VecDeque<[[f64; 4]; 2]>,
-    forces: [[f64; 4]; 2],
+    sensors: SolePressure,
+    /// The contact forces of the last control period's physics steps, N.
+    contacts: Vec<SoleForces>,
     drawn: Drawn,
     ticks: u64,
 }
@@ -282,30 +275,17 @@ impl Simulation {
     pub fn new(model: Arc<RobotModel>, params: SimParams) -> Result<Self> {
         let substeps = params.validate()?;
         let (world, drawn) = Self::build(&model, &params, 0)?;
-        let mut sim = Simulation {
+        let sensors = SolePressure::new(&params, world.dt(), 0);
+        Ok(Simulation {
             model,
             params,
             substeps,
             world,
-            noise: Random::new(0, 1),
-            dropout: Random::new(0, 7),
-            fsr_state: [[0.0; 4]; 2],
-            pending: VecDeque::new(),
-            forces: [[0.0; 4]; 2],
+            sensors,
+            contacts: Vec::with_capacity(substeps),
             drawn,
             ticks: 0,
-        };
-        sim.settle_sensors();
-        Ok(sim)
-    }
-
-    /// Empties the sensor state; the first step then starts the FSR response at the contact force of its
-    /// first physics step (the robot has stood still before t = 0, so a filtered reading does not report
-    /// the feet as lifting off at the start), and the delay line with the first reading.
-    fn settle_sensors(&mut self) {
-        self.fsr_state = [[0.0; 4]; 2];
-        self.pending.clear();
-        self.forces = [[0.0; 4]; 2];
+        })
     }
 
     fn build(model: &RobotModel, params: &SimParams, seed: u64) -> Result<(World, Drawn)> {
@@ -315,10 +295,7 @@ impl Simulation {
         } else {
             0.0
         };
-        let root = Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, params.stand_height + model.legs.ankle_height + lift),
-            UnitQuaternion::identity(),
-        );
+        let root = start_pose(model, params.stand_height + lift);
         let mut wp = params.world;
         if params.friction_jitter > 0.0 {
             wp.ground_friction *= 1.0 + params.friction_jitter * Random::new(seed, 2).symmetric();
@@ -353,9 +330,9 @@ impl Simulation {
     /// perturbation (if configured).
     pub fn reset(&mut self, seed: u64) -> Result<()> {
         (self.world, self.drawn) = Self::build(&self.model, &self.params, seed)?;
-        self.noise = Random::new(seed, 1);
-        self.dropout = Random::new(seed, 7);
-        self.settle_sensors();
+        // The first step starts the FSR response at the contact force of its first physics step (the robot
+        // has stood still before t = 0, so a filtered reading does not report the feet lifting off).
+        self.sensors = SolePressure::new(&self.params, self.world.dt(), seed);
         self.ticks = 0;
         Ok(())
     }
@@ -366,54 +343,47 @@ impl Simulation {
     /// Errors: a non-finite target (named by index); [`Error::Core`] with a numerical failure if the
     /// physics state stops being finite.
     pub fn step(&mut self, targets: &[f64; 12]) -> Result<Observation> {
+        let mut contacts = std::mem::take(&mut self.contacts);
+        let stepped = self.advance(targets, &mut contacts);
+        if stepped.is_ok() {
+            self.sensors.read(&contacts);
+        }
+        self.contacts = contacts;
+        stepped?;
+        self.ensure_finite()?;
+        Ok(self.observe())
+    }
+
+    /// Applies `targets` for one control period like [`Simulation::step`], without reading the sole
+    /// sensors: `contact_forces` gets the raw contact forces of the period's physics steps (N, one
+    /// `[foot][corner]` entry per step), for a reader of its own ([`crate::judge::EpisodeJudge`]).
+    /// [`Simulation::sole_forces`] and [`Simulation::observe`] then keep the last reading of
+    /// [`Simulation::step`].
+    ///
+    /// Errors: as [`Simulation::step`].
+    pub fn step_contacts(&mut self, targets: &[f64; 12], contact_forces: &mut Vec<SoleForces>) -> Result<()> {
+        self.advance(targets, contact_forces)?;
+        self.ensure_finite()
+    }
+
+    /// The physics steps of one control period; `contacts` gets their sensor contact forces.
+    fn advance(&mut self, targets: &[f64; 12], contacts: &mut Vec<SoleForces>) -> Result<()> {
         cpg_core::error::ensure_all_finite("joint_targets", targets)?;
         let clamped: [f64; 12] = std::array::from_fn(|k| {
             let j = &self.model.joints[k];
             targets[k].clamp(j.lower, j.upper)
         });
         self.world.set_targets(&clamped);
-        let mut sum = [[0.0; 4]; 2];
-        let fsr = self.params.fsr;
-        let cap = fsr.bound();
-        // Backward Euler of tau y' = f - y: y += a (f - y), a = dt / (tau + dt) (a = 1: y = f).
-        let a = self.world.dt() / (fsr.time_constant + self.world.dt());
-        for i in 0..self.substeps {
+        contacts.clear();
+        for _ in 0..self.substeps {
             self.world.step();
-            let f = self.world.sensor_forces();
-            if self.ticks == 0 && i == 0 {
-                self.fsr_state = f;
-            }
-            for ((s, y), fa) in sum.iter_mut().zip(self.fsr_state.iter_mut()).zip(f) {
-                for ((x, yk), fk) in s.iter_mut().zip(y.iter_mut()).zip(fa) {
-                    *yk += a * (fk - *yk);
-                    *x += yk.min(cap);
-                }
-            }
-        }
-        let n = self.substeps as f64;
-        let sigma = self.params.sensor_noise;
-        let p_drop = self.params.sensor_dropout;
-        for s in sum.iter_mut().flatten() {
-            *s /= n;
-            if sigma > 0.0 {
-                *s = (*s + sigma * self.noise.normal()).max(0.0);
-            }
-            if p_drop > 0.0 && self.dropout.uniform() < p_drop {
-                *s = 0.0;
-            }
-        }
-        let delay = self.params.delay_ticks();
-        if delay == 0 {
-            self.forces = sum;
-        } else {
-            // Until `delay` readings exist the controller keeps the first one: the robot stood still.
-            if self.pending.is_empty() {
-                self.pending.extend(std::iter::repeat_n(sum, delay));
-            }
-            self.pending.push_back(sum);
-            self.forces = self.pending.pop_front().expect("the delay line is never empty");
+            contacts.push(self.world.sensor_forces());
         }
         self.ticks += 1;
+        Ok(())
+    }
+
+    fn ensure_finite(&self) -> Result<()> {
         let (_, finite) = self.world.health();
         if !finite {
             return Err(Error::Core(cpg_core::Error::Numerical(format!(
@@ -421,7 +391,7 @@ impl Simulation {
                 self.time()
             ))));
         }
-        Ok(self.observe())
+        Ok(())
     }
 
     /// The observation now (sole forces of the last control period).
@@ -430,7 +400,7 @@ impl Simulation {
             time: self.time(),
             joint_angles: self.world.joint_angles(),
             joint_velocities: self.world.joint_velocities(),
-            sole_forces: self.forces,
+            sole_forces: self.sensors.reading(),
             torso_pose: self.world.root_pose(),
             torso_velocity: self.world.root_velocity().0,
         }
@@ -463,7 +433,7 @@ impl Simulation {
 
     /// Sole forces of the last control period, N, `[foot][corner]`.
     pub fn sole_forces(&self) -> [[f64; 4]; 2] {
-        self.forces
+        self.sensors.reading()
     }
 
     /// Measured joint angles, rad.

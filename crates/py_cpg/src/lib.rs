@@ -12,6 +12,7 @@ mod evaluator;
 mod feedback;
 mod generator;
 mod ik;
+mod judge;
 mod model;
 mod optimize;
 mod options;
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     simulation::register(m)?;
     controller::register(m)?;
     env::register(m)?;
+    judge::register(m)?;
     optimize::register(m)?;
     evaluator::register(m)?;
     Ok(())
