@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.bench_engines import count_steps, outcome, same_robot
+from cpgwalk.bench_engines import outcome, same_robot
 from cpgwalk.cli import main
 
 #: Why a MuJoCo test may skip: MuJoCo is the optional `bench` extra, which `scripts/test.sh` (the README's test
@@ -69,18 +69,23 @@ def test_replay_refuses_bad_targets() -> None:
     assert empty.time.shape == (0,) and empty.sole_forces.shape == (0, 2, 4)
 
 
-def test_count_steps_uses_cpgwalk_rule() -> None:
-    w = 10.0
+def test_outcome_uses_cpgwalk_rules() -> None:
+    w = cpgwalk.Simulation().total_mass * 9.81  # the judge's unit: the model's m g
     t = np.arange(1, 101) * 0.008
     f = np.full((100, 2, 4), w / 8)  # both feet carry half the weight
     f[10:20, 0] = 0.0  # left foot unloaded 80 ms, then loaded: one step
     f[40:45, 1] = 0.0  # right foot unloaded 40 ms < 50 ms: no step
     f[60:70, 1] = 0.2 * w / 4  # 0.2 m g: between off and on, never unloaded: no step
-    assert count_steps(f, t, w) == 1
-    o = outcome(t, f, np.tile([0.1, 0, 0.3, 0, 0, 0, 1.0], (100, 1)), [0, 0, 0.3, 0, 0, 0, 1], w)
+    o = outcome(t, f, np.tile([0.1, 0, 0.3, 0, 0, 0, 1.0], (100, 1)), [0, 0, 0.3, 0, 0, 0, 1])
     assert o["steps"] == 1 and o["distance_x"] == pytest.approx(0.1) and not o["fell"]
+    assert o["fall_time"] is None and o["max_tilt"] == 0.0
     tilted = np.tile([0, 0, 0.3, np.sin(0.45), 0, 0, np.cos(0.45)], (100, 1))  # 0.9 rad about x
-    assert outcome(t, f, tilted, [0, 0, 0.3, 0, 0, 0, 1], w)["fell"]
+    o = outcome(t, f, tilted, [0, 0, 0.3, 0, 0, 0, 1])
+    assert o["fell"] and o["fall_time"] == t[0] and o["max_tilt"] == pytest.approx(0.9)
+    low = np.tile([0, 0, 0.17, 0, 0, 0, 1.0], (100, 1))  # below 0.6 of the start height
+    low[:30, 2] = 0.3
+    o = outcome(t, f, low, [0, 0, 0.3, 0, 0, 0, 1])
+    assert o["fell"] and o["fall_time"] == t[30] and o["steps"] == 1
 
 
 def test_missing_mujoco_says_how_to_install(

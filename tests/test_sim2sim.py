@@ -1,5 +1,6 @@
-"""``cpgwalk sim2sim``: the MuJoCo closed loop (standing on m g, the FSR model of the Rust core, seeded
-repeatability, the rapier episode's start), its options, and the command at a tiny size."""
+"""``cpgwalk sim2sim``: the MuJoCo closed loop (standing on m g, judged by the Rust core's episode judge and
+its FSR model, seeded repeatability, the rapier episode's start, a slope judged from the true vertical), its
+options, and the command at a tiny size."""
 
 from __future__ import annotations
 
@@ -12,10 +13,10 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.bench_engines import count_steps
 from cpgwalk.cli import main
-from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco
-from cpgwalk.sim2sim import FsrModel, Settings, mujoco_episode, settings_of
+from cpgwalk.mujoco_model import MujocoMissingError, import_mujoco, true_vertical
+from cpgwalk.sim import EpisodeJudge
+from cpgwalk.sim2sim import Settings, mujoco_episode, settings_of
 
 #: MuJoCo is the optional `mujoco` (or `bench`) extra, which `scripts/test.sh` installs.
 pytest.importorskip("mujoco", reason='MuJoCo is the optional extra `pip install ".[mujoco]"`')
@@ -46,10 +47,17 @@ def _ideal_per_step_forces(targets: np.ndarray, zc: float) -> np.ndarray:
     return np.array([[sim.step(q).sole_forces for _ in range(8)] for q in targets])
 
 
+def _judge(**options: float) -> EpisodeJudge:
+    return EpisodeJudge("walk", cpgwalk.EpisodeOptions(**options).to_dict())  # type: ignore[arg-type]
+
+
 @pytest.mark.parametrize(("tau", "cap"), [(None, None), (0.02, 6.0)])
-def test_fsr_model_reproduces_the_rust_sensor_on_the_same_forces(tau: float | None, cap: float | None) -> None:
+def test_judge_reads_the_sensors_as_the_rust_simulation_on_the_same_forces(
+    tau: float | None, cap: float | None
+) -> None:
     # The same physics read twice by rapier: per physics step with the ideal sensor, and per 8 ms tick with
-    # the FSR model (default 10 ms / 30 N; and 20 ms / 6 N, where the saturation binds standing).
+    # the FSR model (default 10 ms / 30 N; and 20 ms / 6 N, where the saturation binds standing); the judge
+    # the MuJoCo episode reads its sensors with is fed the first and must give the second.
     p = cpgwalk.WalkParams.preset("walk")
     targets = cpgwalk.walk(p, seed=0, max_time=1.6, record_links=False).joint_targets
     raw = _ideal_per_step_forces(targets, p.zc_m)
@@ -57,9 +65,11 @@ def test_fsr_model_reproduces_the_rust_sensor_on_the_same_forces(tau: float | No
         k: v for k, v in (("fsr_time_constant", tau), ("fsr_saturation", cap)) if v is not None
     }
     sim = cpgwalk.Simulation(None, stand_height=p.zc_m, **fsr_options)
-    rust = np.array([sim.step(q).sole_forces for q in targets])
-    model = FsrModel(tau if tau is not None else 0.010, cap if cap is not None else 30.0, 0.001)
-    mine = np.array([model.read(x) for x in raw])
+    obs = [sim.step(q) for q in targets]
+    rust = np.array([o.sole_forces for o in obs])
+    judge = _judge(**fsr_options)
+    mine = np.array([judge.observe(o.time, o.torso_pose, x) for o, x in zip(obs, raw, strict=True)])
+    assert judge.end_reason is None and judge.ticks == len(targets)
     # Equal to rounding: the 1 ms ideal readings are the contact force after one filter step with a = 1,
     # y + (f - y), which can differ from f by an ulp.
     np.testing.assert_allclose(mine, rust, rtol=1e-14, atol=1e-14)
@@ -67,30 +77,58 @@ def test_fsr_model_reproduces_the_rust_sensor_on_the_same_forces(tau: float | No
         assert (rust == cap).any() and raw.max() > cap  # the saturation bound
 
 
-def test_fsr_model_constant_step_and_saturation() -> None:
+def test_judge_sensor_constant_step_saturation_and_noise() -> None:
     dt, tau = 0.001, 0.010
     a = dt / (tau + dt)
-    m = FsrModel(tau, 30.0, dt)
+    start = cpgwalk.Simulation(stand_height=cpgwalk.WalkParams.preset("walk").zc_m).observe().torso_pose
+    m = _judge()
     load = np.full((8, 2, 4), 4.72)
     # A constant load passes unchanged (the response starts at the first step's force).
-    np.testing.assert_allclose(m.read(load), 4.72, rtol=1e-15)
+    np.testing.assert_allclose(m.observe(0.008, start, load), 4.72, rtol=1e-15)
     # A step from 4.72 N to 20 N: backward Euler, y_n = 20 - 15.28 (1 - a)^n, averaged over the tick.
     n = np.arange(1, 9)
     expected = np.mean(20.0 - 15.28 * (1.0 - a) ** n)
-    np.testing.assert_allclose(m.read(np.full((8, 2, 4), 20.0)), expected, rtol=1e-12)
+    np.testing.assert_allclose(m.observe(0.016, start, np.full((8, 2, 4), 20.0)), expected, rtol=1e-12)
     # Saturation bounds the output, not the state: after 100 N the reading stays at 30 N while the state
     # decays from above 30 N.
-    m = FsrModel(tau, 30.0, dt)
-    assert m.read(np.full((8, 2, 4), 100.0)).max() == 30.0
-    np.testing.assert_array_equal(m.read(np.zeros((8, 2, 4))), 30.0)
+    m = _judge()
+    assert m.observe(0.008, start, np.full((8, 2, 4), 100.0)).max() == 30.0
+    np.testing.assert_array_equal(m.observe(0.016, start, np.zeros((8, 2, 4))), 30.0)
     # Noise: Gaussian of the given s.d., clipped at 0 N.
-    m = FsrModel(0.0, 0.0, dt, noise=0.5, rng=np.random.default_rng(1))
-    x = np.array([m.read(np.full((8, 2, 4), 4.0)) for _ in range(2000)])
+    m = _judge(fsr_time_constant=0.0, fsr_saturation=0.0, sensor_noise=0.5, max_time=100.0)
+    x = np.array([m.observe(0.008 * (k + 1), start, np.full((8, 2, 4), 4.0)) for k in range(2000)])
     assert abs(x.mean() - 4.0) < 0.01 and abs(x.std() - 0.5) < 0.01
-    m = FsrModel(0.0, 0.0, dt, noise=0.5, rng=np.random.default_rng(1))
-    assert min(m.read(np.zeros((8, 2, 4))).min() for _ in range(50)) == 0.0
-    with pytest.raises(ValueError, match="rng"):
-        FsrModel(0.0, 0.0, dt, noise=0.5)
+    m = _judge(fsr_time_constant=0.0, fsr_saturation=0.0, sensor_noise=0.5)
+    assert min(m.observe(0.008 * (k + 1), start, np.zeros((8, 2, 4))).min() for k in range(50)) == 0.0
+    # Bad input is named.
+    with pytest.raises(cpgwalk.InvalidParameterError, match="contact_forces"):
+        m.observe(1.0, start, np.zeros((3, 2, 4)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="contact_forces"):
+        m.observe(1.0, start, np.zeros((8, 4)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"torso_pose\[2\]"):
+        m.observe(1.0, [0, 0, np.nan, 0, 0, 0, 1], np.zeros((8, 2, 4)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="torso_pose"):
+        m.observe(1.0, [0, 0, 0.3, 0, 0, 0, 2.0], np.zeros((8, 2, 4)))
+
+
+def test_judge_fed_the_rapier_episode_gives_its_steps_end_and_metrics() -> None:
+    # One physics step per control tick and the ideal sensor: the rollout's sole readings are the contact
+    # forces the judge reads, so its steps, end and metrics must be the episode's bit for bit (the counters
+    # and the foot clearance, which need inputs it is not given here, are missing: NaN).
+    opts = {"dt": 0.002, "control_period": 0.002, "fsr_time_constant": 0.0, "fsr_saturation": 0.0}
+    r = cpgwalk.walk("walk", seed=2, record_links=False, **opts)  # type: ignore[arg-type]
+    judge = _judge(**opts)
+    for t, pose, f in zip(r.time, r.torso_pose, r.sole_forces, strict=True):
+        np.testing.assert_array_equal(judge.observe(t, pose, f[None]), f)
+    assert judge.end_reason == r.end_reason == "steps"
+    np.testing.assert_array_equal(judge.step_times, r.step_times)
+    np.testing.assert_array_equal(judge.step_feet, r.step_feet)
+    missing = {"ik_reach_clamps", "ik_limit_clamps", "torque_limited_steps", "foot_clearance_min"}
+    for k in r.metrics.keys():
+        if k in missing:
+            assert np.isnan(judge.metrics[k]), k
+        else:
+            assert judge.metrics[k] == r.metrics[k], k
 
 
 def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
@@ -111,10 +149,26 @@ def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:
     assert mujoco_episode("walk", seed=4, options=TRIALS, max_time=0.1, friction=mu).friction == mu
 
 
+def _touchdowns(load: np.ndarray, time: np.ndarray) -> list[float]:
+    """cpgwalk's step rule written apart, as the oracle of the judge's: a foot is unloaded below 0.10 m g and
+    loaded above 0.25 m g (both start loaded); a step is unloaded -> loaded after at least 50 ms unloaded."""
+    loaded, since, steps = [True, True], [0.0, 0.0], []
+    for k, t in enumerate(time):
+        for f in range(2):
+            if loaded[f] and load[k, f] < 0.10:
+                loaded[f], since[f] = False, t
+            elif not loaded[f] and load[k, f] > 0.25:
+                loaded[f] = True
+                if t - since[f] >= 0.05:
+                    steps.append(t)
+    return steps
+
+
 def test_steps_follow_the_rapier_rule() -> None:
-    # `walk` takes its first two steps within 2.2 s; bench_engines.count_steps is cpgwalk's rule written apart.
+    # `walk` takes its first two steps within 2.2 s, by the rule on the sole readings the controller got.
     e = mujoco_episode("walk", seed=1, options=TRIALS, max_time=2.2)
-    assert e.metrics["steps"] == len(e.step_times) == count_steps(e.sole_forces, e.time, e.weight) >= 2
+    assert e.metrics["steps"] == len(e.step_times) >= 2
+    assert e.step_times.tolist() == _touchdowns(e.sole_forces.sum(axis=2) / e.weight, e.time)
     assert e.step_times.min() > 0.5  # none while standing
     assert e.metrics["T1"] == pytest.approx(e.time[-1] - 0.5)
 
@@ -128,8 +182,11 @@ def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> No
     assert settings_of(dataclasses.replace(TRIALS, sensor_noise=0.0)).sensor_noise == 0.0
     assert settings_of(cpgwalk.EpisodeOptions(physics="fast")).dt == cpgwalk.PHYSICS_PROFILES["fast"]["dt"]
     assert settings_of(None, steps=3, max_time=2.0).steps == 3
+    # The judge reads the sensors, so their dropout and delay are MuJoCo's too; a slope tilts its gravity.
+    s2 = settings_of(cpgwalk.EpisodeOptions(sensor_dropout=0.01, sensor_delay=0.008, slope_pitch=0.05))
+    assert (s2.sensor_dropout, s2.sensor_delay, s2.slope_pitch) == (0.01, 0.008, 0.05)
     bad = [
-        (cpgwalk.EpisodeOptions(perturbations="field"), r"sensor_dropout.*perturbations='field'"),
+        (cpgwalk.EpisodeOptions(perturbations="field"), r"roughness.*perturbations='field'"),
         (cpgwalk.EpisodeOptions(roughness=0.005), "roughness"),
         (cpgwalk.EpisodeOptions(push_count=1), "push_count"),
         (cpgwalk.EpisodeOptions(payload=0.2), "payload"),
@@ -151,6 +208,35 @@ def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> No
         mujoco_episode("walk", max_time=-1.0)
     with pytest.raises(cpgwalk.InvalidParameterError, match="params"):
         mujoco_episode("no-such-gait")
+
+
+def _tilts(poses: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """Angle of each pose's z axis from ``up``, rad."""
+    x, y, z, w = poses[:, 3], poses[:, 4], poses[:, 5], poses[:, 6]
+    axis = np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x**2 + y**2)], axis=1)
+    return np.arccos(np.clip(axis @ up, -1.0, 1.0))
+
+
+def test_on_a_slope_tilt_is_judged_from_the_true_vertical() -> None:
+    # Standing 1 s on a 0.05 rad slope (uphill along +x): gravity tilts, the ground stays z = 0, and the robot
+    # stands perpendicular to it, so its torso leans about 0.05 rad from the true vertical while it is nearly
+    # upright in the ground's z (the old rule's frame). The judge measures the first.
+    slope = cpgwalk.EpisodeOptions(slope_pitch=0.05)
+    e = mujoco_episode("walk", seed=0, max_time=1.0, options=slope)
+    assert e.end_reason == "time_limit"  # standing on the slope is no fall
+    # The soles carry m g cos(slope), as in rapier.
+    assert e.sole_forces[-1].sum() == pytest.approx(e.weight * np.cos(0.05), rel=2e-3)
+    ground = _tilts(e.torso_pose, np.array([0.0, 0.0, 1.0]))
+    true = _tilts(e.torso_pose, true_vertical(0.05, 0.0))
+    assert true[-1] > ground.max() + 0.02, (true[-1], ground.max())
+    # With fall_tilt between the two, the judge calls it a fall, which the ground-z rule never would.
+    between = 0.5 * (true[-1] + ground.max())
+    f = mujoco_episode("walk", seed=0, max_time=1.0, options=dataclasses.replace(slope, fall_tilt=float(between)))
+    assert f.end_reason == "fall"
+    k = len(f.time) - 1
+    assert _tilts(f.torso_pose, true_vertical(0.05, 0.0))[k] > between >= ground.max()
+    # The rapier episode on the same slope stands too (the same judge).
+    assert cpgwalk.walk("walk", seed=0, max_time=1.0, options=slope, record_links=False).end_reason == "time_limit"
 
 
 def test_missing_mujoco_is_named_with_the_install_hint(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -216,7 +302,7 @@ def test_cli_several_presets_are_several_conditions(tmp_path: Path, capsys: pyte
         (["--trials", "0"], "--trials 0: must be >= 1"),
         (["--params", "missing.json"], "missing.json: cannot read"),
         (["--preset", "walk", "no-such-gait"], "no-such-gait"),
-        (["--perturbations", "field"], "sensor_dropout"),
+        (["--perturbations", "field"], "roughness"),
         (["--roughness", "5"], "roughness"),
         (["--experiment", "fig3", "--no-lateral"], "--experiment sets its own switches"),
     ],

@@ -976,6 +976,94 @@ class _VecEnvCore:
     def action_len(self) -> int: ...
 
 @final
+class EpisodeJudge:
+    """The rules of one episode (start-up, touchdowns and steps, fall height and tilt from the true vertical,
+    early ends, the time limit, every metric, and the sole sensors' FSR model), for an engine that reports
+    once per control tick: the same code as `cpgwalk.walk`'s episode.
+
+    Arguments: `params` (a `WalkParams` or a preset name), `options` (the `dict` of an `EpisodeOptions`, or
+    `None` for the defaults), `model` (default the built-in robot), `seed` (the sensors' noise and dropout,
+    as in `cpgwalk.walk`), `start_pose` (7,) the torso's starting pose, default the standing pose of
+    `cpgwalk.walk` at the gait's Zc; `start_body_poses` (B, 7) the model's bodies at the start (needed for
+    `foot_clearance_min`). Each tick, `observe` takes the time s, the torso pose (7,) and the raw contact
+    force of each sole sensor at each physics step of the tick (n, 2, 4) N, and optionally `speed` (the
+    largest generalized speed: else no numerical failure is judged from speed), `sensor_points` (2, 4, 3) m
+    (else step positions are NaN), `body_poses` (B, 7) (else `foot_clearance_min` is NaN) and the counters
+    `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` (each NaN in `metrics` if never given). It
+    returns the sole forces the controller reads next (2, 4) N.
+    """
+
+    def __new__(
+        cls,
+        params: WalkParams | str,
+        options: dict[str, Any] | None = None,
+        model: Model | None = None,
+        seed: int = 0,
+        *,
+        start_pose: ArrayLike | None = None,
+        start_body_poses: ArrayLike | None = None,
+    ) -> EpisodeJudge: ...
+    def observe(
+        self,
+        time: float,
+        torso_pose: ArrayLike,
+        contact_forces: ArrayLike,
+        *,
+        speed: float | None = None,
+        sensor_points: ArrayLike | None = None,
+        body_poses: ArrayLike | None = None,
+        ik_reach_clamps: int | None = None,
+        ik_limit_clamps: int | None = None,
+        torque_limited_steps: int | None = None,
+    ) -> NDArray[np.float64]:
+        """Judges one control tick and returns the sole forces the controller reads next, (2, 4) N; after the
+        end it judges nothing and returns the last reading."""
+    def fail(
+        self,
+        *,
+        ik_reach_clamps: int | None = None,
+        ik_limit_clamps: int | None = None,
+        torque_limited_steps: int | None = None,
+    ) -> None:
+        """Ends the episode as a numerical failure the engine found (a non-finite state, a controller that
+        failed), with the counters so far; an ended episode keeps its reason."""
+    @property
+    def end_reason(self) -> str | None:
+        """Why the episode ended ("steps", "fall", "time_limit", "numerical_failure", "stalled", "falling");
+        `None` while it runs."""
+    @property
+    def steps(self) -> int:
+        """Steps counted so far."""
+    @property
+    def ticks(self) -> int:
+        """Control ticks judged."""
+    @property
+    def step_times(self) -> NDArray[np.float64]:
+        """(S,) the detected steps' touchdown times, s."""
+    @property
+    def step_feet(self) -> NDArray[np.int64]:
+        """(S,) the detected steps' feet, 0 left / 1 right."""
+    @property
+    def step_positions(self) -> NDArray[np.float64]:
+        """(S, 3) the detected steps' sole centres at touchdown, world frame, m (NaN without `sensor_points`)."""
+    @property
+    def sole_forces(self) -> NDArray[np.float64]:
+        """(2, 4) the sole forces the controller reads next, N (0 before the first tick)."""
+    @property
+    def tilt(self) -> float:
+        """The torso's tilt from the true vertical after the last tick, rad."""
+    @property
+    def weight(self) -> float:
+        """m g of the robot and its payload, N: the unit of the touchdown thresholds."""
+    @property
+    def progress(self) -> tuple[float, float]:
+        """(d, Perr): the hip centre's displacement along the initial heading since the start and its signed
+        lateral offset from the walking line (+ left) after the last tick, m."""
+    @property
+    def metrics(self) -> Metrics:
+        """The metrics so far, as `Rollout.metrics` (NaN for a metric whose input was never given)."""
+
+@final
 class Controller:
     """The paper's closed loop (eqs. 9-14, 1-3, 4-8, leg IK), one control period per ``step``.
 

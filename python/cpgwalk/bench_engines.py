@@ -10,9 +10,10 @@ robot, side by side.
    are replayed open loop in both engines, ``--repeats`` times, interleaved (cpgwalk, MuJoCo, cpgwalk, ...):
    cpgwalk through ``Simulation.replay`` (one Rust call, GIL released), MuJoCo as ``d.ctrl[:] = row;
    mj_step(m, d, nstep=8 ms / dt)`` per tick. Reported per engine: physics steps/s (median, min-max),
-   real-time factor, the per-pair ratio cpgwalk / MuJoCo (median, min-max), and what the replay did: steps
-   (cpgwalk's touchdown rule on the per-tick mean sole forces), distance walked along x by the torso,
-   whether and when it fell (torso below 0.6 of its start height or tilted more than 0.8 rad).
+   real-time factor, the per-pair ratio cpgwalk / MuJoCo (median, min-max), and what the replay did, judged
+   by cpgwalk's episode rules (an ``EpisodeJudge`` fed the per-tick mean sole forces): steps, whether and when
+   it fell (torso below 0.6 of its start height or tilted more than 0.8 rad), distance walked along x by the
+   torso.
 
 Fairness: one thread each (rapier is built without its parallel feature; ``mj_step`` is single-threaded);
 model building, resets and result conversion are outside the timed region; both timed regions record the
@@ -42,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from .exceptions import InvalidParameterError
 from .mujoco_model import MujocoRobot, build, import_mujoco
-from .sim import PHYSICS_PROFILES, Model, Simulation, WalkParams, walk
+from .sim import PHYSICS_PROFILES, EpisodeOptions, Model, Simulation, WalkParams, walk
 
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)
@@ -51,9 +52,8 @@ CONTROL_PERIOD = 0.008
 #: Tolerances of the same-robot check.
 MASS_TOL_KG = 1e-6
 SOLE_SUM_TOL = 0.005
-#: cpgwalk's episode rules (``EpisodeOptions`` defaults).
-TOUCHDOWN_ON, TOUCHDOWN_OFF, MIN_SWING = 0.25, 0.10, 0.05
-FALL_HEIGHT, FALL_TILT = 0.6, 0.8
+#: The core's largest step target (``hsr_sim::episode::MAX_STEPS``): a replay has none.
+NO_STEP_TARGET = 100_000
 
 ENGINES = ("cpgwalk", "mujoco")
 
@@ -71,64 +71,55 @@ class Setting:
 # --- what a replay did ---
 
 
-def count_steps(
-    sole_forces: ArrayLike,
+def outcome(
     time_s: ArrayLike,
-    weight: float,
-    on: float = TOUCHDOWN_ON,
-    off: float = TOUCHDOWN_OFF,
-    min_swing: float = MIN_SWING,
-) -> int:
-    """Touchdowns by cpgwalk's rule, per control tick on the per-tick mean forces: a foot is unloaded below
-    ``off`` m g and loaded above ``on`` m g (both feet start loaded); a step is an unloaded -> loaded
-    transition after at least ``min_swing`` s unloaded.
+    sole_forces: ArrayLike,
+    torso_pose: ArrayLike,
+    start_pose: ArrayLike,
+    model: Model | None = None,
+) -> dict[str, Any]:
+    """What a replay did, judged by cpgwalk's episode rules (``EpisodeOptions`` defaults, no step target, no
+    time limit within the replay): an :class:`~cpgwalk.sim.EpisodeJudge` of ``model`` reads each tick's (2, 4)
+    mean sole forces as an ideal sensor's reading. Returns the steps until the end, whether and when it fell,
+    the largest tilt from the vertical until then, and the distance along x and the height at the end of the
+    replay.
 
     Args:
-        sole_forces: (T, 2, 4) N.
         time_s: (T,) tick end times, s.
-        weight: m g, N.
+        sole_forces: (T, 2, 4) N.
+        torso_pose: (T, 7) ``[x, y, z, qx, qy, qz, qw]``.
+        start_pose: (7,) the torso at t = 0.
+        model: The robot (its weight is the unit of the touchdown thresholds); default the built-in one.
     """
-    f = np.asarray(sole_forces, dtype=np.float64).sum(axis=2) / weight
     t = np.asarray(time_s, dtype=np.float64)
-    loaded = [True, True]
-    since = [0.0, 0.0]
-    steps = 0
-    for k in range(f.shape[0]):
-        for foot in range(2):
-            load = f[k, foot]
-            if loaded[foot] and load < off:
-                loaded[foot], since[foot] = False, float(t[k])
-            elif not loaded[foot] and load > on:
-                loaded[foot] = True
-                if t[k] - since[foot] >= min_swing:
-                    steps += 1
-    return steps
-
-
-def tilt(torso_pose: ArrayLike) -> NDArray[np.float64]:
-    """Angle of the torso z axis from vertical, rad, for (..., 7) poses ``[x, y, z, qx, qy, qz, qw]``."""
-    p = np.asarray(torso_pose, dtype=np.float64)
-    up_z = 1.0 - 2.0 * (p[..., 3] ** 2 + p[..., 4] ** 2)
-    return np.arccos(np.clip(up_z, -1.0, 1.0))
-
-
-def outcome(
-    time_s: ArrayLike, sole_forces: ArrayLike, torso_pose: ArrayLike, start_pose: ArrayLike, weight: float
-) -> dict[str, Any]:
-    """What a replay did: steps, distance along x (end minus start), whether and when it fell."""
-    t = np.asarray(time_s, dtype=np.float64)
-    pose = np.asarray(torso_pose, dtype=np.float64)
+    f = np.asarray(sole_forces, dtype=np.float64).reshape(-1, 2, 4)
+    pose = np.asarray(torso_pose, dtype=np.float64).reshape(-1, 7)
     p0 = np.asarray(start_pose, dtype=np.float64)
-    fallen = (pose[:, 2] < FALL_HEIGHT * p0[2]) | (tilt(pose) > FALL_TILT)
-    first = int(np.argmax(fallen)) if fallen.any() else None
+    # One physics step per tick and the ideal sensor: the judge reads each row as it is.
+    options = EpisodeOptions(
+        dt=CONTROL_PERIOD,
+        control_period=CONTROL_PERIOD,
+        fsr_time_constant=0.0,
+        fsr_saturation=0.0,
+        steps=NO_STEP_TARGET,
+        max_time=(t.shape[0] + 1) * CONTROL_PERIOD,
+    )
+    judge = _core.EpisodeJudge("walk", options.to_dict(), model, 0, start_pose=p0)
+    max_tilt, fall_time = 0.0, None
+    for k in range(t.shape[0]):
+        judge.observe(float(t[k]), pose[k], f[k][None])
+        max_tilt = max(max_tilt, judge.tilt)
+        if judge.end_reason is not None:
+            fall_time = float(t[k]) if judge.end_reason == "fall" else None
+            break
     return {
         "ticks": int(t.shape[0]),
-        "steps": count_steps(sole_forces, t, weight),
+        "steps": judge.steps,
         "distance_x": float(pose[-1, 0] - p0[0]) if len(pose) else 0.0,
-        "fell": first is not None,
-        "fall_time": None if first is None else float(t[first]),
+        "fell": judge.end_reason == "fall",
+        "fall_time": fall_time,
         "end_height": float(pose[-1, 2]) if len(pose) else float(p0[2]),
-        "max_tilt": float(tilt(pose).max()) if len(pose) else 0.0,
+        "max_tilt": max_tilt,
     }
 
 
@@ -307,15 +298,14 @@ def compare(
     res["ratio_cpgwalk_over_mujoco"] = _summary(ratios) | {"samples": ratios}
     # What the replays did, and that every repeat did the same.
     c0 = runs["cpgwalk"][0]["out"]
-    weight = probe.total_mass * 9.81
     res["cpgwalk"]["end_reason"] = str(c0.end_reason)
     res["cpgwalk"]["message"] = str(c0.message)
-    res["cpgwalk"]["outcome"] = outcome(c0.time, c0.sole_forces, c0.torso_pose, start_pose, weight)
+    res["cpgwalk"]["outcome"] = outcome(c0.time, c0.sole_forces, c0.torso_pose, start_pose, model)
     res["cpgwalk"]["repeats_identical"] = all(
         np.array_equal(x["out"].torso_pose, c0.torso_pose) for x in runs["cpgwalk"]
     )
     res["mujoco"]["outcome"] = outcome(
-        recorded["time"], recorded["sole_forces"], recorded["torso_pose"], start_pose, robot.weight
+        recorded["time"], recorded["sole_forces"], recorded["torso_pose"], start_pose, model
     )
     q0 = runs["mujoco"][0]["qpos"]
     res["mujoco"]["repeats_identical"] = all(np.array_equal(x["qpos"], q0) for x in runs["mujoco"])

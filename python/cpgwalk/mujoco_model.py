@@ -23,7 +23,7 @@ What is the same as in cpgwalk (``crates/hsr_sim/src/world.rs``):
   reading is the mean over the tick's physics steps, as cpgwalk averages its contact impulses / dt;
 - the initial state: cpgwalk's standing posture (``Simulation.stand_posture()``) and torso pose
   (``Simulation.observe().torso_pose``), at rest, servo targets = the posture;
-- time step ``dt``, gravity 9.81 m/s^2.
+- time step ``dt``, gravity 9.81 m/s^2, tilted by a slope as cpgwalk's world tilts it.
 
 What is MuJoCo's own: its default integrator (Euler, with implicit joint damping), solver (Newton, 100
 iterations, tolerance 1e-8), pyramidal friction cone, soft contacts (default solref / solimp), no margin.
@@ -50,6 +50,7 @@ __all__ = [
     "MujocoRobot",
     "build",
     "import_mujoco",
+    "true_vertical",
     "urdf_text",
 ]
 
@@ -188,6 +189,12 @@ def _leg_side(body: Any, hip_yaw: tuple[str, str], side: int | None = None) -> d
     return out
 
 
+def true_vertical(pitch: float, roll: float) -> NDArray[np.float64]:
+    """The direction up against gravity on a slope of ``pitch``, ``roll`` rad, in the ground frame (cpgwalk's
+    ``WorldParams::up``): pitch > 0 rises along +x, roll > 0 rises towards +y."""
+    return np.array([np.sin(pitch), np.cos(pitch) * np.sin(roll), np.cos(pitch) * np.cos(roll)])
+
+
 def build(
     model: Model | str | os.PathLike[str] | None = None,
     *,
@@ -196,6 +203,7 @@ def build(
     gravity: float = 9.81,
     stand_height: float | None = None,
     urdf: str | None = None,
+    slope: tuple[float, float] = (0.0, 0.0),
 ) -> MujocoRobot:
     """Builds MuJoCo's model of a cpgwalk robot (see the module doc for what matches).
 
@@ -203,10 +211,13 @@ def build(
         model: A :class:`~cpgwalk.sim.Model`, a URDF path, or ``None`` for the built-in robot.
         dt: Physics time step, s.
         friction: Ground (and robot geom) friction coefficient.
-        gravity: m/s^2, pointing -z.
+        gravity: m/s^2, pointing -z (on flat ground).
         stand_height: Hip-centre-to-ankle height of the starting posture, m, as ``Simulation`` takes it
             (default: cpgwalk's, 0.20 m; an episode starts at its gait's Zc, ``WalkParams.zc_m``).
         urdf: The URDF text, for a model made from a string (default: read from the model's source).
+        slope: Ground slope ``(pitch, roll)``, rad, as cpgwalk's ``slope_pitch`` / ``slope_roll``: the ground
+            stays the plane z = 0 and gravity tilts, as in cpgwalk's world (``WorldParams::up``: the true
+            vertical is z rotated by -pitch about y, then roll about x).
 
     Raises:
         MujocoMissingError: MuJoCo is not installed.
@@ -229,7 +240,7 @@ def build(
     spec.compiler.fusestatic = True
     spec.option.timestep = dt
     spec.option.integrator = mj.mjtIntegrator.mjINT_EULER
-    spec.option.gravity = [0.0, 0.0, -gravity]
+    spec.option.gravity = list(-gravity * true_vertical(*slope))
     # Joints other than the 12 leg joints are rigid in cpgwalk.
     for j in list(spec.joints):
         if j.name not in joint_names:

@@ -319,3 +319,4 @@ def walk_many(
 Simulation = _core.Simulation
 Observation = _core.Observation
 Replay = _core.Replay
+EpisodeJudge = _core.EpisodeJudge

@@ -1,31 +1,33 @@
 """The sim-to-sim check: the paper's closed loop in MuJoCo, episode for episode against cpgwalk's rapier world.
 
 :func:`mujoco_episode` runs one episode of :class:`~cpgwalk.Controller` on the MuJoCo robot of
-:mod:`cpgwalk.mujoco_model` (same URDF, servo model, contact bits and sole sensors; see its module doc) with
-the rules of cpgwalk's episode (``crates/hsr_sim/src/episode.rs``):
+:mod:`cpgwalk.mujoco_model` (same URDF, servo model, contact bits and sole sensors; see its module doc), judged
+by cpgwalk's own episode rules: an :class:`~cpgwalk.sim.EpisodeJudge` (``crates/hsr_sim/src/judge.rs``, the code
+the rapier episode runs) is fed MuJoCo's state once per control tick and gives what the controller reads, the
+steps, the end and the metrics. What MuJoCo's loop does itself:
 
 - start: the standing posture at the gait's Zc, at rest, t = 0; the controller stands ``stand_time`` s, then
   ramps its amplitudes in over ``ramp_time`` s; one controller step per control period; the first step reads
   0 N on every sensor, as the rapier episode's does (its sensors have not been read yet);
 - physics: MuJoCo at the options' physics dt (``dt``, else the profile's); the rapier-only settings of a
-  profile (solver and stabilization iterations, servo solver, colliders) have no MuJoCo counterpart;
-- sole sensors, the FSR model of ``crates/hsr_sim/src/sim.rs`` in its order (:class:`FsrModel`): the contact
-  normal force per physics step, a first-order response (backward Euler at the physics dt, started at the
-  first step's force), saturation of the response, the mean over the control period, Gaussian noise clipped
-  at 0 N;
-- a step: a foot's load (sum of its four readings / m g) falls below ``touchdown_off`` and rises above
-  ``touchdown_on`` again after at least ``min_swing`` s; a fall: the torso below ``fall_height`` x its
-  start height or tilted more than ``fall_tilt`` rad; the end: ``steps`` steps, a fall, ``max_time``, or a
-  numerical failure (non-finite state, a generalized speed above ``max_speed``);
-- the metrics of the rapier ``Rollout.metrics`` that apply (steps, T1, distance, mean speed, the lateral
-  error Perr summed and per tick, its maximum, heading drift) and each foot's force RMS (:func:`derived`).
+  profile (solver and stabilization iterations, servo solver, colliders) have no MuJoCo counterpart; a slope
+  tilts gravity as cpgwalk's world does (``WorldParams::up``);
+- each tick it hands the judge the time, the torso pose, each sole sensor's contact normal force at every
+  physics step and the largest generalized speed, and ends a non-finite state as a numerical failure.
 
-The perturbations of the experiments' ``trials`` set are supported: ``init_perturbation`` (the controller
-draws the oscillator's start from the seed exactly as the rapier episode does: the same u_i in both
-engines), ``friction_jitter`` (the factor is drawn by the rapier core from the seed, the same in both engines
-when the caller passes it, see ``friction``) and ``sensor_noise`` (from a NumPy ``Generator`` seeded with the
-episode's seed: the rapier core's ChaCha8 stream is not reachable from Python, so the noise values differ
-between the engines, their distribution does not). Every other perturbation is refused.
+What the judge does with it (the rules of ``crates/hsr_sim/src/episode.rs``): the FSR model of the sole sensors
+(first-order response, saturation, mean over the period, noise, dropout, delay), steps (touchdown
+hysteresis), the fall (torso height, tilt from the true vertical), the end (``steps`` steps, a fall,
+``max_time``, a speed above ``max_speed``) and the metrics of ``Rollout.metrics`` that apply (steps, T1,
+distance, mean speed, the lateral error Perr summed and per tick, its maximum, heading drift); each foot's
+force RMS is :func:`derived`.
+
+The perturbations supported are ``init_perturbation`` (the controller draws the oscillator's start from the
+seed exactly as the rapier episode does), ``friction_jitter`` (the factor is drawn by the rapier core from the
+seed, the same in both engines when the caller passes it, see ``friction``), ``sensor_noise``,
+``sensor_dropout`` and ``sensor_delay`` (the judge's sensor model with the rapier episode's random streams
+of the seed: the same noise and dropout values in both engines) and the slope (``slope_pitch``,
+``slope_roll``). Every other perturbation is refused.
 """
 
 from __future__ import annotations
@@ -38,15 +40,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _core
 from .controller import Controller
 from .exceptions import InvalidParameterError
 from .mujoco_model import MujocoMissingError, MujocoRobot, build
-from .sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _params
+from .sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params
 
 __all__ = [
     "SUPPORTED_PERTURBATIONS",
     "Episode",
-    "FsrModel",
     "MujocoMissingError",
     "Settings",
     "derived",
@@ -54,8 +56,16 @@ __all__ = [
     "settings_of",
 ]
 
-#: The perturbations a MuJoCo episode reproduces (the ``trials`` set's).
-SUPPORTED_PERTURBATIONS = ("init_perturbation", "sensor_noise", "friction_jitter")
+#: The perturbations a MuJoCo episode reproduces (the ``trials`` set's, the sensors' and the slope).
+SUPPORTED_PERTURBATIONS = (
+    "init_perturbation",
+    "sensor_noise",
+    "friction_jitter",
+    "sensor_dropout",
+    "sensor_delay",
+    "slope_pitch",
+    "slope_roll",
+)
 #: The perturbation options it refuses unless at their nominal value.
 UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not in SUPPORTED_PERTURBATIONS)
 
@@ -72,6 +82,10 @@ class Settings:
     init_perturbation: float = 0.01
     sensor_noise: float = 0.0
     friction_jitter: float = 0.0
+    sensor_dropout: float = 0.0
+    sensor_delay: float = 0.0
+    slope_pitch: float = 0.0
+    slope_roll: float = 0.0
     fsr_time_constant: float = 0.010
     fsr_saturation: float = 30.0
     stand_time: float = 0.5
@@ -166,53 +180,6 @@ def settings_of(
     return s
 
 
-class FsrModel:
-    """The sole sensors of ``crates/hsr_sim/src/sim.rs``, stages 1-5, on forces from any engine.
-
-    Per physics step, per sensor: y += a (f - y) with a = dt / (tau + dt) (backward Euler of tau y' = f - y;
-    y starts at the first step's f: the robot stood still before t = 0), then min(y, saturation); a control
-    period's reading is the mean of those over its physics steps, plus Gaussian noise of ``noise`` N s.d.,
-    clipped at 0 N. The filter state is not saturated, only its output, as in the Rust code.
-
-    Args:
-        time_constant: tau, s (0: the contact force itself).
-        saturation: Largest reading, N (0: none).
-        dt: Physics time step, s.
-        noise: Noise standard deviation, N.
-        rng: The noise's random stream (needed if ``noise`` > 0).
-    """
-
-    def __init__(
-        self,
-        time_constant: float,
-        saturation: float,
-        dt: float,
-        noise: float = 0.0,
-        rng: np.random.Generator | None = None,
-    ) -> None:
-        if noise > 0 and rng is None:
-            raise InvalidParameterError("invalid parameter `rng` = None: sensor noise needs a random stream")
-        self.a = dt / (time_constant + dt)
-        self.cap = saturation if saturation > 0 else math.inf
-        self.noise = noise
-        self.rng = rng
-        self.state: NDArray[np.float64] | None = None
-
-    def read(self, raw: ArrayLike) -> NDArray[np.float64]:
-        """One control period: ``raw`` (n, 2, 4) contact forces of its n physics steps, N -> (2, 4) reading, N."""
-        f = np.asarray(raw, dtype=np.float64)
-        acc = np.zeros(f.shape[1:])
-        y = f[0].copy() if self.state is None else self.state
-        for fk in f:
-            y += self.a * (fk - y)
-            acc += np.minimum(y, self.cap)
-        self.state = y
-        out = acc / f.shape[0]
-        if self.noise > 0 and self.rng is not None:
-            out = np.maximum(out + self.noise * self.rng.standard_normal(out.shape), 0.0)
-        return out
-
-
 @dataclass(frozen=True)
 class Episode:
     """One MuJoCo episode: the time series per control tick and the metrics.
@@ -223,7 +190,7 @@ class Episode:
         sole_forces: (T, 2, 4) the readings the controller got, N.
         joint_targets: (T, 12) rad.
         perr: (T,) lateral offset of the hip centre from the walking line, m, + left.
-        step_times: (S,) touchdown times, s.
+        step_times: (S,) touchdown times, s (the judge's).
         end_reason: ``"steps"``, ``"fall"``, ``"time_limit"`` or ``"numerical_failure"``.
         metrics: As ``Rollout.metrics`` where it applies (``steps``, ``T1``, ``distance``, ``mean_speed``,
             ``perr_sum``, ``perr_max``, ``heading_drift``, ``duration``), SI; and ``fell`` (1 or 0) and the
@@ -246,18 +213,6 @@ class Episode:
     weight: float
 
 
-def _tilt(pose: NDArray[np.float64]) -> float:
-    """Angle of the torso z axis from vertical, rad (pose ``[x, y, z, qx, qy, qz, qw]``)."""
-    up_z = 1.0 - 2.0 * (pose[3] ** 2 + pose[4] ** 2)
-    return math.acos(min(1.0, max(-1.0, up_z)))
-
-
-def _heading(pose: NDArray[np.float64]) -> float:
-    """Yaw of the torso x axis, rad."""
-    _, _, _, x, y, z, w = pose
-    return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
-
-
 def mujoco_episode(
     params: WalkParams | str = "walk",
     *,
@@ -273,7 +228,7 @@ def mujoco_episode(
 
     Args:
         params: Walking parameters or a preset name.
-        seed: Seed of the oscillator's start (as in cpgwalk), the sensor noise (NumPy) and, unless
+        seed: Seed of the oscillator's start and the sensors' noise and dropout (as in cpgwalk) and, unless
             ``friction`` is given, the friction factor (NumPy).
         options: Episode options (:class:`~cpgwalk.EpisodeOptions`); ``steps`` and ``max_time`` take precedence.
         model: A :class:`~cpgwalk.Model`, a URDF path, or ``None`` for the built-in robot.
@@ -294,7 +249,14 @@ def mujoco_episode(
     if friction is None:
         friction = s.friction * (1.0 + s.friction_jitter * rng.uniform(-1.0, 1.0)) if s.friction_jitter else s.friction
     if robot is None:
-        robot = build(m, dt=s.dt, friction=friction, gravity=s.gravity, stand_height=p.zc_m)
+        robot = build(
+            m,
+            dt=s.dt,
+            friction=friction,
+            gravity=s.gravity,
+            stand_height=p.zc_m,
+            slope=(s.slope_pitch, s.slope_roll),
+        )
     robot.reset()
     mj, mm, d = robot.mujoco, robot.model, robot.data
     ctl = Controller(
@@ -306,76 +268,45 @@ def mujoco_episode(
         init_perturbation=s.init_perturbation,
     )
     ctl.reset(seed)
-    fsr = FsrModel(s.fsr_time_constant, s.fsr_saturation, s.dt, s.sensor_noise, rng)
-    weight = ctl.weight
-    n_max = math.ceil(s.max_time / s.control_period)
     start = robot.torso_pose()
-    p0, yaw0 = start[:3].copy(), _heading(start)
-    fwd = np.array([math.cos(yaw0), math.sin(yaw0), 0.0])
-    left = np.array([-math.sin(yaw0), math.cos(yaw0), 0.0])
+    judge = _core.EpisodeJudge(p, _options(options, steps, max_time, {}), m, seed, start_pose=start)
     rows: dict[str, list[Any]] = {k: [] for k in ("time", "pose", "forces", "targets", "perr")}
-    loaded, since = [True, True], [0.0, 0.0]
-    step_times: list[float] = []
-    forces = np.zeros((2, 4))
+    forces = judge.sole_forces
     raw = np.zeros((s.substeps, 2, 4))
-    perr_sum = perr_max = 0.0
-    end = "time_limit"
-    pose = start
-    for k in range(n_max):
+    k = 0
+    while judge.end_reason is None:
         t = (k + 1) * s.control_period
         try:
             q = ctl.step(forces, time=k * s.control_period)
         except ValueError:
-            end = "numerical_failure"
+            judge.fail(ik_reach_clamps=ctl.reach_clamps, ik_limit_clamps=ctl.limit_clamps)
             break
+        k += 1
         d.ctrl[:] = q
         for i in range(s.substeps):
             mj.mj_step(mm, d)
             raw[i] = robot.sensor_forces()
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and np.isfinite(raw).all()):
-            end = "numerical_failure"
+            judge.fail(ik_reach_clamps=ctl.reach_clamps, ik_limit_clamps=ctl.limit_clamps)
             break
-        if np.abs(d.qvel).max() > s.max_speed:
-            end = "numerical_failure"
-            break
-        forces = fsr.read(raw)
         pose = robot.torso_pose()
-        perr = float((pose[:3] - p0) @ left)
-        if t > s.stand_time + 1e-12:
-            perr_sum += abs(perr)
-        perr_max = max(perr_max, abs(perr))
-        for key, v in zip(rows, (t, pose, forces, q, perr), strict=True):
+        forces = judge.observe(
+            t,
+            pose,
+            raw,
+            speed=float(np.abs(d.qvel).max()),
+            ik_reach_clamps=ctl.reach_clamps,
+            ik_limit_clamps=ctl.limit_clamps,
+        )
+        if judge.end_reason == "numerical_failure":
+            break
+        for key, v in zip(rows, (t, pose, forces, q, judge.progress[1]), strict=True):
             rows[key].append(v)
-        for foot in range(2):
-            load = forces[foot].sum() / weight
-            if loaded[foot] and load < s.touchdown_off:
-                loaded[foot], since[foot] = False, t
-            elif not loaded[foot] and load > s.touchdown_on:
-                loaded[foot] = True
-                if t - since[foot] >= s.min_swing:
-                    step_times.append(t)
-        if pose[2] < s.fall_height * p0[2] or _tilt(pose) > s.fall_tilt:
-            end = "fall"
-            break
-        if len(step_times) >= s.steps:
-            end = "steps"
-            break
-    t_end = rows["time"][-1] if rows["time"] else 0.0
-    last = rows["pose"][-1] if rows["pose"] else start
-    distance = float((last[:3] - p0) @ fwd)
-    drift = (_heading(last) - yaw0 + math.pi) % (2 * math.pi) - math.pi
-    t1 = max(0.0, t_end - s.stand_time)
-    metrics = {
-        "steps": float(min(len(step_times), s.steps)),
-        "T1": t1,
-        "distance": distance,
-        "mean_speed": distance / t1 if t1 > 0 else 0.0,
-        "perr_sum": perr_sum,
-        "perr_max": perr_max,
-        "heading_drift": drift,
-        "duration": t_end,
-        "fell": float(end == "fall"),
-    }
+    end = judge.end_reason or "time_limit"
+    jm = judge.metrics
+    metrics = {k: jm[k] for k in ("steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
+    metrics |= {k: jm[k] for k in ("heading_drift", "duration")}
+    metrics["fell"] = float(end == "fall")
     time_s = np.array(rows["time"], dtype=np.float64)
     perr_s = np.array(rows["perr"], dtype=np.float64)
     sole = np.array(rows["forces"], dtype=np.float64).reshape(-1, 2, 4)
@@ -386,12 +317,12 @@ def mujoco_episode(
         sole_forces=sole,
         joint_targets=np.array(rows["targets"], dtype=np.float64).reshape(-1, 12),
         perr=perr_s,
-        step_times=np.array(step_times, dtype=np.float64),
+        step_times=np.asarray(judge.step_times, dtype=np.float64),
         end_reason=end,
         metrics=metrics,
         friction=float(friction),
         settings=s,
-        weight=weight,
+        weight=judge.weight,
     )
 
 

@@ -140,7 +140,16 @@ def run(
         mu = float(r.conditions["friction"])
         key = (c.params.zc_m, mu)
         if key not in robots:
-            robots = {key: build(model, dt=s.dt, friction=mu, gravity=s.gravity, stand_height=c.params.zc_m)}
+            robots = {
+                key: build(
+                    model,
+                    dt=s.dt,
+                    friction=mu,
+                    gravity=s.gravity,
+                    stand_height=c.params.zc_m,
+                    slope=(s.slope_pitch, s.slope_roll),
+                )
+            }
         t1 = time.perf_counter()
         e = mujoco_episode(
             c.params,
