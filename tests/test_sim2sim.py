@@ -109,6 +109,21 @@ def test_judge_sensor_constant_step_saturation_and_noise() -> None:
         m.observe(1.0, [0, 0, np.nan, 0, 0, 0, 1], np.zeros((8, 2, 4)))
     with pytest.raises(cpgwalk.InvalidParameterError, match="torso_pose"):
         m.observe(1.0, [0, 0, 0.3, 0, 0, 0, 2.0], np.zeros((8, 2, 4)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"contact_forces\[5\]"):
+        m.observe(1.0, start, np.where(np.arange(64).reshape(8, 2, 4) == 5, np.inf, 0.0))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="body_poses"):
+        m.observe(1.0, start, np.zeros((8, 2, 4)), body_poses=np.tile(start, (2, 1)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="sensor_points"):
+        m.observe(1.0, start, np.zeros((8, 2, 4)), sensor_points=np.zeros((2, 3)))
+    with pytest.raises(cpgwalk.InvalidParameterError, match="ik_reach_clamps"):
+        m.observe(1.0, start, np.zeros((8, 2, 4)), ik_reach_clamps=-1)
+    with pytest.raises(cpgwalk.ParameterTypeError, match="time"):
+        m.observe("soon", start, np.zeros((8, 2, 4)))  # type: ignore[arg-type]
+    with pytest.raises(cpgwalk.InvalidParameterError, match="start_pose"):
+        EpisodeJudge("walk", start_pose=[0, 0, 0.3])
+    with pytest.raises(cpgwalk.InvalidParameterError, match="params"):
+        EpisodeJudge("no-such-gait")
+    assert m.ticks == 50  # the refused ticks judged nothing
 
 
 def test_judge_fed_the_rapier_episode_gives_its_steps_end_and_metrics() -> None:

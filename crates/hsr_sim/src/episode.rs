@@ -1,12 +1,16 @@
 //! One walking episode: the CPG controller driving the simulation until 15 steps, a fall, the time
 //! limit or a numerical failure.
 //!
+//! The rules below are implemented once, in [`crate::judge::EpisodeJudge`]: [`Episode`] feeds it the rapier
+//! world each tick, the MuJoCo twin (`cpgwalk.sim2sim`) feeds it MuJoCo's.
+//!
 //! # Definitions (all thresholds in [`EpisodeOptions`])
 //! - **Step**: a touchdown of the swing foot. A foot is *unloaded* when its four sensors carry less than
 //!   `touchdown.off` of the body weight and *loaded* again above `touchdown.on` (hysteresis, fractions
 //!   of m g); a step is an unloaded -> loaded transition after at least `touchdown.min_swing` s unloaded.
 //! - **Fall**: the torso (pelvis origin) below `fall_height` times its starting height, or its z axis
-//!   tilted more than `fall_tilt` rad from vertical.
+//!   tilted more than `fall_tilt` rad from the true vertical
+//!   (against gravity: on a slope not the ground's z).
 //! - **Numerical failure**: a non-finite state, a generalized speed above `max_speed` (m/s or rad/s), or
 //!   a non-finite oscillator state.
 //! - **Walking line**: the line through the hip centre's start position along the initial heading.

@@ -67,7 +67,15 @@ fn replay_matches(options: &EpisodeOptions, seed: u64) {
     let (e, ticks, start, start_bodies) = record(options, seed);
     let model = Arc::new(RobotModel::hsr9());
     let params = WalkParams::preset("walk").unwrap();
-    let mut j = EpisodeJudge::new(&model, &params, &judged_options(options), seed, &start, Some(&start_bodies)).unwrap();
+    let mut j = EpisodeJudge::new(
+        &model,
+        &params,
+        &judged_options(options),
+        seed,
+        &start,
+        Some(&start_bodies),
+    )
+    .unwrap();
     let r = e.record();
     let mut forces = Vec::new();
     let mut perr = Vec::new();
@@ -90,7 +98,10 @@ fn replay_matches(options: &EpisodeOptions, seed: u64) {
     assert_eq!(j.step_events(), &r.steps[..], "the steps");
     assert_eq!(j.end_reason(), r.end_reason);
     assert_eq!(j.metrics(), r.metrics, "the metrics");
-    assert_eq!(j.metric_values().map(f64::to_bits), r.metrics.values().map(f64::to_bits));
+    assert_eq!(
+        j.metric_values().map(f64::to_bits),
+        r.metrics.values().map(f64::to_bits)
+    );
     assert!(r.metrics.steps >= 10, "the walk preset walks: {:?}", r.metrics);
 }
 
@@ -139,7 +150,12 @@ fn without_the_optional_inputs_their_metrics_are_missing_not_wrong() {
     let r = e.record();
     let v = j.metric_values();
     for (k, name) in Metrics::NAMES.iter().enumerate() {
-        let missing = ["ik_reach_clamps", "ik_limit_clamps", "torque_limited_steps", "foot_clearance_min"];
+        let missing = [
+            "ik_reach_clamps",
+            "ik_limit_clamps",
+            "torque_limited_steps",
+            "foot_clearance_min",
+        ];
         if missing.contains(name) {
             assert!(v[k].is_nan(), "{name} = {}", v[k]);
         } else {
@@ -157,7 +173,10 @@ fn standing_judge(options: &EpisodeOptions) -> (EpisodeJudge, Isometry3<f64>) {
     let model = Arc::new(RobotModel::hsr9());
     let params = WalkParams::preset("walk").unwrap();
     let start = hsr_sim::sim::start_pose(&model, params.pattern.zc_m());
-    (EpisodeJudge::new(&model, &params, options, 0, &start, None).unwrap(), start)
+    (
+        EpisodeJudge::new(&model, &params, options, 0, &start, None).unwrap(),
+        start,
+    )
 }
 
 #[test]
@@ -180,10 +199,34 @@ fn bad_input_is_refused_by_name() {
     nan[2][1][3] = f64::NAN;
     let bodies = vec![start; 2];
     let cases: [(Observed<'_>, &str); 4] = [
-        (Observed { contact_forces: &short, ..ok }, "contact_forces"),
-        (Observed { contact_forces: &nan, ..ok }, "contact_forces[23]"),
-        (Observed { time: f64::INFINITY, ..ok }, "time"),
-        (Observed { body_poses: Some(&bodies), ..ok }, "body_poses"),
+        (
+            Observed {
+                contact_forces: &short,
+                ..ok
+            },
+            "contact_forces",
+        ),
+        (
+            Observed {
+                contact_forces: &nan,
+                ..ok
+            },
+            "contact_forces[23]",
+        ),
+        (
+            Observed {
+                time: f64::INFINITY,
+                ..ok
+            },
+            "time",
+        ),
+        (
+            Observed {
+                body_poses: Some(&bodies),
+                ..ok
+            },
+            "body_poses",
+        ),
     ];
     for (o, name) in cases {
         let err = j.observe(&o).unwrap_err().to_string();
