@@ -3,8 +3,9 @@ engine, the side-by-side table with 95 % intervals, the figure, and the paper's 
 
 Trial ``i`` of a condition has seed ``seed + i`` in both engines. The rapier trial is ``cpgwalk.walk_many``
 (the episodes of ``cpgwalk walk``); the MuJoCo trial is :func:`cpgwalk.sim2sim.mujoco_episode` on the ground
-friction the rapier trial drew, so both engines start from the same oscillator state on the same ground and
-differ only in physics and in the sensor-noise values (see :mod:`cpgwalk.sim2sim`).
+friction the rapier trial drew, so both engines start from the same oscillator state on the same ground, are
+judged by the same rules (the core's episode judge, whose sensor model draws the same noise and dropout values
+from the seed in both) and differ only in physics (see :mod:`cpgwalk.sim2sim`).
 """
 
 from __future__ import annotations
