@@ -48,7 +48,7 @@ def _ideal_per_step_forces(targets: np.ndarray, zc: float) -> np.ndarray:
 
 
 def _judge(**options: float) -> EpisodeJudge:
-    return EpisodeJudge("walk", cpgwalk.EpisodeOptions(**options).to_dict())  # type: ignore[arg-type]
+    return EpisodeJudge("walk", cpgwalk.EpisodeOptions(**options))  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(("tau", "cap"), [(None, None), (0.02, 6.0)])
@@ -123,6 +123,17 @@ def test_judge_sensor_constant_step_saturation_and_noise() -> None:
         EpisodeJudge("walk", start_pose=[0, 0, 0.3])
     with pytest.raises(cpgwalk.InvalidParameterError, match="params"):
         EpisodeJudge("no-such-gait")
+    with pytest.raises(cpgwalk.ParameterTypeError, match="options"):
+        EpisodeJudge("walk", options=[("steps", 3)])
+    with pytest.raises(cpgwalk.InvalidParameterError, match="fall_tilt"):
+        EpisodeJudge("walk", cpgwalk.EpisodeOptions(fall_tilt=-1.0))
+    # An EpisodeOptions and the dict of its fields are the same options.
+    j1, j2 = EpisodeJudge("walk", cpgwalk.EpisodeOptions(steps=3)), EpisodeJudge("walk", {"steps": 3})
+    for j in (j1, j2):
+        j.observe(0.008, start, np.full((8, 2, 4), 4.72))
+    np.testing.assert_array_equal(j1.sole_forces, j2.sole_forces)
+    np.testing.assert_equal(j1.metrics.to_dict(), j2.metrics.to_dict())  # NaN where an input was not given
+    assert np.isnan(j1.metrics["foot_clearance_min"]) and j1.metrics["duration"] == 0.008
     assert m.ticks == 50  # the refused ticks judged nothing
 
 

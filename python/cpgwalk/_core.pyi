@@ -981,8 +981,8 @@ class EpisodeJudge:
     early ends, the time limit, every metric, and the sole sensors' FSR model), for an engine that reports
     once per control tick: the same code as `cpgwalk.walk`'s episode.
 
-    Arguments: `params` (a `WalkParams` or a preset name), `options` (the `dict` of an `EpisodeOptions`, or
-    `None` for the defaults), `model` (default the built-in robot), `seed` (the sensors' noise and dropout,
+    Arguments: `params` (a `WalkParams` or a preset name), `options` (an `EpisodeOptions`, the `dict` of its
+    fields, or `None` for the defaults), `model` (default the built-in robot), `seed` (the sensors' noise and dropout,
     as in `cpgwalk.walk`), `start_pose` (7,) the torso's starting pose, default the standing pose of
     `cpgwalk.walk` at the gait's Zc; `start_body_poses` (B, 7) the model's bodies at the start (needed for
     `foot_clearance_min`). Each tick, `observe` takes the time s, the torso pose (7,) and the raw contact
@@ -996,7 +996,7 @@ class EpisodeJudge:
     def __new__(
         cls,
         params: WalkParams | str,
-        options: dict[str, Any] | None = None,
+        options: Any = None,
         model: Model | None = None,
         seed: int = 0,
         *,

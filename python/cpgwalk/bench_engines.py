@@ -104,7 +104,7 @@ def outcome(
         steps=NO_STEP_TARGET,
         max_time=(t.shape[0] + 1) * CONTROL_PERIOD,
     )
-    judge = _core.EpisodeJudge("walk", options.to_dict(), model, 0, start_pose=p0)
+    judge = _core.EpisodeJudge("walk", options, model, 0, start_pose=p0)
     max_tilt, fall_time = 0.0, None
     for k in range(t.shape[0]):
         judge.observe(float(t[k]), pose[k], f[k][None])

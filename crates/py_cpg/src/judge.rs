@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 
 use crate::controller::params_arg;
 use crate::conv::{self, arg};
-use crate::errors::sim_err;
+use crate::errors::{sim_err, wrong_type};
 use crate::model::{PyModel, model_arg};
 use crate::options::options_from;
 use crate::records::PyMetrics;
@@ -35,6 +35,23 @@ fn poses(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Vec<Isom
     }
 }
 
+/// The options argument: a `dict` of `EpisodeOptions` fields, or an `EpisodeOptions` (its `to_dict()`).
+fn options_dict<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return Ok(d.clone());
+    }
+    let as_dict = obj
+        .getattr("to_dict")
+        .and_then(|f| f.call0())
+        .and_then(|d| d.cast_into::<PyDict>().map_err(PyErr::from));
+    as_dict.map_err(|_| {
+        wrong_type(format!(
+            "options: expected an EpisodeOptions, a dict of its fields or None, got {}",
+            conv::describe(obj)
+        ))
+    })
+}
+
 /// An optional count.
 fn counter(name: &str, value: Option<i128>) -> PyResult<Option<u64>> {
     value.map(|v| conv::count(name, v)).transpose()
@@ -44,8 +61,8 @@ fn counter(name: &str, value: Option<i128>) -> PyResult<Option<u64>> {
 /// early ends, the time limit, every metric, and the sole sensors' FSR model), for an engine that reports
 /// once per control tick: the same code as `cpgwalk.walk`'s episode.
 ///
-/// Arguments: `params` (a `WalkParams` or a preset name), `options` (the `dict` of an `EpisodeOptions`, or
-/// `None` for the defaults), `model` (default the built-in robot), `seed` (the sensors' noise and dropout,
+/// Arguments: `params` (a `WalkParams` or a preset name), `options` (an `EpisodeOptions`, the `dict` of its
+/// fields, or `None` for the defaults), `model` (default the built-in robot), `seed` (the sensors' noise and dropout,
 /// as in `cpgwalk.walk`), `start_pose` (7,) the torso's starting pose, default the standing pose of
 /// `cpgwalk.walk` at the gait's Zc; `start_body_poses` (B, 7) the model's bodies at the start (needed for
 /// `foot_clearance_min`). Each tick, `observe` takes the time s, the torso pose (7,) and the raw contact
@@ -65,16 +82,16 @@ impl PyEpisodeJudge {
     #[pyo3(signature = (params, options = None, model = None, seed = 0, *, start_pose = None, start_body_poses = None))]
     fn new(
         params: &Bound<'_, PyAny>,
-        #[pyo3(from_py_with = arg)] options: Option<Bound<'_, PyDict>>,
+        options: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
         #[pyo3(from_py_with = arg)] seed: u64,
         start_pose: Option<&Bound<'_, PyAny>>,
         start_body_poses: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let p = params_arg(params, "params")?.inner;
-        let o = match &options {
-            Some(d) => options_from(d)?,
-            None => hsr_sim::episode::EpisodeOptions::default(),
+        let o = match options {
+            Some(d) if !d.is_none() => options_from(&options_dict(d)?)?,
+            _ => hsr_sim::episode::EpisodeOptions::default(),
         };
         let m = model_arg(model.as_ref());
         let start = match start_pose {
