@@ -7,7 +7,8 @@
 //!   ground.
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
-//! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record.
+//! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record; [`push`]: pushes
+//!   on the torso.
 //! - [`mod@env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
 //! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
@@ -25,6 +26,7 @@ pub mod model;
 pub mod optimize;
 pub mod params;
 pub mod profile;
+pub mod push;
 pub mod random;
 pub mod rollout;
 pub mod sim;

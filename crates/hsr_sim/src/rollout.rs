@@ -228,7 +228,7 @@ pub struct Rollout {
     /// scored at.
     pub t1_limit: f64,
     /// Every push that acted on the torso: the scheduled ones, then the random ones, by time.
-    pub pushes: Vec<crate::episode::Push>,
+    pub pushes: Vec<crate::push::Push>,
     /// The conditions the episode ran in (what its seed drew, and the ground).
     pub conditions: Conditions,
 }

@@ -3,9 +3,10 @@
 
 use std::sync::Arc;
 
-use hsr_sim::episode::{EpisodeOptions, Push, run_episode};
+use hsr_sim::episode::{EpisodeOptions, run_episode};
 use hsr_sim::model::RobotModel;
 use hsr_sim::params::WalkParams;
+use hsr_sim::push::Push;
 use hsr_sim::rollout::{EndReason, Rollout};
 use hsr_sim::sim::{SimParams, Simulation};
 

@@ -5,9 +5,10 @@
 
 use std::sync::Arc;
 
-use hsr_sim::episode::{EpisodeOptions, Perturbations, RandomPushes, run_episode};
+use hsr_sim::episode::{EpisodeOptions, Perturbations, run_episode};
 use hsr_sim::model::RobotModel;
 use hsr_sim::params::WalkParams;
+use hsr_sim::push::RandomPushes;
 use hsr_sim::sim::{Fsr, SimParams, Simulation};
 use hsr_sim::terrain::Terrain;
 

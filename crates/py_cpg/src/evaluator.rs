@@ -22,6 +22,7 @@ use crate::conv::count;
 use crate::conv::{self, arg};
 use crate::errors::{ModelError, core_err, sim_err};
 use crate::model::PyModel;
+use crate::objective::objective_from;
 use crate::params::PyWalkParams;
 use crate::records::json_to_py;
 
@@ -178,7 +179,7 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
     let params = params.cast::<PyWalkParams>()?;
     let options = item("options")?;
     let options = options.cast::<PyDict>()?;
-    crate::optimize::objective_from(
+    objective_from(
         Some(params),
         options,
         Some(item("names")?.extract()?),

@@ -13,6 +13,7 @@ mod feedback;
 mod generator;
 mod ik;
 mod model;
+mod objective;
 mod optimize;
 mod options;
 mod oscillator;

@@ -1,8 +1,9 @@
 //! Walking parameters and episode / simulation options from Python `dict`s: typed access by key, unknown
 //! keys refused; the values are validated in `hsr_sim`.
 
-use hsr_sim::episode::{EarlyStop, EpisodeOptions, Perturbations, Push};
+use hsr_sim::episode::{EarlyStop, EpisodeOptions, Perturbations};
 use hsr_sim::profile::PhysicsProfile;
+use hsr_sim::push::{Push, RandomPushes};
 use hsr_sim::sim::SimParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -164,7 +165,7 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
         random_pushes: {
             let d = e.random_pushes.unwrap_or_default();
             let count: i64 = o.get("push_count", i64::from(e.random_pushes.map_or(0, |p| p.count)))?;
-            let rp = hsr_sim::episode::RandomPushes {
+            let rp = RandomPushes {
                 count: u32::try_from(count).map_err(|_| {
                     sim_err(hsr_sim::Error::invalid(
                         "push_count",
