@@ -134,7 +134,12 @@ def test_a_model_from_text_is_refused_by_workers():
 
 def test_a_worker_with_another_model_is_refused():
     model = cpgwalk.Model()
-    setup = {"model": "builtin:hsr9", "model_fingerprint": cpgwalk._core.model_fingerprint(model) ^ 1}
+    other = cpgwalk.Model(
+        servo='{"kp": 21.2, "kd": 0, "armature": 0.045, "damping": 1.084, "friction": 0.03, '
+        '"torque_model": {"type": "constant"}}'
+    )
+    assert other.fingerprint != model.fingerprint
+    setup = {"model": "builtin:hsr9", "model_fingerprint": other.fingerprint}
     with pytest.raises(ModelError, match="differs from the driver"):
         cpgwalk._core.score_episodes(setup, np.zeros((1, 8)), [0], model)
 

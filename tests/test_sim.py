@@ -4,6 +4,8 @@ bad input, numerical failure and the control-rate Simulation."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import math
 import pickle
 from pathlib import Path
@@ -62,6 +64,38 @@ def test_models_that_cannot_be_simulated_are_refused(tmp_path) -> None:
     # A user's URDF with the same names loads from a file; its servo.json next to it is used.
     (tmp_path / "robot.urdf").write_text(text.replace('<mass value="1.8"/>', '<mass value="2.0"/>', 1))
     assert Model(tmp_path / "robot.urdf").total_mass == pytest.approx(4.05)
+
+
+#: ``Model().fingerprint``: a change of the built-in URDF, its servo config or the recipe shows here.
+HSR9_FINGERPRINT = "9aff50b826ef637be1177e53ba4b583089b32af8a814fa73520e761058d4b432"
+
+
+def test_the_model_fingerprint_is_a_sha256_of_urdf_text_and_servo_settings(tmp_path) -> None:
+    builtin = Model()
+    assert builtin.fingerprint == HSR9_FINGERPRINT
+    # The recipe of the docstring, computed here (Python's compact JSON is serde_json's for this text).
+    servo = json.loads((Path(__file__).parents[1] / "assets" / "hsr9" / "servo.json").read_text())
+    del servo["_doc"]
+    canonical = json.dumps({"urdf": _builtin_urdf(), "servo": servo}, separators=(",", ":"), ensure_ascii=False)
+    assert hashlib.sha256(canonical.encode()).hexdigest() == HSR9_FINGERPRINT
+    # The same URDF file, from the repository (servo.json next to it) and from a copy elsewhere (built-in config).
+    assert Model(Path(__file__).parents[1] / "assets" / "hsr9" / "hsr9.urdf").fingerprint == HSR9_FINGERPRINT
+    (tmp_path / "copy.urdf").write_text(_builtin_urdf())
+    copy = Model(tmp_path / "copy.urdf")
+    assert copy.source != builtin.source and copy.fingerprint == HSR9_FINGERPRINT
+    assert Model.from_string(_builtin_urdf()).fingerprint == HSR9_FINGERPRINT
+    # The same servo settings written otherwise; then one servo setting changed; then the URDF changed.
+    same = '{"joints": {}, "torque_model": {"type": "constant"}, "friction": 0.03, "damping": 1.084, ' + (
+        '"armature": 0.045, "kd": 0, "kp": 21.1}'
+    )
+    assert Model(servo=same).fingerprint == HSR9_FINGERPRINT
+    changed = {
+        Model(servo=same.replace('"kp": 21.1', '"kp": 21.2')).fingerprint,
+        Model(servo=same.replace('"joints": {}', '"joints": {"l_knee": {"kd": 0.1}}')).fingerprint,
+        Model.from_string(_builtin_urdf().replace("</robot>", "<!-- edited --></robot>")).fingerprint,
+    }
+    assert len(changed) == 3 and HSR9_FINGERPRINT not in changed
+    assert all(len(f) == 64 and set(f) <= set("0123456789abcdef") for f in changed)
 
 
 def test_presets_and_parameter_checks() -> None:

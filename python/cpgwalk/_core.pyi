@@ -663,6 +663,20 @@ class Model:
     def source(self) -> str:
         """Path, ``builtin:hsr9`` or ``<string>``."""
     @property
+    def fingerprint(self) -> str:
+        """SHA-256 of what the model was loaded from, 64 lowercase hex digits: the same for the same URDF text and
+        servo settings on every machine, build and toolchain (the optimizer's workers check it against the driver's).
+
+        Recipe: SHA-256 of the UTF-8 bytes of the compact JSON ``{"urdf":URDF,"servo":SERVO}`` as serde_json writes
+        it, with URDF the URDF text as loaded (the file's text or the built-in URDF) and SERVO the servo config's
+        parsed values, keys in the order ``kp``, ``kd``, ``armature``, ``damping``, ``friction``, ``torque_model``
+        (``{"type":"constant"}`` or ``{"type":"dc_motor","min_fraction":x}``), ``joints`` (by joint name, each with
+        the same six keys, ``null`` where not overridden); every number is written as the shortest decimal that
+        reads back to the same f64, with a fraction or an exponent (``10`` is ``10.0``). The config's ``_doc`` text
+        and the model's ``source`` are left out, so a copy of the file elsewhere, or a servo JSON spaced or ordered
+        differently, gives the same fingerprint.
+        """
+    @property
     def total_mass(self) -> float:
         """Total mass, kg."""
     @property
@@ -1228,11 +1242,8 @@ def score_episodes(
     threads: int | None = None,
 ) -> dict[str, Any]:
     """Worker side of :mod:`cpgwalk.parallel`: row i of ``x`` (n, D) on ``seeds[i]`` with the objective of the
-    driver's ``setup``, on the worker's ``model`` (checked against the setup's fingerprint). Returns ``seed``,
+    driver's ``setup``, on the worker's ``model`` (checked against the setup's ``Model.fingerprint``). Returns ``seed``,
     ``fitness`` (n,), ``end_reason``, ``ticks``, ``metrics`` (n, 14) and ``error``."""
-
-def model_fingerprint(model: Model) -> int:
-    """The fingerprint a worker's model must match: everything an episode reads, the source path excluded."""
 
 def _metrics_from_values(values: list[float]) -> Metrics:
     """The unpickler of :class:`Metrics` (its 14 values in ``Metrics`` order)."""

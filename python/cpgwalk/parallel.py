@@ -21,7 +21,7 @@ experiments (``cpgwalk optimize --ray [ADDRESS]`` on the command line):
   sub-batch re-run on a fresh actor.
 
 Every worker loads the model itself, from the URDF path the driver used (absolute; on a cluster the path
-must exist on every node, e.g. a shared file system) and checks it against the driver's fingerprint; a
+must exist on every node, e.g. a shared file system) and checks it against the driver's ``Model.fingerprint``; a
 worker that cannot load it fails the run at once with its own error.
 
 Example:

@@ -164,3 +164,54 @@ fn deeply_nested_xml_is_refused_before_parsing() {
     let e = load(&flat).unwrap_err().to_string();
     assert!(!e.contains("nested deeper"), "{e}");
 }
+
+/// The built-in model's fingerprint: a change of the URDF, the servo config, or of how either is serialized
+/// (see `hsr_sim::model::fingerprint`) shows here.
+const HSR9_FINGERPRINT: &str = "9aff50b826ef637be1177e53ba4b583089b32af8a814fa73520e761058d4b432";
+
+#[test]
+fn the_fingerprint_is_a_stable_digest_of_urdf_text_and_servo_settings() {
+    let builtin = RobotModel::hsr9();
+    assert_eq!(builtin.fingerprint, HSR9_FINGERPRINT);
+    // The same file loaded from disk (servo.json found next to it), under another source name.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/hsr9/hsr9.urdf");
+    let from_file = RobotModel::from_urdf_file(&path, None).unwrap();
+    assert_ne!(from_file.source, builtin.source);
+    assert_eq!(from_file.fingerprint, HSR9_FINGERPRINT);
+    // The same servo settings written differently: no `_doc`, other key order and spacing, integers.
+    let servo = ServoConfig::from_json(
+        r#"{"joints": {}, "torque_model": {"type": "constant"}, "friction": 0.03, "damping": 1.084,
+            "armature": 0.045, "kd": 0, "kp": 21.1}"#,
+        "<test>",
+    )
+    .unwrap();
+    assert_eq!(load_with(HSR9_URDF, &servo).fingerprint, HSR9_FINGERPRINT);
+    // One servo setting changed, a per-joint override, the URDF text changed (even a comment).
+    let kp = ServoConfig::from_json(&hsr_sim::model::HSR9_SERVO.replace("21.1", "21.2"), "<test>").unwrap();
+    let joint = ServoConfig::from_json(
+        &hsr_sim::model::HSR9_SERVO.replace(r#""joints": {}"#, r#""joints": {"l_knee": {"kp": 21.1}}"#),
+        "<test>",
+    )
+    .unwrap();
+    let changed = [
+        load_with(HSR9_URDF, &kp).fingerprint,
+        load_with(HSR9_URDF, &joint).fingerprint,
+        load(&edited("</robot>", "<!-- edited --></robot>"))
+            .unwrap()
+            .fingerprint,
+    ];
+    for f in &changed {
+        assert_eq!(f.len(), 64);
+        assert!(
+            f.bytes().all(|b| b.is_ascii_hexdigit() && !b.is_ascii_uppercase()),
+            "{f}"
+        );
+        assert_ne!(f, HSR9_FINGERPRINT);
+    }
+    assert_ne!(changed[0], changed[1]);
+    assert_ne!(changed[1], changed[2]);
+}
+
+fn load_with(text: &str, servo: &ServoConfig) -> RobotModel {
+    RobotModel::from_urdf_str(text, "<test>", Some(servo)).unwrap()
+}

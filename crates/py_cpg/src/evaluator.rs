@@ -8,11 +8,7 @@
 //! integers one way; fitness, end reasons, ticks, metrics and errors back. Floats travel as float64, so a
 //! worker's scores are the driver's, bit for bit.
 
-use std::collections::hash_map::DefaultHasher;
-use std::hash::{Hash, Hasher};
-
 use cpg_core::qea::thread_pool;
-use hsr_sim::model::RobotModel;
 use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, PoolEvaluator, WalkingObjective};
 use hsr_sim::rollout::{EndReason, Metrics};
 use pyo3::prelude::*;
@@ -26,27 +22,13 @@ use crate::objective::objective_from;
 use crate::params::PyWalkParams;
 use crate::records::json_to_py;
 
-/// A fingerprint of everything in `model` that an episode reads (its `source` path excluded, so the same
-/// file found under another path on a worker matches).
-pub fn fingerprint(model: &RobotModel) -> u64 {
-    let mut m = model.clone();
-    m.source.clear();
-    let mut h = DefaultHasher::new();
-    format!("{m:?}").hash(&mut h);
-    h.finish()
-}
-
 /// The set-up a worker needs to score episodes of `objective` exactly as the driver would.
-pub fn setup_dict<'py>(
-    py: Python<'py>,
-    objective: &WalkingObjective,
-    model_fingerprint: u64,
-) -> PyResult<Bound<'py, PyDict>> {
+pub fn setup_dict<'py>(py: Python<'py>, objective: &WalkingObjective) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let w = objective.weights();
     let space = objective.space();
     d.set_item("model", &objective.model().source)?;
-    d.set_item("model_fingerprint", model_fingerprint)?;
+    d.set_item("model_fingerprint", &objective.model().fingerprint)?;
     d.set_item("params", json_to_py(py, &space.base().settings())?)?;
     let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
     d.set_item("names", names.clone())?;
@@ -69,18 +51,13 @@ pub fn setup_dict<'py>(
 /// [`score_episodes`] for both sides of the call). The GIL is taken for the call only.
 pub struct PyEvaluator {
     callable: Py<PyAny>,
-    fingerprint: u64,
     /// The exception the callable raised, re-raised by the binding once the run has ended.
     pub error: Option<PyErr>,
 }
 
 impl PyEvaluator {
-    pub fn new(callable: Py<PyAny>, model: &RobotModel) -> Self {
-        PyEvaluator {
-            callable,
-            fingerprint: fingerprint(model),
-            error: None,
-        }
+    pub fn new(callable: Py<PyAny>) -> Self {
+        PyEvaluator { callable, error: None }
     }
 
     fn call(
@@ -93,7 +70,7 @@ impl PyEvaluator {
         let data: Vec<f64> = jobs.iter().flat_map(|(x, _)| x.iter().copied()).collect();
         let x = conv::pyarray2(py, data, jobs.len(), dim)?;
         let seeds: Vec<u64> = jobs.iter().map(|&(_, s)| s).collect();
-        let setup = setup_dict(py, objective, self.fingerprint)?;
+        let setup = setup_dict(py, objective)?;
         let out = self.callable.bind(py).call1((setup, x, seeds.clone()))?;
         scores_from(&out, &seeds)
     }
@@ -156,7 +133,7 @@ fn scores_from(out: &Bound<'_, PyAny>, seeds: &[u64]) -> PyResult<Vec<EpisodeSco
 }
 
 /// The objective a worker rebuilds from [`setup_dict`], on its own `model` (checked against the
-/// driver's fingerprint).
+/// driver's fingerprint, `Model.fingerprint`).
 fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResult<WalkingObjective> {
     let py = setup.py();
     let item = |key: &str| -> PyResult<Bound<'_, PyAny>> {
@@ -164,8 +141,8 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
             .get_item(key)?
             .ok_or_else(|| crate::errors::wrong_type(format!("setup has no `{key}` (a set-up of the driver)")))
     };
-    let expected: u64 = item("model_fingerprint")?.extract()?;
-    if fingerprint(&model.get().inner) != expected {
+    let expected: String = item("model_fingerprint")?.extract()?;
+    if model.get().inner.fingerprint != expected {
         return Err(ModelError::new_err(format!(
             "the worker's model (from {:?}) differs from the driver's ({:?}): workers must load the same URDF and \
              servo config",
@@ -237,14 +214,7 @@ fn score_episodes<'py>(
     Ok(d)
 }
 
-/// The fingerprint a worker's model must match (see [`fingerprint`]).
-#[pyfunction]
-fn model_fingerprint(#[pyo3(from_py_with = arg)] model: Bound<'_, PyModel>) -> u64 {
-    fingerprint(&model.get().inner)
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(score_episodes, m)?)?;
-    m.add_function(wrap_pyfunction!(model_fingerprint, m)?)?;
     Ok(())
 }

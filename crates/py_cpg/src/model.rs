@@ -20,7 +20,8 @@ use crate::errors::sim_err_for;
 /// `joint_names`: the 12 leg joints, in the column order of every joint array; `link_names`: every URDF
 /// link, in the order of the link-pose arrays; `sensor_names`: `[foot][corner]` (left, right; FL, FR, BL,
 /// BR); `legs`: leg dimensions read from the model, m; `joint_limits`: (12, 2) lower and upper, rad;
-/// `total_mass`: kg; `source`: the URDF path, `builtin:hsr9` or `<string>`.
+/// `total_mass`: kg; `source`: the URDF path, `builtin:hsr9` or `<string>`; `fingerprint`: a SHA-256 of the URDF
+/// text and servo config.
 #[pyclass(name = "Model", module = "cpgwalk._core", frozen)]
 pub struct PyModel {
     pub(crate) inner: Arc<RobotModel>,
@@ -173,6 +174,22 @@ impl PyModel {
     #[getter]
     fn source(&self) -> String {
         self.inner.source.clone()
+    }
+
+    /// SHA-256 of what the model was loaded from, 64 lowercase hex digits: the same for the same URDF text and
+    /// servo settings on every machine, build and toolchain (the optimizer's workers check it against the driver's).
+    ///
+    /// Recipe: SHA-256 of the UTF-8 bytes of the compact JSON ``{"urdf":URDF,"servo":SERVO}`` as serde_json writes
+    /// it, with URDF the URDF text as loaded (the file's text or the built-in URDF) and SERVO the servo config's
+    /// parsed values, keys in the order ``kp``, ``kd``, ``armature``, ``damping``, ``friction``, ``torque_model``
+    /// (``{"type":"constant"}`` or ``{"type":"dc_motor","min_fraction":x}``), ``joints`` (by joint name, each with
+    /// the same six keys, ``null`` where not overridden); every number is written as the shortest decimal that
+    /// reads back to the same f64, with a fraction or an exponent (``10`` is ``10.0``). The config's ``_doc`` text
+    /// and the model's ``source`` are left out, so a copy of the file elsewhere, or a servo JSON spaced or ordered
+    /// differently, gives the same fingerprint.
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.inner.fingerprint.clone()
     }
 
     #[getter]

@@ -168,7 +168,7 @@ fn optimize_walk<'py>(
     };
     let stop = AtomicBool::new(false);
     let mut callback_error: Option<PyErr> = None;
-    let mut remote = evaluator.map(|f| PyEvaluator::new(f, objective.model()));
+    let mut remote = evaluator.map(PyEvaluator::new);
     let pool = if remote.is_none() {
         Some(thread_pool(threads).map_err(core_err)?)
     } else {
@@ -261,7 +261,7 @@ fn walking_objective<'py>(
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
     let f = match evaluator {
         Some(f) => {
-            let mut remote = PyEvaluator::new(f, objective.model());
+            let mut remote = PyEvaluator::new(f);
             let r = py.detach(|| objective.evaluate_checked_on(&xs, &mut remote));
             r.map_err(|e| remote.error.take().unwrap_or_else(|| sim_err(e)))?
         }

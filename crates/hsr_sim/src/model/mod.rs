@@ -6,6 +6,7 @@
 //! `assets/hsr9/servo.json`, embedded in the binary); [`RobotModel::from_urdf_file`] loads a user's URDF
 //! with the same joint and sensor names (see [`urdf`] for what is checked).
 
+mod fingerprint;
 mod names;
 pub mod servo;
 pub mod urdf;
@@ -14,6 +15,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix3, Unit, UnitQuaternion, Vector3};
 
+pub use fingerprint::fingerprint;
 pub use names::{LEG_JOINT_NAMES, SENSOR_NAMES};
 pub use servo::{ServoConfig, ServoParams, TorqueModel};
 
@@ -236,6 +238,8 @@ pub struct RobotModel {
     pub name: String,
     /// Where it came from: a file path, or `builtin:hsr9`.
     pub source: String,
+    /// The [`fingerprint`] of the URDF text and servo config it was loaded from.
+    pub fingerprint: String,
     /// Rigid bodies, parents before children; body 0 is the root (torso/pelvis).
     pub bodies: Vec<BodySpec>,
     /// The 12 actuated leg joints, in [`LEG_JOINT_NAMES`] order.

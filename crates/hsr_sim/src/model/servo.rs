@@ -8,12 +8,12 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, ensure_non_negative};
 
 /// How the servo's torque limit depends on its state.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TorqueModel {
     /// tau_max = URDF effort, whatever the speed.
@@ -74,7 +74,7 @@ pub struct ServoParams {
 }
 
 /// A partial set of servo fields (every field optional), for the per-joint overrides.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoOverride {
     /// Position gain, N m/rad.
@@ -92,11 +92,11 @@ pub struct ServoOverride {
 }
 
 /// The servo config file: defaults for every joint plus per-joint overrides.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoConfig {
-    /// Free text (ignored).
-    #[serde(rename = "_doc", default)]
+    /// Free text (ignored, also by the model fingerprint).
+    #[serde(rename = "_doc", default, skip_serializing)]
     pub doc: Option<String>,
     /// Position gain, N m/rad.
     pub kp: f64,

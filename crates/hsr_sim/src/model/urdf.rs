@@ -46,7 +46,9 @@ pub fn from_urdf_str(text: &str, source: &str, mesh_dir: Option<&Path>, servo: &
         path: source.to_string(),
         reason: e.to_string(),
     })?;
-    from_robot(&robot, source, mesh_dir, servo)
+    let mut model = from_robot(&robot, source, mesh_dir, servo)?;
+    model.fingerprint = super::fingerprint::fingerprint(text, servo);
+    Ok(model)
 }
 
 /// The deepest element nesting a model file may have. A URDF nests 3 levels (robot, link, visual,
@@ -426,6 +428,7 @@ fn from_robot(robot: &Robot, source: &str, mesh_dir: Option<&Path>, servo: &Serv
     let mut model = RobotModel {
         name: robot.name.clone(),
         source: source.to_string(),
+        fingerprint: String::new(),
         bodies,
         joints,
         links,
