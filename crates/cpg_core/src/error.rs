@@ -61,12 +61,23 @@ impl Error {
     }
 }
 
+/// A number for an error message: as written (the shortest decimal that reads back to the same f64) where
+/// its magnitude is in [1e-4, 1e6), in exponent form otherwise (`3.384732510202376e304`, not 305 digits);
+/// `0`, `NaN`, `inf`, `-inf` as such. Every message that prints a computed or user-given f64 uses it.
+pub fn fmt_num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// `value` must be finite.
 pub fn ensure_finite(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::invalid(name, value, "must be finite"))
+        Err(Error::invalid(name, fmt_num(value), "must be finite"))
     }
 }
 
@@ -75,7 +86,7 @@ pub fn ensure_positive(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(name, value, "must be finite and > 0"))
+        Err(Error::invalid(name, fmt_num(value), "must be finite and > 0"))
     }
 }
 
@@ -84,7 +95,7 @@ pub fn ensure_non_negative(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(name, value, "must be finite and >= 0"))
+        Err(Error::invalid(name, fmt_num(value), "must be finite and >= 0"))
     }
 }
 
@@ -92,7 +103,11 @@ pub fn ensure_non_negative(name: &str, value: f64) -> Result<f64> {
 pub fn ensure_all_finite(name: &str, values: &[f64]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(i) => Err(Error::invalid(format!("{name}[{i}]"), values[i], "must be finite")),
+        Some(i) => Err(Error::invalid(
+            format!("{name}[{i}]"),
+            fmt_num(values[i]),
+            "must be finite",
+        )),
     }
 }
 
@@ -108,5 +123,25 @@ mod tests {
         assert!(e.to_string().contains("`feed[1]` = NaN"));
         assert!(ensure_non_negative("x", 0.0).is_ok());
         assert!(ensure_finite("x", f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn numbers_are_written_compactly_and_exactly() {
+        let cases = [
+            (3.384732510202376e304, "3.384732510202376e304"),
+            (-1e300, "-1e300"),
+            (1e6, "1e6"),
+            (2.5e-7, "2.5e-7"),
+            (0.008, "0.008"),
+            (-1.0, "-1"),
+            (999999.5, "999999.5"),
+            (0.0, "0"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (x, text) in cases {
+            assert_eq!(fmt_num(x), text);
+            assert!(x.is_nan() || text.parse::<f64>() == Ok(x), "{text} reads back");
+        }
     }
 }

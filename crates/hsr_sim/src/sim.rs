@@ -35,7 +35,8 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
-use crate::model::RobotModel;
+use crate::model::{LEG_JOINT_NAMES, RobotModel};
+use cpg_core::error::fmt_num;
 use std::collections::VecDeque;
 
 use crate::random::Random;
@@ -417,11 +418,36 @@ impl Simulation {
         let (_, finite) = self.world.health();
         if !finite {
             return Err(Error::Core(cpg_core::Error::Numerical(format!(
-                "the physics state is not finite at t = {:.4} s",
-                self.time()
+                "the physics state is not finite at t = {:.4} s: {} (a push, servo gain or payload too large for \
+                 the physics step dt = {} s)",
+                self.time(),
+                self.non_finite_state(),
+                fmt_num(self.params.world.dt)
             ))));
         }
         Ok(self.observe())
+    }
+
+    /// The first state of the robot that is not finite, named: a joint's angle or speed, the torso's
+    /// position or velocity, else a body rapier quarantined.
+    fn non_finite_state(&self) -> String {
+        let (q, qd) = (self.world.joint_angles(), self.world.joint_velocities());
+        for (k, name) in LEG_JOINT_NAMES.iter().enumerate() {
+            for (what, x) in [("angle", q[k]), ("speed", qd[k])] {
+                if !x.is_finite() {
+                    return format!("joint `{name}` {what} = {}", fmt_num(x));
+                }
+            }
+        }
+        let p = self.world.root_pose().translation.vector;
+        let (v, w) = self.world.root_velocity();
+        for (what, x) in [("position", p), ("velocity", v), ("angular velocity", w)] {
+            if !x.iter().all(|c| c.is_finite()) {
+                let xs: Vec<String> = x.iter().map(|&c| fmt_num(c)).collect();
+                return format!("torso {what} = [{}]", xs.join(", "));
+            }
+        }
+        "a body the physics engine quarantined".to_string()
     }
 
     /// The observation now (sole forces of the last control period).

@@ -91,3 +91,23 @@ fn bad_inputs_are_refused_naming_them() {
     let e = s.step(&q).unwrap_err().to_string();
     assert!(e.contains("joint_targets[3]"), "{e}");
 }
+
+#[test]
+fn a_physics_blow_up_names_the_state_and_writes_numbers_compactly() {
+    let mut sim = Simulation::new(Arc::new(RobotModel::hsr9()), SimParams::default()).unwrap();
+    let q = sim.stand_posture();
+    let e = (0..50)
+        .find_map(|_| {
+            sim.world_mut()
+                .add_root_force(&nalgebra::Vector3::new(f64::MAX, 0.0, f64::MAX));
+            sim.step(&q).err()
+        })
+        .expect("the push blows the state up")
+        .to_string();
+    assert!(
+        e.starts_with("numerical failure: the physics state is not finite at t = "),
+        "{e}"
+    );
+    assert!(e.contains("joint `") || e.contains("torso "), "{e}");
+    assert!(e.contains("dt = ") && !e.contains("000000"), "{e}");
+}

@@ -207,7 +207,8 @@ struct NetworkArgs<'a, 'py> {
 fn numerical_err(e: cpg_core::Error, a_tau: f64) -> PyErr {
     match e {
         cpg_core::Error::Numerical(m) => core_err(cpg_core::Error::Numerical(format!(
-            "{m}; a_tau = {a_tau:?} (tau = 0.105 a_tau s)"
+            "{m}; a_tau = {} (tau = 0.105 a_tau s)",
+            cpg_core::error::fmt_num(a_tau)
         ))),
         other => core_err(other),
     }

@@ -3,7 +3,7 @@
 use super::params::{Integrator, MatsuokaParams};
 use super::rhs::{Scratch, integrate, update_outputs};
 use super::weights::{PAPER_NEURONS, WeightVariant, paper_weights};
-use crate::error::{Error, Result, ensure_all_finite, ensure_positive};
+use crate::error::{Error, Result, ensure_all_finite, ensure_positive, fmt_num};
 
 /// Inner state of the "active" neurons of the default initial state (see [`default_initial_state`]).
 pub const DEFAULT_INITIAL_U: f64 = 0.1;
@@ -281,9 +281,17 @@ impl MatsuokaNetwork {
             // Every number the step used, so the message names the culprit: a dt much longer than tau or
             // tau_prime, a huge u0, beta, weight or feed.
             return Err(Error::Numerical(format!(
-                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {dt:?}, tau = {:?}, \
-                 tau_prime = {:?}, beta = {:?}, u0 = {:?} (a step much longer than tau, or huge weights, u0 or feed)",
-                s.next_u[i], s.next_v[i], params.tau, params.tau_prime, params.beta, params.u0
+                "Matsuoka state of neuron {i} became non-finite (u = {}, v = {}) with dt = {}, tau = {}, \
+                 tau_prime = {}, beta = {}, u0 = {}, largest |feed| = {} (a step much longer than tau, or huge \
+                 weights, u0 or feed)",
+                fmt_num(s.next_u[i]),
+                fmt_num(s.next_v[i]),
+                fmt_num(dt),
+                fmt_num(params.tau),
+                fmt_num(params.tau_prime),
+                fmt_num(params.beta),
+                fmt_num(params.u0),
+                fmt_num(feed.map_or(0.0, |f| f.iter().fold(0.0, |m, x| x.abs().max(m))))
             )));
         }
         std::mem::swap(u, &mut s.next_u);
@@ -310,5 +318,12 @@ mod tests {
         let err = net.step(1e10, None).unwrap_err();
         assert!(matches!(err, Error::Numerical(_)), "{err}");
         assert_eq!(net.u(), &[1e10]);
+        // Every number compact (no 300-digit values) and the inputs named.
+        let m = err.to_string();
+        assert!(
+            m.contains("dt = 1e10,") && m.contains("tau = 1,") && m.contains("u0 = 1,"),
+            "{m}"
+        );
+        assert!(!m.contains("000000"), "{m}");
     }
 }
