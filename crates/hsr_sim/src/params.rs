@@ -11,9 +11,12 @@
 //! - `walk`: a gait of this simulated robot that walks 15 steps (found by a seeded random search around
 //!   the MuJoCo prototype's region; see the README "Presets").
 
+use cpg_core::error::fmt_num;
 use cpg_core::feedback::FeedbackGains;
 use cpg_core::generator::{PatternParams, pattern};
-use cpg_core::oscillator::{DEFAULT_BETA, DEFAULT_U0, MatsuokaNetwork, MatsuokaParams, WeightVariant};
+use cpg_core::oscillator::{
+    DEFAULT_BETA, DEFAULT_U0, MatsuokaNetwork, MatsuokaParams, TAU_PER_A_TAU, TAU_PRIME_PER_A_TAU, WeightVariant,
+};
 
 use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
 
@@ -125,7 +128,7 @@ impl WalkParams {
         ensure_non_negative("beta", self.beta)?;
         ensure_finite("u0", self.u0)?;
         if self.a_tau > 100.0 {
-            return Err(Error::invalid("a_tau", self.a_tau, "must be <= 100"));
+            return Err(Error::invalid("a_tau", fmt_num(self.a_tau), "must be <= 100"));
         }
         Ok(())
     }
@@ -146,7 +149,7 @@ impl WalkParams {
         if !(crate::world::MIN_DT..=crate::sim::MAX_CONTROL_PERIOD).contains(&dt) {
             return Err(crate::Error::invalid(
                 "control_period",
-                dt,
+                fmt_num(dt),
                 format!(
                     "must be in [{}, {}] s",
                     crate::world::MIN_DT,
@@ -154,26 +157,8 @@ impl WalkParams {
                 ),
             ));
         }
-        let mut net = self.network()?;
-        let rough = 8.0 * self.a_tau * 0.105 + 0.1;
-        let n_warm = (10.0 * rough / dt) as usize;
-        let n = (10.0 * rough / dt) as usize;
-        for _ in 0..n_warm {
-            net.step(dt, None)?;
-        }
-        let mut x = Vec::with_capacity(n);
-        for _ in 0..n {
-            net.step(dt, None)?;
-            x.push(pattern(net.outputs(), &self.pattern)?.plx);
-        }
-        // The analysis names its `signal`; what the caller chose is the step.
-        let period = cpg_core::analysis::period(&x, dt).map_err(|e| {
-            crate::Error::invalid(
-                "control_period",
-                dt,
-                format!("no period measured over {n} steps (too coarse, or the pattern does not oscillate): {e}"),
-            )
-        })?;
+        let (network, x) = self.sagittal(dt)?;
+        let period = cpg_core::analysis::period(&x, dt).map_err(|e| self.no_period(dt, &network, x.len(), &e))?;
         let (lo, hi) = x
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
@@ -183,6 +168,116 @@ impl WalkParams {
             stride,
             speed: 2.0 * stride / period,
         })
+    }
+}
+
+impl WalkParams {
+    /// The network alone at step `dt` (s) over 10 rough periods after 10 of transient: each step's sagittal
+    /// output difference o_1 - o_2 (the oscillation AX scales) and the left ankle's sagittal command plx, m.
+    fn sagittal(&self, dt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+        let mut net = self.network()?;
+        let n = self.steps(dt);
+        for _ in 0..n {
+            net.step(dt, None)?;
+        }
+        let (mut network, mut x) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for _ in 0..n {
+            net.step(dt, None)?;
+            let o = net.outputs();
+            network.push(o[0] - o[1]);
+            x.push(pattern(o, &self.pattern)?.plx);
+        }
+        Ok((network, x))
+    }
+
+    /// The steps of 10 rough periods at step `dt` (s).
+    fn steps(&self, dt: f64) -> usize {
+        let rough = 8.0 * self.a_tau * 0.105 + 0.1;
+        (10.0 * rough / dt) as usize
+    }
+
+    /// Whether the network oscillates at step `dt` (s).
+    fn oscillates(&self, dt: f64) -> bool {
+        self.sagittal(dt)
+            .is_ok_and(|(network, _)| cpg_core::analysis::period(&network, dt).is_ok())
+    }
+
+    /// The error of a pattern without a period at step `dt` (`network`: its oscillator's signal over `n`
+    /// steps), naming what stops it: AX (the oscillator oscillates, the pattern does not), the step (the
+    /// oscillator oscillates at a step of tau / 20), or beta and u0 (those of them whose default makes it
+    /// oscillate; both if neither alone does). a_tau only scales time, so it matters through the step.
+    fn no_period(&self, dt: f64, network: &[f64], n: usize, e: &cpg_core::Error) -> Error {
+        let tau = TAU_PER_A_TAU * self.a_tau;
+        let setting = format!(
+            "tau = {} s, tau_prime = {} s (a_tau = {}), beta = {}, u0 = {}, variant {}, at a step of {} s",
+            fmt_num(tau),
+            fmt_num(TAU_PRIME_PER_A_TAU * self.a_tau),
+            fmt_num(self.a_tau),
+            fmt_num(self.beta),
+            fmt_num(self.u0),
+            self.variant.name(),
+            fmt_num(dt)
+        );
+        if cpg_core::analysis::period(network, dt).is_ok() {
+            return Error::invalid(
+                "ax",
+                fmt_num(self.pattern.ax_cm),
+                format!("the oscillator oscillates but the sagittal ankle pattern AX scales it to does not ({e})"),
+            );
+        }
+        // The finer step is tried only where it costs at most 2 x 100 000 network steps.
+        let fine = Some(tau / 20.0).filter(|&f| f < dt && self.steps(f) <= 100_000);
+        if let Some(fine) = fine
+            && self.oscillates(fine)
+        {
+            return Error::invalid(
+                "control_period",
+                fmt_num(dt),
+                format!(
+                    "too coarse for the oscillator ({setting}): no period measured over {n} steps, but one at a \
+                     step of tau / 20 = {} s",
+                    fmt_num(fine)
+                ),
+            );
+        }
+        let step = fine.unwrap_or(dt);
+        let beta = WalkParams {
+            beta: DEFAULT_BETA,
+            ..*self
+        };
+        let u0 = WalkParams {
+            u0: DEFAULT_U0,
+            ..*self
+        };
+        let culprits: Vec<(&str, f64, f64)> =
+            [("beta", self.beta, DEFAULT_BETA, beta), ("u0", self.u0, DEFAULT_U0, u0)]
+                .into_iter()
+                .filter(|(_, value, default, p)| value != default && p.oscillates(step))
+                .map(|(name, value, default, _)| (name, value, default))
+                .collect();
+        let (names, values, fix) = match culprits.as_slice() {
+            [] => (
+                "beta and u0".to_string(),
+                format!("{} and {}", fmt_num(self.beta), fmt_num(self.u0)),
+                "(nor with the default beta or u0 alone)".to_string(),
+            ),
+            c => (
+                c.iter().map(|c| c.0).collect::<Vec<_>>().join(" and "),
+                c.iter().map(|c| fmt_num(c.1)).collect::<Vec<_>>().join(" and "),
+                format!(
+                    "(it does with {})",
+                    c.iter()
+                        .map(|c| format!("{} = {}", c.0, fmt_num(c.2)))
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                ),
+            ),
+        };
+        Error::invalid(
+            names,
+            values,
+            format!("the oscillator does not oscillate with {setting} {fix}"),
+        )
     }
 }
 

@@ -42,6 +42,45 @@ fn the_commanded_gait_step_is_bounded() {
     assert!(p.commanded_gait(0.002).is_ok());
 }
 
+/// A pattern without a period blames what stops it, not the step it was measured at.
+#[test]
+fn a_pattern_that_does_not_oscillate_names_the_parameter_that_stops_it() {
+    let walk = WalkParams::preset("walk").unwrap();
+    let blame = |p: WalkParams, dt: f64| p.commanded_gait(dt).unwrap_err().to_string();
+    let mut p = walk;
+    p.pattern.ax_cm = 0.0;
+    let e = blame(p, 0.008);
+    assert!(e.starts_with("invalid parameter `ax` = 0: "), "{e}");
+    let p = WalkParams { beta: 1e300, ..walk };
+    let e = blame(p, 0.008);
+    assert!(
+        e.starts_with("invalid parameter `beta` = 1e300: the oscillator does not oscillate"),
+        "{e}"
+    );
+    assert!(
+        e.contains("(it does with beta = 2.5)") && !e.contains("control_period"),
+        "{e}"
+    );
+    let p = WalkParams { u0: 1e300, ..walk };
+    let e = blame(p, 0.008);
+    assert!(e.starts_with("invalid parameter `u0` = 1e300: "), "{e}");
+    // Neither default alone restores it (a negative tonic input silences every neuron): both are named.
+    let p = WalkParams {
+        beta: 1e300,
+        u0: -1.0,
+        ..walk
+    };
+    let e = blame(p, 0.008);
+    assert!(e.starts_with("invalid parameter `beta and u0` = 1e300 and -1: "), "{e}");
+    assert!(e.ends_with("(nor with the default beta or u0 alone)"), "{e}");
+    // A step too coarse for tau (0.147 s) is still the step's fault.
+    let e = blame(walk, 0.5);
+    assert!(
+        e.starts_with("invalid parameter `control_period` = 0.5: too coarse"),
+        "{e}"
+    );
+}
+
 #[test]
 fn thread_counts_are_capped() {
     let e = thread_pool(Some(100_000)).unwrap_err().to_string();
