@@ -3,6 +3,9 @@ the CLI prints it as one line."""
 
 from __future__ import annotations
 
+import dataclasses
+import math
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -93,3 +96,58 @@ def test_pyo3s_argument_note_is_folded_into_the_message_other_notes_are_kept() -
     e.add_note("see the docs")
     assert str(e) == "name: expected a str, got 1 (int)"
     assert e.__notes__ == ["see the docs"]
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"ax": 0.0}, "invalid parameter `ax` = 0: the oscillator oscillates but the sagittal ankle pattern"),
+        ({"beta": 1e300}, "invalid parameter `beta` = 1e300: the oscillator does not oscillate with tau = 0.147 s"),
+        ({"u0": 1e300}, "invalid parameter `u0` = 1e300: the oscillator does not oscillate"),
+    ],
+)
+def test_a_pattern_that_does_not_oscillate_names_the_parameter_not_the_step(
+    change: dict[str, float], message: str
+) -> None:
+    params = cpgwalk.WalkParams.preset("walk").replace(**change)
+    with pytest.raises(cpgwalk.InvalidParameterError) as excinfo:
+        params.commanded_gait()
+    assert str(excinfo.value).startswith(message), excinfo.value
+    assert "control_period" not in str(excinfo.value)
+
+
+def test_numerical_failures_name_the_inputs_and_write_numbers_compactly() -> None:
+    net = cpgwalk.MatsuokaNetwork(weights=[[-1e300]], tau=1.0, tau_prime=1.0, beta=0.0, u0=1.0, u=[1e10], v=[0.0])
+    with pytest.raises(cpgwalk.SimulationError) as excinfo:
+        net.step(1e10)
+    m = str(excinfo.value)
+    assert m.startswith("numerical failure: Matsuoka state of neuron 0 became non-finite"), m
+    assert all(f"{name} = {value}," in m for name, value in [("dt", "1e10"), ("tau", "1"), ("beta", "0")]), m
+    assert not re.search(r"\d{12}", m), m  # no 300-digit numbers
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"^invalid parameter `a_tau` = 1e300: must be <= 100$"):
+        cpgwalk.WalkParams.preset("walk").replace(a_tau=1e300)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "specific", "message"),
+    [
+        ("steps", "abc", cpgwalk.ParameterTypeError, "steps: expected an int, got 'abc' (str)"),
+        ("steps", float("nan"), cpgwalk.ParameterTypeError, "steps: expected an int, got nan (float)"),
+        ("steps", 0, cpgwalk.InvalidParameterError, "invalid parameter `steps` = 0: must be in 1..=100000"),
+        ("max_time", -math.inf, cpgwalk.InvalidParameterError, "invalid parameter `max_time` = -inf: must be finite"),
+        ("max_time", math.nan, cpgwalk.InvalidParameterError, "invalid parameter `max_time` = NaN: must be finite"),
+        ("max_time", 1j, cpgwalk.ParameterTypeError, "max_time: expected a real number, got 1j (complex)"),
+        ("friction", "x", cpgwalk.ParameterTypeError, "friction: expected a real number, got 'x' (str)"),
+    ],
+)
+def test_episode_options_are_checked_when_made(
+    field: str, value: Any, specific: type[Exception], message: str
+) -> None:
+    with pytest.raises(specific) as excinfo:
+        cpgwalk.EpisodeOptions(**{field: value})
+    assert str(excinfo.value).startswith(message), excinfo.value
+    # Also where walk's own arguments would override the field: the options are refused before any episode.
+    with pytest.raises(specific):
+        cpgwalk.walk("walk", steps=2, max_time=1.0, options=cpgwalk.EpisodeOptions(**{field: value}))
+    with pytest.raises(specific):
+        dataclasses.replace(cpgwalk.EpisodeOptions(), **{field: value})

@@ -1132,6 +1132,11 @@ def optimize_defaults() -> dict[str, Any]:
 def perturbation_sets() -> dict[str, dict[str, Any]]:
     """The named perturbation sets: name -> the value of each perturbation option (SI units)."""
 
+def check_episode_options(options: dict[str, Any]) -> None:
+    """Converts and checks a dict of episode options as every episode does (``EpisodeOptions.__post_init__`` calls
+    it, so a bad value is refused where it is written): a ``ParameterTypeError`` naming the field for a wrong
+    type, an ``InvalidParameterError`` naming field and value for one out of range."""
+
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> ``dt`` s, ``solver_iterations``, ``stabilization_iterations``,
     ``servo_solver`` ("motor" or "implicit"), ``collisions`` ("all" or "feet")."""

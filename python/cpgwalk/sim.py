@@ -144,6 +144,16 @@ class EpisodeOptions:
     no_step_time: float | None = None
     falling_tilt: float | None = None
 
+    def __post_init__(self) -> None:
+        """Every field is converted and checked by the Rust core now, where it is written: a bad value is an error
+        also where :func:`walk`'s own ``steps`` or ``max_time`` would override it.
+
+        Raises:
+            ParameterTypeError: A field of the wrong type (named).
+            InvalidParameterError: A field out of range or not finite (named, with its value).
+        """
+        _core.check_episode_options(self.to_dict())
+
     def to_dict(self) -> dict[str, Any]:
         """The set fields as a dict (the form the Rust core takes); the Rust core checks the values.
 

@@ -50,6 +50,14 @@ impl<'a, 'py> Opts<'a, 'py> {
     }
 }
 
+/// Converts and checks a dict of episode options as every episode does (`EpisodeOptions.__post_init__` calls
+/// it, so a bad value is refused where it is written): a `ParameterTypeError` naming the field for a wrong
+/// type, an `InvalidParameterError` naming field and value for one out of range.
+#[pyfunction]
+pub fn check_episode_options(#[pyo3(from_py_with = crate::conv::arg)] options: Bound<'_, PyDict>) -> PyResult<()> {
+    options_from(&options).map(|_| ())
+}
+
 /// The options a perturbation set gives (the names of [`EpisodeOptions::settings`]).
 pub const PERTURBATION_KEYS: [&str; 16] = [
     "init_perturbation",
