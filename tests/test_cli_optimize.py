@@ -152,3 +152,17 @@ def test_a_run_killed_at_any_moment_resumes_to_the_same_result(tmp_path: Path) -
     # What this process simulated (search_stats) counts from the last resume; everything else is the run's.
     a.pop("search_stats"), b.pop("search_stats")
     assert a == b
+
+
+def test_an_edited_checkpoint_is_refused_naming_the_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = ["optimize", "--population", "2", *SHORT, "--quiet", "--out", str(tmp_path)]
+    assert main([*run, "--generations", "1"]) == 0
+    cp = tmp_path / "checkpoint.json"
+    state = json.loads(cp.read_text())
+    assert state["qea"]["best"], "a checkpoint after one generation holds B(t)"
+    state["qea"]["best"][0]["fitness"] = -1e308  # a fitness no episode gives, still a valid number
+    cp.write_text(json.dumps(state))
+    capsys.readouterr()
+    assert main([*run, "--generations", "2", "--resume", str(cp)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(cp) in err[0] and "modified or damaged" in err[0], err

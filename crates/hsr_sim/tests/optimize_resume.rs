@@ -79,3 +79,32 @@ fn a_checkpoint_of_another_setup_is_refused() {
     let e = Checkpoint::read(std::path::Path::new("/nonexistent/checkpoint.json")).unwrap_err();
     assert!(e.to_string().contains("cannot open"), "{e}");
 }
+
+#[test]
+fn an_edited_damaged_or_old_checkpoint_is_refused() {
+    let obj = objective("walk", 3, 3.0, 1, 3);
+    let q = cpg_core::qea::Qea::new(obj.space().bounds(), options(4, 4, 9, None).qea).unwrap();
+    let json = Checkpoint::new(&obj, &q).to_json().unwrap();
+    let good: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(good["sha256"].as_str().map(str::len), Some(64));
+    // Re-written with other spacing and key order, the checkpoint still verifies.
+    let spaced = serde_json::to_string_pretty(&good).unwrap();
+    assert!(Checkpoint::from_json(&spaced).is_ok());
+    let refused = |v: &serde_json::Value| Checkpoint::from_json(&v.to_string()).unwrap_err().to_string();
+    // A Q-bit angle edited to another valid angle, the checksum removed, the checksum edited.
+    let mut edited = good.clone();
+    edited["qea"]["theta"][0] = 0.5.into();
+    let e = refused(&edited);
+    assert!(e.contains("`checkpoint` = (sha256)") && e.contains("modified or damaged"), "{e}");
+    let mut missing = good.clone();
+    missing.as_object_mut().unwrap().remove("sha256");
+    assert!(refused(&missing).contains("missing: the file was modified or damaged"));
+    let mut wrong = good.clone();
+    wrong["sha256"] = "0".repeat(64).into();
+    assert!(refused(&wrong).contains("modified or damaged"));
+    // A checkpoint of the older format (no checksum) is refused by name.
+    let mut old = missing;
+    old["format"] = "cpgwalk.optimize/1".into();
+    let e = refused(&old);
+    assert!(e.contains("older cpgwalk") && e.contains("cannot be verified"), "{e}");
+}

@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use cpg_core::qea::{GenerationRecord, Qea, QeaOptions, StopReason, Termination, thread_pool};
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 use crate::episode::EpisodeOptions;
 use crate::error::{Error, Result};
@@ -120,10 +121,19 @@ pub struct OptimizeResult {
     pub reevaluated: Option<CandidateScore>,
 }
 
-const FORMAT: &str = "cpgwalk.optimize/1";
+const FORMAT: &str = "cpgwalk.optimize/2";
+/// The format of the checkpoints of older versions, which have no checksum: refused by name.
+const FORMAT_WITHOUT_CHECKSUM: &str = "cpgwalk.optimize/1";
+/// The checkpoint file's key of the checksum.
+const CHECKSUM_KEY: &str = "sha256";
 
 /// A checkpoint: the QEA state with a description of the objective it was optimizing, so a resume with
 /// a different set-up is refused instead of silently mixing two problems.
+///
+/// The file is this struct as a JSON object plus a `sha256` key: the SHA-256 (64 lowercase hex digits)
+/// of the UTF-8 bytes of the rest of the object written by serde_json as a `serde_json::Value`, compact,
+/// keys sorted, numbers as serde_json writes them (an f64 as the shortest decimal that reads back to it).
+/// A file whose checksum does not match (an edited fitness, a damaged byte) is refused by name.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Checkpoint {
@@ -153,6 +163,15 @@ fn setup_of(objective: &WalkingObjective) -> BTreeMap<String, String> {
     .collect()
 }
 
+/// The checksum of a checkpoint's `value` without its checksum (see [`Checkpoint`]).
+fn checksum(value: &serde_json::Value) -> Result<String> {
+    let text = serde_json::to_string(value).map_err(|e| Error::invalid("checkpoint", "(state)", e.to_string()))?;
+    Ok(Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect())
+}
+
 impl Checkpoint {
     /// The checkpoint of `qea` optimizing `objective`.
     pub fn new(objective: &WalkingObjective, qea: &Qea) -> Self {
@@ -168,23 +187,60 @@ impl Checkpoint {
         &self.qea
     }
 
-    /// As JSON (f64 exact, see `cpg_core::qea`).
+    /// As JSON (f64 exact, see `cpg_core::qea`), with its checksum.
     pub fn to_json(&self) -> Result<String> {
-        serde_json::to_string(self).map_err(|e| Error::invalid("checkpoint", "(state)", e.to_string()))
+        let bad = |e: serde_json::Error| Error::invalid("checkpoint", "(state)", e.to_string());
+        let mut value = serde_json::to_value(self).map_err(bad)?;
+        let sum = checksum(&value)?;
+        value
+            .as_object_mut()
+            .expect("a struct serializes to an object")
+            .insert(CHECKSUM_KEY.to_string(), sum.into());
+        serde_json::to_string(&value).map_err(bad)
     }
 
-    /// From [`Self::to_json`] output; the QEA state is validated.
+    /// From [`Self::to_json`] output: the checksum is verified, then the QEA state validated.
     pub fn from_json(json: &str) -> Result<Self> {
-        let c: Checkpoint =
-            serde_json::from_str(json).map_err(|e| Error::invalid("checkpoint", "(file)", e.to_string()))?;
-        if c.format != FORMAT {
+        let bad = |e: serde_json::Error| Error::invalid("checkpoint", "(file)", e.to_string());
+        let mut value: serde_json::Value = serde_json::from_str(json).map_err(bad)?;
+        let format = value
+            .get("format")
+            .and_then(|f| f.as_str())
+            .unwrap_or("(none)")
+            .to_string();
+        if format == FORMAT_WITHOUT_CHECKSUM {
             return Err(Error::invalid(
                 "checkpoint",
-                format!("{:?}", c.format),
+                format!("{format:?}"),
+                format!(
+                    "written by an older cpgwalk, without the checksum that {FORMAT} checkpoints carry: it cannot \
+                     be verified, start a new run"
+                ),
+            ));
+        }
+        if format != FORMAT {
+            return Err(Error::invalid(
+                "checkpoint",
+                format!("{format:?}"),
                 format!("not a {FORMAT} checkpoint"),
             ));
         }
-        Ok(c)
+        let saved = value.as_object_mut().and_then(|o| o.remove(CHECKSUM_KEY));
+        let Some(saved) = saved.as_ref().and_then(|s| s.as_str()) else {
+            return Err(Error::invalid(
+                "checkpoint",
+                "(sha256)",
+                "missing: the file was modified or damaged",
+            ));
+        };
+        if saved != checksum(&value)? {
+            return Err(Error::invalid(
+                "checkpoint",
+                "(sha256)",
+                "does not match the contents: the file was modified or damaged after it was written",
+            ));
+        }
+        serde_json::from_value(value).map_err(bad)
     }
 
     /// Reads a checkpoint file.
