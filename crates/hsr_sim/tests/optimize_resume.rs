@@ -95,7 +95,10 @@ fn an_edited_damaged_or_old_checkpoint_is_refused() {
     let mut edited = good.clone();
     edited["qea"]["theta"][0] = 0.5.into();
     let e = refused(&edited);
-    assert!(e.contains("`checkpoint` = (sha256)") && e.contains("modified or damaged"), "{e}");
+    assert!(
+        e.contains("`checkpoint` = (sha256)") && e.contains("modified or damaged"),
+        "{e}"
+    );
     let mut missing = good.clone();
     missing.as_object_mut().unwrap().remove("sha256");
     assert!(refused(&missing).contains("missing: the file was modified or damaged"));
