@@ -140,9 +140,7 @@ def test_numerical_failures_name_the_inputs_and_write_numbers_compactly() -> Non
         ("friction", "x", cpgwalk.ParameterTypeError, "friction: expected a real number, got 'x' (str)"),
     ],
 )
-def test_episode_options_are_checked_when_made(
-    field: str, value: Any, specific: type[Exception], message: str
-) -> None:
+def test_episode_options_are_checked_when_made(field: str, value: Any, specific: type[Exception], message: str) -> None:
     with pytest.raises(specific) as excinfo:
         cpgwalk.EpisodeOptions(**{field: value})
     assert str(excinfo.value).startswith(message), excinfo.value
