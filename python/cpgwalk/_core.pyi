@@ -783,6 +783,20 @@ class Model:
     def source(self) -> str:
         """The URDF path, `builtin:hsr9` or `<string>`."""
     @property
+    def fingerprint(self) -> str:
+        """SHA-256 of what the model was loaded from, 64 lowercase hex digits: the same for the same URDF text and
+        servo settings on every machine, build and toolchain (the optimizer's workers check it against the driver's).
+
+        Recipe: SHA-256 of the UTF-8 bytes of the compact JSON ``{"urdf":URDF,"servo":SERVO}`` as serde_json writes
+        it, with URDF the URDF text as loaded (the file's text or the built-in URDF) and SERVO the servo config's
+        parsed values, keys in the order ``kp``, ``kd``, ``armature``, ``damping``, ``friction``, ``torque_model``
+        (``{"type":"constant"}`` or ``{"type":"dc_motor","min_fraction":x}``), ``joints`` (by joint name, each with
+        the same six keys, ``null`` where not overridden); every number is written as the shortest decimal that
+        reads back to the same f64, with a fraction or an exponent (``10`` is ``10.0``). The config's ``_doc`` text
+        and the model's ``source`` are left out, so a copy of the file elsewhere, or a servo JSON spaced or ordered
+        differently, gives the same fingerprint.
+        """
+    @property
     def total_mass(self) -> float:
         """Total mass, kg."""
     @property
@@ -1461,6 +1475,12 @@ def optimize_defaults() -> dict[str, Any]:
 def perturbation_sets() -> dict[str, dict[str, Any]]:
     """The named perturbation sets: name -> the value of each perturbation option (SI units)."""
 
+def check_episode_options(options: dict[str, Any]) -> None:
+    """Converts and checks a dict of episode options as every episode does (`EpisodeOptions.__post_init__` calls
+    it, so a bad value is refused where it is written): a `ParameterTypeError` naming the field for a wrong
+    type, an `InvalidParameterError` naming field and value for one out of range.
+    """
+
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
     `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").
@@ -1623,9 +1643,6 @@ def score_episodes(
     `fitness` (n,), `end_reason` (n strings), `ticks` (n,), `metrics` (n, M) in `Metrics.keys()` order
     and `error` (n, None or the message of an episode that could not be simulated).
     """
-
-def model_fingerprint(model: Model) -> int:
-    """The fingerprint a worker's model must match: everything an episode reads, the source path excluded."""
 
 def _metrics_from_values(values: list[float]) -> Metrics:
     """The `Metrics` of `values` in `Metrics.keys()` order (the unpickler of `Metrics`)."""

@@ -23,9 +23,9 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Vector3};
 
 use crate::clearance::ClearanceTracker;
-use crate::episode::{EarlyStop, EpisodeOptions, Touchdown};
 use crate::error::{Error, Result};
 use crate::model::RobotModel;
+use crate::options::{EarlyStop, EpisodeOptions, Touchdown};
 use crate::params::WalkParams;
 use crate::rollout::{EndReason, Metrics, StepEvent};
 use crate::sole::{SoleForces, SolePressure};
@@ -165,7 +165,7 @@ impl EpisodeJudge {
             yaw0,
             fwd: Vector3::new(yaw0.cos(), yaw0.sin(), 0.0),
             left: Vector3::new(-yaw0.sin(), yaw0.cos(), 0.0),
-            pressure: SolePressure::new(sp, sp.world.dt, seed),
+            pressure: sp.sole_pressure(sp.world.dt, seed),
             feet: [FootState {
                 loaded: true,
                 unloaded_since: 0.0,

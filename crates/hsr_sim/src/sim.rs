@@ -24,8 +24,11 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
-use crate::model::RobotModel;
+use crate::model::{LEG_JOINT_NAMES, RobotModel};
+use cpg_core::error::fmt_num;
+
 use crate::random::Random;
+pub use crate::sole::Fsr;
 use crate::sole::{SoleForces, SolePressure};
 use crate::terrain::Terrain;
 use crate::world::{World, WorldParams};
@@ -58,64 +61,6 @@ pub struct SimParams {
     pub kp_spread: f64,
     /// Spread of the servo strengths: servo k's torque limit is scaled by a uniform draw in [1 - s, 1 + s].
     pub strength_spread: f64,
-}
-
-/// The sole sensors' response: a first-order response, then saturation (module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fsr {
-    /// Time constant, s (0 = the contact force itself).
-    pub time_constant: f64,
-    /// Largest reading, N (0 = none: JSON, where the settings of a run are kept, has no infinity).
-    pub saturation: f64,
-}
-
-impl Fsr {
-    /// The ideal sensor: the mean contact force over the control period.
-    pub const IDEAL: Fsr = Fsr {
-        time_constant: 0.0,
-        saturation: 0.0,
-    };
-
-    /// Checks both fields.
-    pub fn validate(&self) -> Result<()> {
-        ensure_non_negative("fsr_time_constant", self.time_constant)?;
-        if self.time_constant > 1.0 {
-            return Err(Error::invalid(
-                "fsr_time_constant",
-                self.time_constant,
-                "must be at most 1 s",
-            ));
-        }
-        ensure_non_negative("fsr_saturation", self.saturation)?;
-        Ok(())
-    }
-
-    /// The saturation as a bound (infinite for none).
-    pub fn bound(&self) -> f64 {
-        if self.saturation > 0.0 {
-            self.saturation
-        } else {
-            f64::INFINITY
-        }
-    }
-}
-
-impl Default for Fsr {
-    /// A 10 ms first-order response saturating at 30 N.
-    ///
-    /// Why: the rigid contact of the ideal sensor reads up to 51 N on one sphere in the tick of a `walk`
-    /// touchdown (seed 1), more than the robot's 37.8 N weight, where MuJoCo's soft contact (its default
-    /// 20 ms contact time constant) peaks at 25 N on the same robot. A sole pad and an FSR's conditioning
-    /// filter respond in milliseconds, not within one 1 ms physics step: with 10 ms the same touchdown
-    /// peaks at 23 N, the standing readings are unchanged (a constant passes a first-order filter), and the
-    /// `walk` preset's 15 steps and speed stay within 3 % of the ideal sensor's. 30 N is the range of a
-    /// sensor sized for this robot (80 % of its weight on one corner); it binds only at impacts.
-    fn default() -> Self {
-        Fsr {
-            time_constant: 0.010,
-            saturation: 30.0,
-        }
-    }
 }
 
 impl Default for SimParams {
@@ -215,6 +160,19 @@ impl SimParams {
     pub fn delay_ticks(&self) -> usize {
         (self.sensor_delay / self.control_period).round() as usize
     }
+
+    /// The sole sensors these parameters describe (FSR, noise, dropout, delay) at physics step `dt` s, their
+    /// random streams drawn from `seed`.
+    pub fn sole_pressure(&self, dt: f64, seed: u64) -> SolePressure {
+        SolePressure::new(
+            self.fsr,
+            self.sensor_noise,
+            self.sensor_dropout,
+            self.delay_ticks(),
+            dt,
+            seed,
+        )
+    }
 }
 
 /// The torso pose a simulation starts in: upright above the origin with its hip centre `stand_height` m
@@ -275,7 +233,7 @@ impl Simulation {
     pub fn new(model: Arc<RobotModel>, params: SimParams) -> Result<Self> {
         let substeps = params.validate()?;
         let (world, drawn) = Self::build(&model, &params, 0)?;
-        let sensors = SolePressure::new(&params, world.dt(), 0);
+        let sensors = params.sole_pressure(world.dt(), 0);
         Ok(Simulation {
             model,
             params,
@@ -332,7 +290,7 @@ impl Simulation {
         (self.world, self.drawn) = Self::build(&self.model, &self.params, seed)?;
         // The first step starts the FSR response at the contact force of its first physics step (the robot
         // has stood still before t = 0, so a filtered reading does not report the feet lifting off).
-        self.sensors = SolePressure::new(&self.params, self.world.dt(), seed);
+        self.sensors = self.params.sole_pressure(self.world.dt(), seed);
         self.ticks = 0;
         Ok(())
     }
@@ -387,11 +345,36 @@ impl Simulation {
         let (_, finite) = self.world.health();
         if !finite {
             return Err(Error::Core(cpg_core::Error::Numerical(format!(
-                "the physics state is not finite at t = {:.4} s",
-                self.time()
+                "the physics state is not finite at t = {:.4} s: {} (a push, servo gain or payload too large for \
+                 the physics step dt = {} s)",
+                self.time(),
+                self.non_finite_state(),
+                fmt_num(self.params.world.dt)
             ))));
         }
         Ok(())
+    }
+
+    /// The first state of the robot that is not finite, named: a joint's angle or speed, the torso's
+    /// position or velocity, else a body rapier quarantined.
+    fn non_finite_state(&self) -> String {
+        let (q, qd) = (self.world.joint_angles(), self.world.joint_velocities());
+        for (k, name) in LEG_JOINT_NAMES.iter().enumerate() {
+            for (what, x) in [("angle", q[k]), ("speed", qd[k])] {
+                if !x.is_finite() {
+                    return format!("joint `{name}` {what} = {}", fmt_num(x));
+                }
+            }
+        }
+        let p = self.world.root_pose().translation.vector;
+        let (v, w) = self.world.root_velocity();
+        for (what, x) in [("position", p), ("velocity", v), ("angular velocity", w)] {
+            if !x.iter().all(|c| c.is_finite()) {
+                let xs: Vec<String> = x.iter().map(|&c| fmt_num(c)).collect();
+                return format!("torso {what} = [{}]", xs.join(", "));
+            }
+        }
+        "a body the physics engine quarantined".to_string()
     }
 
     /// The observation now (sole forces of the last control period).

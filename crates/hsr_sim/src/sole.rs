@@ -3,7 +3,7 @@
 //! episode judge of [`crate::judge`], which the MuJoCo twin feeds).
 //!
 //! Each sole sensor is a force sensing resistor read once per control period. Its reading is built in
-//! this order, each stage a field of [`SimParams`]:
+//! this order, each stage a field of [`SimParams`](crate::sim::SimParams):
 //! 1. the contact's normal force at every physics step (the engine's: in rapier the sum of the sensor's
 //!    contact impulses / dt);
 //! 2. a first-order response with time constant `fsr_time_constant` (backward Euler at the physics dt):
@@ -24,8 +24,66 @@
 
 use std::collections::VecDeque;
 
+use crate::error::{Error, Result, ensure_non_negative};
 use crate::random::Random;
-use crate::sim::{Fsr, SimParams};
+
+/// The sole sensors' response: a first-order response, then saturation (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fsr {
+    /// Time constant, s (0 = the contact force itself).
+    pub time_constant: f64,
+    /// Largest reading, N (0 = none: JSON, where the settings of a run are kept, has no infinity).
+    pub saturation: f64,
+}
+
+impl Fsr {
+    /// The ideal sensor: the mean contact force over the control period.
+    pub const IDEAL: Fsr = Fsr {
+        time_constant: 0.0,
+        saturation: 0.0,
+    };
+
+    /// Checks both fields.
+    pub fn validate(&self) -> Result<()> {
+        ensure_non_negative("fsr_time_constant", self.time_constant)?;
+        if self.time_constant > 1.0 {
+            return Err(Error::invalid(
+                "fsr_time_constant",
+                self.time_constant,
+                "must be at most 1 s",
+            ));
+        }
+        ensure_non_negative("fsr_saturation", self.saturation)?;
+        Ok(())
+    }
+
+    /// The saturation as a bound (infinite for none).
+    pub fn bound(&self) -> f64 {
+        if self.saturation > 0.0 {
+            self.saturation
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+impl Default for Fsr {
+    /// A 10 ms first-order response saturating at 30 N.
+    ///
+    /// Why: the rigid contact of the ideal sensor reads up to 51 N on one sphere in the tick of a `walk`
+    /// touchdown (seed 1), more than the robot's 37.8 N weight, where MuJoCo's soft contact (its default
+    /// 20 ms contact time constant) peaks at 25 N on the same robot. A sole pad and an FSR's conditioning
+    /// filter respond in milliseconds, not within one 1 ms physics step: with 10 ms the same touchdown
+    /// peaks at 23 N, the standing readings are unchanged (a constant passes a first-order filter), and the
+    /// `walk` preset's 15 steps and speed stay within 3 % of the ideal sensor's. 30 N is the range of a
+    /// sensor sized for this robot (80 % of its weight on one corner); it binds only at impacts.
+    fn default() -> Self {
+        Fsr {
+            time_constant: 0.010,
+            saturation: 30.0,
+        }
+    }
+}
 
 /// The eight sole sensors' forces, N, `[foot][corner]`.
 pub type SoleForces = [[f64; 4]; 2];
@@ -50,17 +108,17 @@ pub struct SolePressure {
 }
 
 impl SolePressure {
-    /// The sensors of `params` (its FSR, noise, dropout and delay) at physics step `dt` s, their random
-    /// streams drawn from `seed`; the reading is 0 N until the first period is read.
-    pub fn new(params: &SimParams, dt: f64, seed: u64) -> Self {
-        let fsr: Fsr = params.fsr;
+    /// The sensors with response `fsr`, Gaussian noise of `sensor_noise` N, dropout probability
+    /// `sensor_dropout` per sensor and tick and a delay of `delay_ticks` control periods, at physics step
+    /// `dt` s, their random streams drawn from `seed`; the reading is 0 N until the first period is read.
+    pub fn new(fsr: Fsr, sensor_noise: f64, sensor_dropout: f64, delay_ticks: usize, dt: f64, seed: u64) -> Self {
         SolePressure {
             // Backward Euler of tau y' = f - y: y += a (f - y) (a = 1: y = f).
             gain: dt / (fsr.time_constant + dt),
             cap: fsr.bound(),
-            sigma: params.sensor_noise,
-            p_drop: params.sensor_dropout,
-            delay: params.delay_ticks(),
+            sigma: sensor_noise,
+            p_drop: sensor_dropout,
+            delay: delay_ticks,
             noise: Random::new(seed, 1),
             dropout: Random::new(seed, 7),
             response: None,

@@ -14,6 +14,7 @@ mod generator;
 mod ik;
 mod judge;
 mod model;
+mod objective;
 mod optimize;
 mod options;
 mod oscillator;

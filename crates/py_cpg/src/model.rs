@@ -186,6 +186,22 @@ impl PyModel {
         self.inner.source.clone()
     }
 
+    /// SHA-256 of what the model was loaded from, 64 lowercase hex digits: the same for the same URDF text and
+    /// servo settings on every machine, build and toolchain (the optimizer's workers check it against the driver's).
+    ///
+    /// Recipe: SHA-256 of the UTF-8 bytes of the compact JSON ``{"urdf":URDF,"servo":SERVO}`` as serde_json writes
+    /// it, with URDF the URDF text as loaded (the file's text or the built-in URDF) and SERVO the servo config's
+    /// parsed values, keys in the order ``kp``, ``kd``, ``armature``, ``damping``, ``friction``, ``torque_model``
+    /// (``{"type":"constant"}`` or ``{"type":"dc_motor","min_fraction":x}``), ``joints`` (by joint name, each with
+    /// the same six keys, ``null`` where not overridden); every number is written as the shortest decimal that
+    /// reads back to the same f64, with a fraction or an exponent (``10`` is ``10.0``). The config's ``_doc`` text
+    /// and the model's ``source`` are left out, so a copy of the file elsewhere, or a servo JSON spaced or ordered
+    /// differently, gives the same fingerprint.
+    #[getter]
+    fn fingerprint(&self) -> String {
+        self.inner.fingerprint.clone()
+    }
+
     /// Total mass, kg.
     #[getter]
     fn total_mass(&self) -> f64 {
