@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import re
+import sys
 import threading
-import time
 from typing import Any
 
 import numpy as np
@@ -159,23 +159,44 @@ def test_unreachable_targets_raise_naming_side_and_row() -> None:
 
 
 def test_large_batches_release_the_gil() -> None:
-    n = 400_000
-    targets = np.tile([0.01, 0.035, -0.2], (n, 1))
-    window: list[float] = []
+    """While a batch solve runs, another Python thread can run: the solve releases the GIL.
+
+    The check does not depend on speed. The switch interval is raised far beyond the test's length, so the
+    interpreter never forces a thread off the GIL: a thread waiting for it gets it only when the holder gives
+    it up by itself. The worker sets ``inside`` just before ``leg_ik`` and clears it right after, and nothing
+    in between gives the GIL up but the solve releasing it (``leg_ik`` is the Rust function itself, and the
+    targets are already a C-contiguous float64 array, so no NumPy copy runs). So the main thread, woken once
+    the worker has started a solve, runs Python while ``inside`` holds only if the solve released the GIL; were
+    the GIL held for the whole call, the main thread would run only after the worker had cleared ``inside``
+    and ended. The worker repeats the solve until the main thread has looked (at most 10 times), so a slow
+    scheduler costs repetitions, not a failure. (Checked against stand-ins: a pure-Python loop in place of
+    ``leg_ik`` fails, ``time.sleep`` passes.)
+    """
+    targets = np.tile([0.01, 0.035, -0.2], (400_000, 1))
+    started, looked = threading.Event(), threading.Event()
+    inside = [False]
 
     def work() -> None:
-        window.append(time.perf_counter())
-        leg_ik(targets, "left")
-        window.append(time.perf_counter())
+        for _ in range(10):
+            inside[0] = True
+            started.set()
+            leg_ik(targets, "left")
+            inside[0] = False
+            if looked.is_set():
+                return
 
-    ticks: list[float] = []
-    worker = threading.Thread(target=work)
-    worker.start()
-    while worker.is_alive():
-        ticks.append(time.perf_counter())
-    worker.join()
-    inside = sum(window[0] < t < window[1] for t in ticks)
-    assert inside > 10, f"main thread ran {inside} times during the {window[1] - window[0]:.3f} s solve"
+    switch = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=work)
+        worker.start()
+        assert started.wait(timeout=300)  # only guards against a hang
+        ran_inside = inside[0]  # the main thread runs Python here: is the worker inside a solve?
+        looked.set()
+        worker.join()
+    finally:
+        sys.setswitchinterval(switch)
+    assert ran_inside, "the main thread ran Python only after the worker's solves had ended: the GIL was held"
 
 
 BAD_CALLS: list[tuple[str, Any, type[Exception], str]] = [
