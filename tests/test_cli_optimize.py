@@ -120,34 +120,72 @@ def test_reevaluate_reports_the_result_on_fresh_episodes(tmp_path: Path, capsys:
     assert f"fall rate {best['reevaluation']['fall_rate']:.2f}" in line
 
 
-def test_a_run_killed_at_any_moment_resumes_to_the_same_result(tmp_path: Path) -> None:
-    """SIGKILL at several moments (within generations, and possibly while a checkpoint is written): the
-    checkpoint left is always whole, and resuming from it ends at the uninterrupted run's best.json."""
+def _kill_after_progress_line(cmd: list[str], done: int) -> list[str]:
+    """Runs ``cmd`` (a ``cpgwalk optimize`` with its progress display on a pipe: one ``gen N/G`` line per
+    generation, written after that generation's checkpoint) and SIGKILLs it right after the line of
+    generation ``done``, while it simulates the next one; returns the progress lines it printed."""
     import os
+    import queue
     import signal
-    import time
+    import threading
 
-    args = ["optimize", "--generations", "6", "--population", "4", *SHORT, "--quiet", "--rescore-top", "0"]
-    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lines: queue.Queue[str | None] = queue.Queue()
+
+    def read() -> None:
+        assert proc.stderr is not None
+        for line in proc.stderr:
+            lines.put(line)
+        lines.put(None)
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    seen: list[str] = []
+    try:
+        while True:
+            line = lines.get(timeout=300)  # only guards against a hang
+            assert line is not None, f"the run ended before generation {done}: {seen}"
+            if line.startswith("gen "):
+                seen.append(line.strip())
+                if line.startswith(f"gen {done}/"):
+                    break
+        os.kill(proc.pid, signal.SIGKILL)
+        assert proc.wait(timeout=300) == -signal.SIGKILL  # the kill found it running
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        reader.join(timeout=300)  # the pipe ends with the process
+        assert proc.stderr is not None
+        proc.stderr.close()
+    return seen
+
+
+def test_a_run_killed_mid_generation_resumes_to_the_same_result(tmp_path: Path) -> None:
+    """SIGKILL in three generations of a run (a fresh run in its third, then each resumed run in the second
+    it simulates): the checkpoint left is always whole and holds at least the generations shown, the resumed
+    run continues from it, and resuming ends at the uninterrupted run's best.json. Each kill follows the run's
+    own progress line, not a clock, so a loaded machine can only slow the test down."""
+    args = ["optimize", "--generations", "6", "--population", "4", *SHORT, "--rescore-top", "0"]
+    assert main([*args, "--quiet", "--out", str(tmp_path / "a")]) == 0
     out = tmp_path / "b"
     cp = out / "checkpoint.json"
     cmd = [sys.executable, "-m", "cpgwalk", *args, "--out", str(out)]
-    kills = 0
-    for delay in (2.0, 2.6, 3.2, None):
-        resume = ["--resume", str(cp)] if cp.exists() else ["--force"]
-        proc = subprocess.Popen([*cmd, *resume], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        if delay is None:
-            assert proc.wait(timeout=300) == 0
-            break
-        time.sleep(delay)
-        if proc.poll() is None:
-            os.kill(proc.pid, signal.SIGKILL)
-            proc.wait()
-            kills += 1
-        if cp.exists():
-            json.loads(cp.read_text())  # never half written
-        assert not (out / "best.json").exists() or json.loads((out / "best.json").read_text())
-    assert kills >= 1
+
+    def checkpointed() -> int:
+        return int(json.loads(cp.read_text())["qea"]["generation"])  # also: the file is whole JSON
+
+    seen = _kill_after_progress_line([*cmd, "--force"], 2)
+    assert [x.split(" |")[0] for x in seen] == ["gen 1/6", "gen 2/6"]
+    for _ in range(2):
+        done = checkpointed()
+        assert 2 <= done < 5, f"checkpoint at generation {done}"  # a generation to kill in is left
+        seen = _kill_after_progress_line([*cmd, "--resume", str(cp)], done + 1)
+        assert [x.split(" |")[0] for x in seen] == [f"gen {done + 1}/6"]  # continued from the checkpoint
+        assert checkpointed() >= done + 1
+        assert not (out / "best.json").exists()
+    finished = subprocess.run([*cmd, "--quiet", "--resume", str(cp)], capture_output=True, text=True, timeout=300)
+    assert finished.returncode == 0, finished.stderr
     a, b = (json.loads((tmp_path / d / "best.json").read_text()) for d in "ab")
     # What this process simulated (search_stats) counts from the last resume; everything else is the run's.
     a.pop("search_stats"), b.pop("search_stats")
