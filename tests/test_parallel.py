@@ -5,10 +5,10 @@ resumed on another backend; a worker that cannot load the model fails the run at
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import shutil
 import signal
-import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
@@ -88,18 +88,43 @@ def test_ray_actors_give_the_threads_result(on_threads, local_ray, actors):
     same_result(on_threads, r)
 
 
+def _dying_in(pid: int, fn):
+    """``fn``, except that in the process ``pid`` it SIGKILLs that process first (sent to the actors by value)."""
+
+    def call(*args):
+        if os.getpid() == pid:
+            os.kill(pid, signal.SIGKILL)
+        return fn(*args)
+
+    return call
+
+
+class ActorDiesInNextGeneration(parallel.RayEvaluator):
+    """Ray actors of which actor 0, once :meth:`arm` is called, is SIGKILLed by its first sub-batch of the
+    next batch: it dies while it holds that generation's episodes, whatever the machine's speed."""
+
+    victim: int | None = None
+
+    def arm(self) -> int:
+        self.victim = self.pids()[0]
+        return self.victim
+
+    def map(self, fn, calls, source):
+        if self.victim is not None:
+            fn, self.victim = _dying_in(self.victim, fn), None
+        return super().map(fn, calls, source)
+
+
 def test_an_actor_killed_mid_generation_has_its_episodes_rerun(on_threads, local_ray):
-    with parallel.RayEvaluator(num_actors=2) as ev:
+    with ActorDiesInNextGeneration(num_actors=2) as ev:
         killed: list[int] = []
 
-        def kill_soon(record) -> None:
-            # After generation 1 is told, generation 2 starts at once: kill actor 0 while it simulates.
+        def kill_in_generation_2(record) -> None:
+            # Generation 1 is told: actor 0 dies in its first sub-batch of generation 2.
             if record.generation == 1 and not killed:
-                pid = ev.pids()[0]
-                killed.append(pid)
-                threading.Timer(0.3, os.kill, (pid, signal.SIGKILL)).start()
+                killed.append(ev.arm())
 
-        r = cpgwalk.optimize(executor=ev, progress=kill_soon, **RUN)
+        r = cpgwalk.optimize(executor=ev, progress=kill_in_generation_2, **RUN)
         assert killed and ev.retries >= 1
         assert killed[0] not in ev.pids()  # replaced by a fresh actor
     same_result(on_threads, r)
@@ -214,8 +239,6 @@ def test_an_experiment_gives_the_same_rows_on_ray(tmp_path, local_ray):
 
 
 def test_cli_optimize_on_ray_writes_the_threads_result(tmp_path, local_ray, capsys):
-    import json
-
     from cpgwalk.cli import main
 
     args = ["optimize", "--generations", "2", "--population", "3", "--steps", "3", "--max-time", "3", "--quiet"]
@@ -239,25 +262,37 @@ def test_actors_that_cannot_be_placed_fail_instead_of_hanging(local_ray):
         cpgwalk.optimize(executor=ev, **RUN)
 
 
+class CtrlCOnFirstResult(ProcessPoolExecutor):
+    """A process pool that, once armed, sends this process SIGINT (Ctrl-C) when the first sub-batch submitted
+    after that has been simulated: the driver is then inside that batch, submitting or waiting for the rest."""
+
+    armed = False
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = super().submit(fn, *args, **kwargs)
+        if self.armed:
+            self.armed = False
+            future.add_done_callback(lambda _: os.kill(os.getpid(), signal.SIGINT))
+        return future
+
+
 def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_path, on_threads, python_ctrl_c):
     cp = tmp_path / "checkpoint.json"
     run = RUN | {"generations": 4}
     full = cpgwalk.optimize(threads=2, **run)
 
-    def interrupt(record) -> None:
-        # Ctrl-C while the workers simulate generation 2: the driver waits in Python then.
-        if record.generation == 1:
-            threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
+    # Ctrl-C once the workers have simulated the first sub-batch of generation 2 (the run's own progress,
+    # not a timer): the driver waits for the others in Python and raises KeyboardInterrupt there; the
+    # checkpoint holds generation 1, and resuming from it gives the uninterrupted result.
+    with CtrlCOnFirstResult(2) as pool:
 
-    # A Ctrl-C that lands while the workers simulate raises KeyboardInterrupt; one that lands between
-    # generations stops the run cleanly (stop_reason "stopped"). Either way the checkpoint resumes.
-    with ProcessPoolExecutor(2) as pool:
-        try:
-            stopped = cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt, **run)
-        except KeyboardInterrupt:
-            pass
-        else:
-            assert stopped.stop_reason == "stopped"
+        def interrupt_in_generation_2(record) -> None:
+            if record.generation == 1:
+                pool.armed = True
+
+        with pytest.raises(KeyboardInterrupt):
+            cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt_in_generation_2, **run)
+    assert json.loads(cp.read_text())["qea"]["generation"] == 2
     with ProcessPoolExecutor(2) as pool:
         resumed = cpgwalk.optimize(executor=pool, resume=cp, **run)
     same_result(full, resumed)
