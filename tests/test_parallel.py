@@ -9,7 +9,6 @@ import json
 import os
 import shutil
 import signal
-import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
 
@@ -142,12 +141,13 @@ def _orphan_model(tmp_path: Path) -> cpgwalk.Model:
 
 def test_a_worker_that_cannot_load_the_model_fails_the_run_at_once(tmp_path, local_ray):
     model = _orphan_model(tmp_path)
-    t0 = time.perf_counter()
     with parallel.RayEvaluator(num_actors=2) as ev, pytest.raises(MissingFileError, match=r"hsr9\.urdf"):
         cpgwalk.optimize(model=model, executor=ev, **RUN)
+    assert (ev.tasks, ev.retries) == (0, 0)  # at once: the first actor's load failed, no episode was sent
     with ProcessPoolExecutor(2) as pool, pytest.raises(MissingFileError, match=r"hsr9\.urdf"):
-        cpgwalk.optimize(model=model, executor=pool, **RUN)
-    assert time.perf_counter() - t0 < 60.0  # at once: no retries, no hang
+        on_pool = parallel.ExecutorEvaluator(pool)
+        cpgwalk.optimize(model=model, executor=on_pool, **RUN)
+    assert 0 < on_pool.tasks <= RUN["population"] * RUN["episodes_per_candidate"]  # at once: in generation 0
 
 
 def test_a_model_from_text_is_refused_by_workers():
