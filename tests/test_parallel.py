@@ -282,8 +282,9 @@ def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_p
     full = cpgwalk.optimize(threads=2, **run)
 
     # Ctrl-C once the workers have simulated the first sub-batch of generation 2 (the run's own progress,
-    # not a timer): the driver waits for the others in Python and raises KeyboardInterrupt there; the
-    # checkpoint holds generation 1, and resuming from it gives the uninterrupted result.
+    # not a timer): the driver, inside that generation's batch (submitting or waiting for the rest in
+    # Python), raises KeyboardInterrupt; the checkpoint holds generations 0 and 1, and resuming from it gives
+    # the uninterrupted result.
     with CtrlCOnFirstResult(2) as pool:
 
         def interrupt_in_generation_2(record) -> None:
