@@ -149,3 +149,12 @@ def test_episode_options_are_checked_when_made(field: str, value: Any, specific:
         cpgwalk.walk("walk", steps=2, max_time=1.0, options=cpgwalk.EpisodeOptions(**{field: value}))
     with pytest.raises(specific):
         dataclasses.replace(cpgwalk.EpisodeOptions(), **{field: value})
+
+
+@pytest.mark.parametrize(("field", "value", "text"), [("max_time", 1e300, "1e300"), ("dt", 1e-300, "1e-300")])
+def test_huge_and_tiny_values_are_named_compactly(field: str, value: float, text: str) -> None:
+    # Rust writes 1e300 with 301 digits; every invalid-parameter message writes it as 1e300.
+    with pytest.raises(cpgwalk.InvalidParameterError) as err:
+        cpgwalk.EpisodeOptions(**{field: value})
+    message = str(err.value)
+    assert f"`{field}` = {text}:" in message and len(message) < 200, message

@@ -42,11 +42,18 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
-    /// An [`Error::InvalidParameter`] for `name` = `value`.
+    /// An [`Error::InvalidParameter`] for `name` = `value`. A number longer than any integer's 20 digits
+    /// and sign (Rust's `Display` gives `1e300` 301 digits) is written as [`fmt_num`] writes it, whatever the
+    /// caller passed; integers, short numbers and text stay as given.
     pub fn invalid(name: impl Into<String>, value: impl Display, reason: impl Into<String>) -> Self {
+        let text = value.to_string();
+        let value = match text.parse::<f64>() {
+            Ok(x) if text.len() > 21 => fmt_num(x),
+            _ => text,
+        };
         Error::InvalidParameter {
             name: name.into(),
-            value: value.to_string(),
+            value,
             reason: reason.into(),
         }
     }
@@ -123,6 +130,33 @@ mod tests {
         assert!(e.to_string().contains("`feed[1]` = NaN"));
         assert!(ensure_non_negative("x", 0.0).is_ok());
         assert!(ensure_finite("x", f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn every_invalid_parameter_writes_its_number_compactly() {
+        let e = Error::invalid("kx", 1e300, "must be at most 1e6");
+        assert_eq!(e.to_string(), "invalid parameter `kx` = 1e300: must be at most 1e6");
+        let e = Error::invalid("dt", 1e-300_f64, "too small");
+        assert_eq!(e.to_string(), "invalid parameter `dt` = 1e-300: too small");
+        // Integers (a u64 seed), short numbers and text stay as given.
+        assert!(
+            Error::invalid("steps", 12_u32, "r")
+                .to_string()
+                .contains("`steps` = 12:")
+        );
+        assert!(
+            Error::invalid("seed", u64::MAX, "r")
+                .to_string()
+                .contains("= 18446744073709551615:")
+        );
+        assert!(Error::invalid("x", 0.125, "r").to_string().contains("= 0.125:"));
+        assert!(
+            Error::invalid("profile", "slow", "r")
+                .to_string()
+                .contains("`profile` = slow:")
+        );
+        let path = "a/very/long/path/to/a/file.json";
+        assert!(Error::invalid("model", path, "r").to_string().contains(path));
     }
 
     #[test]
