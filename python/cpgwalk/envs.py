@@ -42,6 +42,7 @@ to seed + i; bit-identical to N single environments with those seeds.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 from typing import Any, ClassVar
@@ -121,12 +122,11 @@ def _core_kwargs(
     options: dict[str, Any],
 ) -> dict[str, Any]:
     """The arguments of the Rust cores: episode options from :class:`EpisodeOptions` keyword arguments."""
-    try:
-        opts = EpisodeOptions(max_time=max_time, steps=steps or 100_000, record_links=record_links, **options)
-    except TypeError:
-        raise ParameterTypeError(
-            f"unknown environment option(s) {sorted(options)}: the options are the EpisodeOptions fields"
-        ) from None
+    unknown = sorted(set(options) - {f.name for f in dataclasses.fields(EpisodeOptions)})
+    if unknown:
+        raise ParameterTypeError(f"unknown environment option(s) {unknown}: the options are the EpisodeOptions fields")
+    # A known option with a bad value raises the core's error, which names it.
+    opts = EpisodeOptions(max_time=max_time, steps=steps or 100_000, record_links=record_links, **options)
     return {
         "kind": kind,
         "params": _params(params),

@@ -218,16 +218,22 @@ def test_settings_resolve_like_the_core_and_refuse_what_mujoco_cannot_do() -> No
         (cpgwalk.EpisodeOptions(payload=0.2), "payload"),
         (cpgwalk.EpisodeOptions(pushes=((1.0, 0.1, (1.0, 0.0, 0.0)),)), "pushes"),
         (cpgwalk.EpisodeOptions(early_stop=True), "early_stop"),
-        (cpgwalk.EpisodeOptions(perturbations="windy"), "perturbations"),
-        (cpgwalk.EpisodeOptions(physics="exact"), "physics"),
-        (cpgwalk.EpisodeOptions(dt=0.003), "control_period"),
-        (cpgwalk.EpisodeOptions(fall_height=1.5), "fall_height"),
-        (cpgwalk.EpisodeOptions(touchdown_on=0.05), "touchdown_off"),
-        (cpgwalk.EpisodeOptions(sensor_noise=-1.0), "sensor_noise"),
     ]
     for options, match in bad:
         with pytest.raises(cpgwalk.InvalidParameterError, match=match):
             settings_of(options)
+    # Values out of range never reach the MuJoCo loop: the core refuses them when the options are made.
+    invalid = [
+        ({"perturbations": "windy"}, "perturbations"),
+        ({"physics": "exact"}, "physics"),
+        ({"dt": 0.003}, "control_period"),
+        ({"fall_height": 1.5}, "fall_height"),
+        ({"touchdown_on": 0.05}, "touchdown_off"),
+        ({"sensor_noise": -1.0}, "sensor_noise"),
+    ]
+    for fields, match in invalid:
+        with pytest.raises(cpgwalk.InvalidParameterError, match=match):
+            cpgwalk.EpisodeOptions(**fields)
     with pytest.raises(cpgwalk.InvalidParameterError, match="steps"):
         settings_of(None, steps=0)
     with pytest.raises(cpgwalk.InvalidParameterError, match="max_time"):
