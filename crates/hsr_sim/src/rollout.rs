@@ -62,118 +62,132 @@ pub struct StepEvent {
     pub position: [f64; 3],
 }
 
-/// Scalar results of an episode (all finite, also after a numerical failure).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Metrics {
+/// Declares [`Metrics`] once: its fields, their Python names and their order. [`Metrics::NAMES`],
+/// [`Metrics::values`], [`Metrics::from_values`] and [`Metric`] follow from this one list.
+macro_rules! metrics {
+    ($($(#[$doc:meta])* $field:ident: $ty:ty = $name:literal,)*) => {
+        /// Scalar results of an episode (all finite, also after a numerical failure).
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct Metrics {
+            $($(#[$doc])* pub $field: $ty,)*
+        }
+
+        /// The position of each metric in [`Metrics::NAMES`] and [`Metrics::values`] (`Metric::t1 as
+        /// usize`), for records that hold the values as an array.
+        #[allow(non_camel_case_types)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Metric {
+            $($(#[$doc])* $field,)*
+        }
+
+        impl Metrics {
+            /// The metric names, in the order of [`Metrics::values`]: the keys of the Python `Metrics`
+            /// record and of every JSON file that holds metrics.
+            pub const NAMES: [&'static str; Self::LEN] = [$($name,)*];
+
+            /// The values in [`Metrics::NAMES`] order (counts as exact floats).
+            pub fn values(&self) -> [f64; Self::LEN] {
+                [$(MetricValue::to_f64(self.$field),)*]
+            }
+
+            /// The metrics of [`Self::values`] (episodes scored elsewhere and sent back). Errors name the
+            /// first count that is not a non-negative integer.
+            pub fn from_values(v: &[f64; Self::LEN]) -> crate::Result<Self> {
+                let mut named = Self::NAMES.iter().zip(v);
+                let mut next = || named.next().expect("NAMES and values have LEN entries");
+                Ok(Metrics {
+                    $($field: {
+                        let (name, x) = next();
+                        MetricValue::from_f64(name, *x)?
+                    },)*
+                })
+            }
+        }
+    };
+}
+
+/// How a metric's field converts to and from the float in [`Metrics::values`].
+trait MetricValue: Sized {
+    fn to_f64(self) -> f64;
+    fn from_f64(name: &str, x: f64) -> crate::Result<Self>;
+}
+
+impl MetricValue for f64 {
+    fn to_f64(self) -> f64 {
+        self
+    }
+    fn from_f64(_: &str, x: f64) -> crate::Result<Self> {
+        Ok(x)
+    }
+}
+
+/// A count: exact as a float below 2^53; from a float only a non-negative integer.
+fn count<T: TryFrom<u64>>(name: &str, x: f64) -> crate::Result<T> {
+    let bad = || crate::Error::invalid(name, x, "must be a non-negative integer");
+    if !(x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53)) {
+        return Err(bad());
+    }
+    T::try_from(x as u64).map_err(|_| bad())
+}
+
+impl MetricValue for u32 {
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+    fn from_f64(name: &str, x: f64) -> crate::Result<Self> {
+        count(name, x)
+    }
+}
+
+impl MetricValue for u64 {
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    fn from_f64(name: &str, x: f64) -> crate::Result<Self> {
+        count(name, x)
+    }
+}
+
+metrics! {
     /// Steps counted, min(n, target): touchdowns of the swing foot.
-    pub steps: u32,
+    steps: u32 = "steps",
     /// T1: walking time, from the end of the standing phase to the end of the episode, s.
-    pub t1: f64,
+    t1: f64 = "T1",
     /// d: forward distance of the hip centre along the initial heading, from the start to the end, m.
-    pub distance: f64,
+    distance: f64 = "distance",
     /// T1 / d, s/m, with d floored at 1 cm/s times T1 (the fitness convention; d <= 0 gives 100 s/m).
-    pub t1_over_d: f64,
+    t1_over_d: f64 = "T1_over_d",
     /// d / T1, m/s (0 if T1 = 0).
-    pub mean_speed: f64,
+    mean_speed: f64 = "mean_speed",
     /// Sum over the walking ticks of |Perr|, the hip centre's lateral offset from the walking line, m.
-    pub perr_sum: f64,
+    perr_sum: f64 = "perr_sum",
     /// Largest |Perr| over the episode, m.
-    pub perr_max: f64,
+    perr_max: f64 = "perr_max",
     /// Change of the torso's heading (yaw) from the start to the end, rad, in (-pi, pi].
-    pub heading_drift: f64,
+    heading_drift: f64 = "heading_drift",
     /// 2 stride / period of the pattern, open loop, m/s (see `WalkParams::commanded_gait`).
-    pub commanded_speed: f64,
+    commanded_speed: f64 = "commanded_speed",
     /// mean_speed / commanded_speed (0 if the pattern commands no motion).
-    pub speed_ratio: f64,
+    speed_ratio: f64 = "speed_ratio",
     /// Simulated time at the end, s.
-    pub duration: f64,
+    duration: f64 = "duration",
     /// Ankle targets moved onto the reachable shell by the IK fallback.
-    pub ik_reach_clamps: u64,
+    ik_reach_clamps: u64 = "ik_reach_clamps",
     /// Joint targets clamped into the joint limits.
-    pub ik_limit_clamps: u64,
+    ik_limit_clamps: u64 = "ik_limit_clamps",
     /// Joint-steps (12 joints x physics steps) in which a servo's torque limit may have bound: its
     /// position-loop torque at the start of the step above 0.9 of the limit
     /// ([`crate::world::World::torque_limited_steps`]). Where it is 0 the servos never saturated and
     /// the implicit servo solver of the `fast` profile solved every step as a spring.
-    pub torque_limited_steps: u64,
+    torque_limited_steps: u64 = "torque_limited_steps",
     /// The smallest signed distance between the two feet after the standing phase, m: negative when
     /// they overlap, 0 touching ([`crate::clearance`]).
-    pub foot_clearance_min: f64,
+    foot_clearance_min: f64 = "foot_clearance_min",
 }
 
 impl Metrics {
     /// Number of metrics.
     pub const LEN: usize = 15;
-
-    /// The metric names, in the order of [`Metrics::values`]: the keys of the Python `Metrics` record and
-    /// of every JSON file that holds metrics.
-    pub const NAMES: [&'static str; Self::LEN] = [
-        "steps",
-        "T1",
-        "distance",
-        "T1_over_d",
-        "mean_speed",
-        "perr_sum",
-        "perr_max",
-        "heading_drift",
-        "commanded_speed",
-        "speed_ratio",
-        "duration",
-        "ik_reach_clamps",
-        "ik_limit_clamps",
-        "torque_limited_steps",
-        "foot_clearance_min",
-    ];
-
-    /// The values in [`Metrics::NAMES`] order (counts as exact floats).
-    pub fn values(&self) -> [f64; Self::LEN] {
-        [
-            f64::from(self.steps),
-            self.t1,
-            self.distance,
-            self.t1_over_d,
-            self.mean_speed,
-            self.perr_sum,
-            self.perr_max,
-            self.heading_drift,
-            self.commanded_speed,
-            self.speed_ratio,
-            self.duration,
-            self.ik_reach_clamps as f64,
-            self.ik_limit_clamps as f64,
-            self.torque_limited_steps as f64,
-            self.foot_clearance_min,
-        ]
-    }
-
-    /// The metrics of [`Self::values`] (episodes scored elsewhere and sent back). Errors name the first
-    /// count that is not a non-negative integer.
-    pub fn from_values(v: &[f64; Self::LEN]) -> crate::Result<Self> {
-        fn count<T: TryFrom<u64>>(name: &str, x: f64) -> crate::Result<T> {
-            let bad = || crate::Error::invalid(name, x, "must be a non-negative integer");
-            if !(x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53)) {
-                return Err(bad());
-            }
-            T::try_from(x as u64).map_err(|_| bad())
-        }
-        Ok(Metrics {
-            steps: count("steps", v[0])?,
-            t1: v[1],
-            distance: v[2],
-            t1_over_d: v[3],
-            mean_speed: v[4],
-            perr_sum: v[5],
-            perr_max: v[6],
-            heading_drift: v[7],
-            commanded_speed: v[8],
-            speed_ratio: v[9],
-            duration: v[10],
-            ik_reach_clamps: count("ik_reach_clamps", v[11])?,
-            ik_limit_clamps: count("ik_limit_clamps", v[12])?,
-            torque_limited_steps: count("torque_limited_steps", v[13])?,
-            foot_clearance_min: v[14],
-        })
-    }
 
     /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on
     /// several episodes.

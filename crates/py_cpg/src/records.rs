@@ -11,7 +11,7 @@
 use cpg_core::qea::GenerationRecord;
 use hsr_sim::optimize::report;
 use hsr_sim::optimize::{CandidateScore, EpisodeScore};
-use hsr_sim::rollout::Metrics;
+use hsr_sim::rollout::{Metric, Metrics};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -80,93 +80,93 @@ impl PyMetrics {
     /// Steps counted, min(n, target).
     #[getter]
     fn steps(&self) -> f64 {
-        self.values[0]
+        self.values[Metric::steps as usize]
     }
 
     /// T1: walking time after the standing phase, s.
     #[getter]
     #[allow(non_snake_case)]
     fn T1(&self) -> f64 {
-        self.values[1]
+        self.values[Metric::t1 as usize]
     }
 
     /// d: forward distance of the hip centre along the initial heading, m.
     #[getter]
     fn distance(&self) -> f64 {
-        self.values[2]
+        self.values[Metric::distance as usize]
     }
 
     /// T1 / d, s/m (d floored at 1 cm/s times T1).
     #[getter]
     #[allow(non_snake_case)]
     fn T1_over_d(&self) -> f64 {
-        self.values[3]
+        self.values[Metric::t1_over_d as usize]
     }
 
     /// d / T1, m/s.
     #[getter]
     fn mean_speed(&self) -> f64 {
-        self.values[4]
+        self.values[Metric::mean_speed as usize]
     }
 
     /// Sum over the walking ticks of |Perr|, m.
     #[getter]
     fn perr_sum(&self) -> f64 {
-        self.values[5]
+        self.values[Metric::perr_sum as usize]
     }
 
     /// Largest |Perr|, m.
     #[getter]
     fn perr_max(&self) -> f64 {
-        self.values[6]
+        self.values[Metric::perr_max as usize]
     }
 
     /// Change of the torso's heading from start to end, rad.
     #[getter]
     fn heading_drift(&self) -> f64 {
-        self.values[7]
+        self.values[Metric::heading_drift as usize]
     }
 
     /// 2 stride / period of the open-loop pattern, m/s.
     #[getter]
     fn commanded_speed(&self) -> f64 {
-        self.values[8]
+        self.values[Metric::commanded_speed as usize]
     }
 
     /// mean_speed / commanded_speed.
     #[getter]
     fn speed_ratio(&self) -> f64 {
-        self.values[9]
+        self.values[Metric::speed_ratio as usize]
     }
 
     /// Simulated time at the end, s.
     #[getter]
     fn duration(&self) -> f64 {
-        self.values[10]
+        self.values[Metric::duration as usize]
     }
 
     /// Ankle targets moved onto the reachable shell by the IK.
     #[getter]
     fn ik_reach_clamps(&self) -> f64 {
-        self.values[11]
+        self.values[Metric::ik_reach_clamps as usize]
     }
 
     /// Joint targets clamped into the joint limits.
     #[getter]
     fn ik_limit_clamps(&self) -> f64 {
-        self.values[12]
+        self.values[Metric::ik_limit_clamps as usize]
     }
 
     /// Joint-steps in which a servo's torque limit may have bound.
     #[getter]
     fn torque_limited_steps(&self) -> f64 {
-        self.values[13]
+        self.values[Metric::torque_limited_steps as usize]
     }
 
     /// Smallest signed foot-to-foot distance after the standing phase, m (negative: overlapping).
     #[getter]
     fn foot_clearance_min(&self) -> f64 {
-        self.values[14]
+        self.values[Metric::foot_clearance_min as usize]
     }
 
     /// The metric names, in order.
@@ -343,14 +343,7 @@ impl PyHistory {
             worst: frozen(PyArray1::from_iter(py, h.iter().map(|r| r.worst)))?,
             nfev: frozen(PyArray1::from_iter(py, h.iter().map(|r| r.evaluations)))?,
             wall_time_s: frozen(PyArray1::from_iter(py, h.iter().map(|r| r.wall_time_s)))?,
-            columns: (
-                HISTORY_COLUMNS[0],
-                HISTORY_COLUMNS[1],
-                HISTORY_COLUMNS[2],
-                HISTORY_COLUMNS[3],
-                HISTORY_COLUMNS[4],
-                HISTORY_COLUMNS[5],
-            ),
+            columns: HISTORY_COLUMNS.into(),
         })
     }
 }

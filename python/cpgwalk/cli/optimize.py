@@ -16,6 +16,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from .. import _core
 from . import _common
 
 #: Rerun application id of optimization recordings.
@@ -30,8 +31,8 @@ Ctrl-C stops between generations and writes the best so far (a generation is pop
 """
 #: The files of a run in ``--out``: a folder holding one of them is not written over without ``--force``.
 RESULTS = ("best.json", "checkpoint.json", "history.csv")
-#: Columns of ``history.csv``: the optimizer's history record, one row per generation.
-HISTORY_COLUMNS = ("generation", "best", "mean", "worst", "nfev", "wall_time_s")
+#: Columns of ``history.csv``: the optimizer's history record, one row per generation (from the core).
+HISTORY_COLUMNS = tuple(_core.HISTORY_COLUMNS)
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argparse.ArgumentParser:
