@@ -1018,6 +1018,7 @@ class Metrics:
 METRIC_NAMES: list[str]
 SENSOR_CORNERS: tuple[str, ...]
 FEET: tuple[str, ...]
+END_REASONS: tuple[str, ...]
 
 @final
 class Rollout:

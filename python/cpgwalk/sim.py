@@ -39,6 +39,26 @@ PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
 #: dropout and delay, a random push).
 PERTURBATIONS: dict[str, dict[str, float]] = dict(_core.perturbation_sets())
 
+#: Why an episode can end (``Rollout.end_reason``), the core's ``EndReason`` names: ``steps`` (the target
+#: reached), ``fall``, ``time_limit``, ``numerical_failure``, and with ``early_stop`` ``stalled`` and ``falling``.
+END_REASONS: tuple[str, ...] = tuple(_core.END_REASONS)
+
+
+def _end_reason(name: str) -> str:
+    """``name``, checked once at import against the core's :data:`END_REASONS` (a rename fails here)."""
+    if name not in END_REASONS:
+        raise ImportError(f"the core has no end reason {name!r}: {END_REASONS}")
+    return name
+
+
+#: The end reasons library code compares against, each checked against the core's list.
+END_STEPS = _end_reason("steps")
+END_FALL = _end_reason("fall")
+END_TIME_LIMIT = _end_reason("time_limit")
+END_NUMERICAL_FAILURE = _end_reason("numerical_failure")
+END_STALLED = _end_reason("stalled")
+END_FALLING = _end_reason("falling")
+
 WalkParams = _core.WalkParams
 
 

@@ -311,5 +311,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRollout>()?;
     m.add("SENSOR_CORNERS", pyo3::types::PyTuple::new(m.py(), SENSOR_CORNERS)?)?;
     m.add("FEET", pyo3::types::PyTuple::new(m.py(), FEET)?)?;
+    let ends = hsr_sim::rollout::EndReason::ALL.map(|e| e.as_str());
+    m.add("END_REASONS", pyo3::types::PyTuple::new(m.py(), ends)?)?;
     Ok(())
 }

@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ..exceptions import InvalidParameterError
 from ..mujoco.model import MujocoRobot, build, import_mujoco
-from ..sim import PHYSICS_PROFILES, EpisodeOptions, Model, Simulation, WalkParams, walk
+from ..sim import END_FALL, PHYSICS_PROFILES, EpisodeOptions, Model, Simulation, WalkParams, walk
 
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)
@@ -110,13 +110,13 @@ def outcome(
         judge.observe(float(t[k]), pose[k], f[k][None])
         max_tilt = max(max_tilt, judge.tilt)
         if judge.end_reason is not None:
-            fall_time = float(t[k]) if judge.end_reason == "fall" else None
+            fall_time = float(t[k]) if judge.end_reason == END_FALL else None
             break
     return {
         "ticks": int(t.shape[0]),
         "steps": judge.steps,
         "distance_x": float(pose[-1, 0] - p0[0]) if len(pose) else 0.0,
-        "fell": judge.end_reason == "fall",
+        "fell": judge.end_reason == END_FALL,
         "fall_time": fall_time,
         "end_height": float(pose[-1, 2]) if len(pose) else float(p0[2]),
         "max_tilt": max_tilt,

@@ -33,6 +33,7 @@ from .. import _core
 from ..optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, walking_objective
 from ..parallel import INFLIGHT, RayEvaluator, _chunks, _ray, portable_source
 from ..qea import QEA
+from ..sim import END_STEPS
 from .qea import _load
 
 #: Speed-up asked of 2 Ray actors over 1.
@@ -55,7 +56,7 @@ def sleep_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int], costs: Sequenc
     return {
         "seed": list(seeds),
         "fitness": np.zeros(n),
-        "end_reason": ["steps"] * n,
+        "end_reason": [END_STEPS] * n,
         "ticks": [0] * n,
         "metrics": np.zeros((n, len(_core.METRIC_NAMES))),
         "error": [None] * n,

@@ -21,7 +21,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
-from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
+from ..sim import END_FALL, PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
@@ -184,7 +184,7 @@ def run_trials(
         row |= {"trial": i, "seed": s, "end_reason": r.end_reason}
         row |= {
             "total_steps": int(m["steps"]),
-            "fell": int(r.end_reason == "fall"),
+            "fell": int(r.end_reason == END_FALL),
             "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
         }

@@ -23,7 +23,7 @@ import numpy as np
 from ..exceptions import InvalidParameterError
 from ..mujoco.episode import Episode, derived, mujoco_episode, settings_of
 from ..mujoco.model import build
-from ..sim import EpisodeOptions, Model, WalkParams, walk_many
+from ..sim import END_FALL, EpisodeOptions, Model, WalkParams, walk_many
 from . import fig3, fig4, onoff
 from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge, select
 from .stats import MeanCI, mean_ci, welch_difference, wilson_interval
@@ -84,7 +84,7 @@ def _row(
     engine: str, c: Condition, trial: int, seed: int, end: str, metrics: Mapping[str, float], extra: dict[str, float]
 ) -> dict[str, Any]:
     row: dict[str, Any] = {"engine": engine, "group": c.group, "condition": c.label, "trial": trial, "seed": seed}
-    row |= {"end_reason": end, "total_steps": int(metrics["steps"]), "fell": int(end == "fall")}
+    row |= {"end_reason": end, "total_steps": int(metrics["steps"]), "fell": int(end == END_FALL)}
     row |= {k: float(metrics[k]) for k in ("distance", "mean_speed", "perr_sum", "perr_max", "T1", "duration")}
     row["heading_drift_deg"] = abs(math.degrees(float(metrics["heading_drift"])))
     row |= extra

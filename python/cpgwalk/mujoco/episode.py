@@ -43,7 +43,19 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ..controller import Controller
 from ..exceptions import InvalidParameterError
-from ..sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params
+from ..sim import (
+    END_FALL,
+    END_NUMERICAL_FAILURE,
+    END_TIME_LIMIT,
+    PERTURBATIONS,
+    PHYSICS_PROFILES,
+    EpisodeOptions,
+    Model,
+    WalkParams,
+    _model,
+    _options,
+    _params,
+)
 from .model import MujocoMissingError, MujocoRobot, build
 
 __all__ = [
@@ -298,15 +310,15 @@ def mujoco_episode(
             ik_reach_clamps=ctl.reach_clamps,
             ik_limit_clamps=ctl.limit_clamps,
         )
-        if judge.end_reason == "numerical_failure":
+        if judge.end_reason == END_NUMERICAL_FAILURE:
             break
         for key, v in zip(rows, (t, pose, forces, q, judge.progress[1]), strict=True):
             rows[key].append(v)
-    end = judge.end_reason or "time_limit"
+    end = judge.end_reason or END_TIME_LIMIT
     jm = judge.metrics
     metrics = {k: jm[k] for k in ("steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
     metrics |= {k: jm[k] for k in ("heading_drift", "duration")}
-    metrics["fell"] = float(end == "fall")
+    metrics["fell"] = float(end == END_FALL)
     time_s = np.array(rows["time"], dtype=np.float64)
     perr_s = np.array(rows["perr"], dtype=np.float64)
     sole = np.array(rows["forces"], dtype=np.float64).reshape(-1, 2, 4)

@@ -45,6 +45,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
 from ..rollout import COMMANDED_COLUMNS, FEET, SENSOR_CORNERS, Rollout
+from ..sim import END_FALL, END_FALLING, END_NUMERICAL_FAILURE
 from . import camera
 from ._columns import arrow_columns, pose_columns, scalar_columns, translation_columns
 from ._rerun import import_rerun, resolve_recording
@@ -71,7 +72,7 @@ COMMANDED_WIDTH, MEASURED_WIDTH = 1.5, 2.5
 #: order the blueprint shows them: sagittal (pitch), frontal (roll), transverse (yaw).
 JOINT_KINDS = ("hip_pitch", "knee", "ankle_pitch", "hip_roll", "ankle_roll", "hip_yaw")
 #: End reasons that are failures, logged at warning level.
-_BAD_ENDS = {"fall": "WARN", "falling": "WARN", "numerical_failure": "ERROR"}
+_BAD_ENDS = {END_FALL: "WARN", END_FALLING: "WARN", END_NUMERICAL_FAILURE: "ERROR"}
 _SIDES = {"l_": 0, "r_": 1, "left_": 0, "right_": 1}
 
 
