@@ -881,6 +881,8 @@ def builtin_model_urdf(name: str) -> str:
         InvalidParameterError: an unknown name.
     """
 
+WALK_PARAM_NAMES: tuple[str, ...]
+
 @final
 class WalkParams:
     """The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
@@ -933,10 +935,10 @@ class WalkParams:
         """The fields as a dict, in order."""
     def validate(self) -> WalkParams:
         """Returns `self` (the fields were checked when the parameters were made)."""
-    def commanded_gait(self, control_period: float = 0.008) -> dict[str, float]:
+    def commanded_gait(self, control_period: float = ...) -> dict[str, float]:
         """The open-loop gait the pattern commands: `period` (s), `stride` (peak-to-peak sagittal ankle
         excursion, m) and `speed` = 2 stride / period (m/s), from the network alone at step
-        `control_period` (s).
+        `control_period` (s, default 8 ms, `CONTROL_PERIOD`).
         """
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
@@ -1313,7 +1315,7 @@ class Controller:
     Args:
         params: a `WalkParams` or a preset name; `None` = the `walk` preset.
         model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
-        control_period: s (8 ms, the paper's).
+        control_period: s (default 8 ms, the paper's: `CONTROL_PERIOD`).
         stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
         init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
             `reset` seed, as in an episode.
@@ -1328,7 +1330,7 @@ class Controller:
         params: WalkParams | str | None = None,
         model: Model | None = None,
         *,
-        control_period: float = 0.008,
+        control_period: float = ...,
         stand_time: float = 0.5,
         ramp_time: float = 1.0,
         init_perturbation: float = 0.01,
@@ -1481,6 +1483,8 @@ def check_episode_options(options: dict[str, Any]) -> None:
     it, so a bad value is refused where it is written): a `ParameterTypeError` naming the field for a wrong
     type, an `InvalidParameterError` naming field and value for one out of range.
     """
+
+CONTROL_PERIOD: float
 
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,

@@ -70,7 +70,7 @@ class EpisodeOptions:
         physics: Physics profile, a name of :data:`PHYSICS_PROFILES` ["accurate"]; ``dt`` and
             ``solver_iterations``, if given, override its values.
         dt: Physics time step, s [the profile's: 0.001].
-        control_period: Control period, s, a multiple of ``dt`` [0.008].
+        control_period: Control period, s, a multiple of ``dt`` [8 ms, ``_core.CONTROL_PERIOD``].
         solver_iterations: rapier solver iterations per step [the profile's: 1].
         stabilization_iterations: rapier stabilization iterations per step [the profile's].
         servo_solver: ``"motor"`` or ``"implicit"`` [the profile's].

@@ -125,7 +125,7 @@ impl Perturbations {
     /// `field`: the trials outside the lab.
     pub const FIELD: Perturbations = Perturbations {
         sensor_dropout: 0.01,
-        sensor_delay: 0.008,
+        sensor_delay: crate::sim::CONTROL_PERIOD,
         roughness: 0.005,
         kp_spread: 0.1,
         strength_spread: 0.1,

@@ -40,24 +40,38 @@ pub struct WalkParams {
 }
 
 impl WalkParams {
-    /// The fields under their Python names (`ax`, `ay`, `az`, `zc` in cm, `a_tau`, `k1`..`k3`, `lateral`,
-    /// `feedback`, `variant`, `beta`, `u0`): the `params` of every JSON file a run writes.
+    /// The fields under their Python names, in order (`ax`, `ay`, `az`, `zc` in cm, `a_tau`, `k1`..`k3`,
+    /// `lateral`, `feedback`, `variant`, `beta`, `u0`): the keys of [`Self::settings`] and of the Python
+    /// `WalkParams` (`WALK_PARAM_NAMES`).
+    pub const FIELD_NAMES: [&'static str; 13] = [
+        "ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "feedback", "variant", "beta", "u0",
+    ];
+
+    /// The field values in [`Self::FIELD_NAMES`] order (numbers, bools, the variant's name).
+    pub fn values(&self) -> [serde_json::Value; 13] {
+        use serde_json::json;
+        [
+            json!(self.pattern.ax_cm),
+            json!(self.pattern.ay_cm),
+            json!(self.pattern.az_cm),
+            json!(self.pattern.zc_cm),
+            json!(self.a_tau),
+            json!(self.gains.k1),
+            json!(self.gains.k2),
+            json!(self.gains.k3),
+            json!(self.pattern.lateral),
+            json!(self.feedback),
+            json!(self.variant.name()),
+            json!(self.beta),
+            json!(self.u0),
+        ]
+    }
+
+    /// The fields under their Python names ([`Self::FIELD_NAMES`]): the `params` of every JSON file a run
+    /// writes.
     pub fn settings(&self) -> serde_json::Value {
-        serde_json::json!({
-            "ax": self.pattern.ax_cm,
-            "ay": self.pattern.ay_cm,
-            "az": self.pattern.az_cm,
-            "zc": self.pattern.zc_cm,
-            "a_tau": self.a_tau,
-            "k1": self.gains.k1,
-            "k2": self.gains.k2,
-            "k3": self.gains.k3,
-            "lateral": self.pattern.lateral,
-            "feedback": self.feedback,
-            "variant": self.variant.name(),
-            "beta": self.beta,
-            "u0": self.u0,
-        })
+        let names = Self::FIELD_NAMES.iter().map(|n| n.to_string());
+        serde_json::Value::Object(names.zip(self.values()).collect())
     }
 }
 

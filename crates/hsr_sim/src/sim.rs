@@ -67,7 +67,7 @@ impl Default for SimParams {
     fn default() -> Self {
         SimParams {
             world: WorldParams::default(),
-            control_period: 0.008,
+            control_period: CONTROL_PERIOD,
             stand_height: 0.20,
             fixed_base_lift: 0.10,
             sensor_noise: 0.0,
@@ -81,6 +81,10 @@ impl Default for SimParams {
         }
     }
 }
+
+/// The control period of the paper's controller, s (8 ms): the default of [`SimParams`] and of every API
+/// that takes a control period.
+pub const CONTROL_PERIOD: f64 = 0.008;
 
 /// The longest sensor delay, s.
 pub const MAX_SENSOR_DELAY: f64 = 1.0;

@@ -33,7 +33,7 @@ pub(crate) fn params_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<PyWalkP
 /// Args:
 ///     params: a `WalkParams` or a preset name; `None` = the `walk` preset.
 ///     model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
-///     control_period: s (8 ms, the paper's).
+///     control_period: s (default 8 ms, the paper's: `CONTROL_PERIOD`).
 ///     stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
 ///     init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
 ///         `reset` seed, as in an episode.
@@ -52,7 +52,7 @@ pub struct PyController {
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (params = None, model = None, *, control_period = 0.008, stand_time = 0.5, ramp_time = 1.0, init_perturbation = 0.01))]
+    #[pyo3(signature = (params = None, model = None, *, control_period = hsr_sim::sim::CONTROL_PERIOD, stand_time = 0.5, ramp_time = 1.0, init_perturbation = 0.01))]
     fn new(
         params: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,

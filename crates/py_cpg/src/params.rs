@@ -2,6 +2,7 @@
 
 use cpg_core::feedback::FeedbackGains;
 use cpg_core::generator::PatternParams;
+use hsr_sim::optimize::{ALL_PARAMS, DEFAULT_PARAMS};
 use hsr_sim::params::{PRESET_NAMES, WalkParams};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -34,9 +35,7 @@ impl From<WalkParams> for PyWalkParams {
 }
 
 /// The field names, in order.
-const FIELDS: [&str; 13] = [
-    "ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "feedback", "variant", "beta", "u0",
-];
+const FIELDS: [&str; 13] = WalkParams::FIELD_NAMES;
 
 impl PyWalkParams {
     fn with(&self, changes: &Bound<'_, PyDict>) -> PyResult<Self> {
@@ -59,19 +58,14 @@ impl PyWalkParams {
                     ))
                 })
             };
+            // The numeric fields are the optimizable ones, set through the core's name -> field map.
+            if let Some(n) = ALL_PARAMS.into_iter().find(|n| n.as_str() == key) {
+                n.set(&mut p, num()?);
+                continue;
+            }
             match key.as_str() {
-                "ax" => p.pattern.ax_cm = num()?,
-                "ay" => p.pattern.ay_cm = num()?,
-                "az" => p.pattern.az_cm = num()?,
-                "zc" => p.pattern.zc_cm = num()?,
-                "a_tau" => p.a_tau = num()?,
-                "k1" => p.gains.k1 = num()?,
-                "k2" => p.gains.k2 = num()?,
-                "k3" => p.gains.k3 = num()?,
                 "lateral" => p.pattern.lateral = flag()?,
                 "feedback" => p.feedback = flag()?,
-                "beta" => p.beta = num()?,
-                "u0" => p.u0 = num()?,
                 "variant" => {
                     let s: String = v.extract().map_err(|_| {
                         wrong_type(format!(
@@ -166,7 +160,8 @@ impl PyWalkParams {
         let base = PyWalkParams {
             inner: WalkParams::default(),
         };
-        for key in ["ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3"] {
+        // The paper's eight are required; the rest default.
+        for key in DEFAULT_PARAMS.map(|n| n.as_str()) {
             if !d.contains(key)? {
                 return Err(wrong_type(format!("walking parameters lack the field `{key}`")));
             }
@@ -184,20 +179,9 @@ impl PyWalkParams {
     /// The fields as a dict, in order.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let p = &self.inner;
-        d.set_item("ax", p.pattern.ax_cm)?;
-        d.set_item("ay", p.pattern.ay_cm)?;
-        d.set_item("az", p.pattern.az_cm)?;
-        d.set_item("zc", p.pattern.zc_cm)?;
-        d.set_item("a_tau", p.a_tau)?;
-        d.set_item("k1", p.gains.k1)?;
-        d.set_item("k2", p.gains.k2)?;
-        d.set_item("k3", p.gains.k3)?;
-        d.set_item("lateral", p.pattern.lateral)?;
-        d.set_item("feedback", p.feedback)?;
-        d.set_item("variant", p.variant.name())?;
-        d.set_item("beta", p.beta)?;
-        d.set_item("u0", p.u0)?;
+        for (k, v) in FIELDS.iter().zip(self.inner.values()) {
+            d.set_item(*k, crate::records::json_to_py(py, &v)?)?;
+        }
         Ok(d)
     }
 
@@ -208,8 +192,8 @@ impl PyWalkParams {
 
     /// The open-loop gait the pattern commands: `period` (s), `stride` (peak-to-peak sagittal ankle
     /// excursion, m) and `speed` = 2 stride / period (m/s), from the network alone at step
-    /// `control_period` (s).
-    #[pyo3(signature = (control_period = 0.008))]
+    /// `control_period` (s, default 8 ms, `CONTROL_PERIOD`).
+    #[pyo3(signature = (control_period = hsr_sim::sim::CONTROL_PERIOD))]
     fn commanded_gait<'py>(
         &self,
         py: Python<'py>,
@@ -320,5 +304,6 @@ impl PyWalkParams {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWalkParams>()?;
+    m.add("WALK_PARAM_NAMES", PyTuple::new(m.py(), WalkParams::FIELD_NAMES)?)?;
     Ok(())
 }

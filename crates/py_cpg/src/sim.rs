@@ -106,6 +106,7 @@ fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("CONTROL_PERIOD", hsr_sim::sim::CONTROL_PERIOD)?;
     m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::perturbation_sets, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::check_episode_options, m)?)?;

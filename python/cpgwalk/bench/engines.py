@@ -48,7 +48,7 @@ from ..sim import END_FALL, PHYSICS_PROFILES, EpisodeOptions, Model, Simulation,
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)
 #: Control period of the replay, s (the rollout's tick).
-CONTROL_PERIOD = 0.008
+CONTROL_PERIOD = _core.CONTROL_PERIOD
 #: Tolerances of the same-robot check.
 MASS_TOL_KG = 1e-6
 SOLE_SUM_TOL = 0.005

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from .. import _core
 from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
 from ..sim import END_FALL, PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
@@ -34,8 +35,9 @@ FIGURE_PNG = "figure.png"
 SUMMARY_MD = "summary.md"
 #: Name of the experiment's configuration, as run.
 CONFIG_JSON = "config.json"
-#: Walking-parameter fields written with each trial.
-PARAM_COLUMNS = ("ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "feedback")
+#: Walking-parameter fields written with each trial: the core's :class:`WalkParams` fields up to ``feedback``
+#: (the paper's eight, ``lateral`` and ``feedback``; ``variant``, ``beta`` and ``u0`` are not varied).
+PARAM_COLUMNS = _core.WALK_PARAM_NAMES[: _core.WALK_PARAM_NAMES.index("feedback") + 1]
 #: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
 #: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
 DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg")

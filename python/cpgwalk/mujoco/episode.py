@@ -88,7 +88,7 @@ class Settings:
     ``cpgwalk walk`` uses)."""
 
     dt: float = 0.001
-    control_period: float = 0.008
+    control_period: float = _core.CONTROL_PERIOD
     friction: float = 1.0
     gravity: float = 9.81
     init_perturbation: float = 0.01
