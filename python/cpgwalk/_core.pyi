@@ -1486,6 +1486,12 @@ def check_episode_options(options: dict[str, Any]) -> None:
 
 CONTROL_PERIOD: float
 
+def physics_profile(name: str) -> dict[str, Any]:
+    """The settings of the physics profile `name`, as in `physics_profiles`.
+
+    Raises:
+        InvalidParameterError: an unknown name (the error, naming `physics`, lists the profiles).
+    """
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
     `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").

@@ -30,6 +30,8 @@ PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
 #: ``collisions`` ("all", or "feet": only the feet collide). ``reference`` is the yardstick, ``accurate`` the
 #: default, ``fast`` the optimizer's search (docs/model/physics.md has their speed and deviation).
 PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
+#: The settings of one profile by name; an unknown name is the core's InvalidParameterError naming ``physics``.
+physics_profile = _core.physics_profile
 
 #: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> the value of each
 #: perturbation option it sets (``init_perturbation``, ``sensor_noise`` N, ``friction_jitter``, ``roughness`` m,

@@ -81,10 +81,10 @@ impl FromStr for PhysicsProfile {
     type Err = Error;
 
     fn from_str(s: &str) -> Result<Self> {
-        PhysicsProfile::ALL
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| Error::invalid("physics", format!("{s:?}"), "must be one of reference, accurate, fast"))
+        PhysicsProfile::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| {
+            let names = PhysicsProfile::ALL.map(|p| p.name()).join(", ");
+            Error::invalid("physics", format!("{s:?}"), format!("must be one of {names}"))
+        })
     }
 }
 

@@ -6,6 +6,7 @@
 
 use hsr_sim::batch::{EpisodeSpec, run_episodes as run_batch};
 use hsr_sim::episode::run_episode;
+use hsr_sim::profile::PhysicsProfile;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -92,22 +93,37 @@ fn builtin_model_urdf(#[pyo3(from_py_with = arg)] name: String) -> PyResult<&'st
 #[pyfunction]
 fn physics_profiles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let out = PyDict::new(py);
-    for p in hsr_sim::profile::PhysicsProfile::ALL {
-        let w = p.world(hsr_sim::world::WorldParams::default());
-        let d = PyDict::new(py);
-        d.set_item("dt", w.dt)?;
-        d.set_item("solver_iterations", w.solver_iterations)?;
-        d.set_item("stabilization_iterations", w.stabilization_iterations)?;
-        d.set_item("servo_solver", w.servo_solver.as_str())?;
-        d.set_item("collisions", w.collisions.as_str())?;
-        out.set_item(p.name(), d)?;
+    for p in PhysicsProfile::ALL {
+        out.set_item(p.name(), profile_settings(py, p)?)?;
     }
     Ok(out)
+}
+
+/// The settings of the physics profile `name`, as in `physics_profiles`.
+///
+/// Raises:
+///     InvalidParameterError: an unknown name (the error, naming `physics`, lists the profiles).
+#[pyfunction]
+fn physics_profile(py: Python<'_>, #[pyo3(from_py_with = arg)] name: String) -> PyResult<Bound<'_, PyDict>> {
+    let p: PhysicsProfile = name.parse().map_err(sim_err)?;
+    profile_settings(py, p)
+}
+
+fn profile_settings(py: Python<'_>, p: PhysicsProfile) -> PyResult<Bound<'_, PyDict>> {
+    let w = p.world(hsr_sim::world::WorldParams::default());
+    let d = PyDict::new(py);
+    d.set_item("dt", w.dt)?;
+    d.set_item("solver_iterations", w.solver_iterations)?;
+    d.set_item("stabilization_iterations", w.stabilization_iterations)?;
+    d.set_item("servo_solver", w.servo_solver.as_str())?;
+    d.set_item("collisions", w.collisions.as_str())?;
+    Ok(d)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CONTROL_PERIOD", hsr_sim::sim::CONTROL_PERIOD)?;
     m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
+    m.add_function(wrap_pyfunction!(physics_profile, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::perturbation_sets, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::check_episode_options, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_model_urdf, m)?)?;

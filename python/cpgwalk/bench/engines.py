@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ..exceptions import InvalidParameterError
 from ..mujoco.model import MujocoRobot, build, import_mujoco
-from ..sim import END_FALL, PHYSICS_PROFILES, EpisodeOptions, Model, Simulation, WalkParams, walk
+from ..sim import END_FALL, EpisodeOptions, Model, Simulation, _params, physics_profile, walk
 
 #: Default physics time steps, s.
 DEFAULT_DTS: tuple[float, ...] = (0.001, 0.002, 0.004)
@@ -328,11 +328,7 @@ def compare(
 def _settings(dts: Sequence[float] | None, physics: Sequence[str] | None) -> list[Setting]:
     settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": float(dt)}) for dt in (dts or [])]
     for name in physics or []:
-        if name not in PHYSICS_PROFILES:
-            raise InvalidParameterError(
-                f"invalid parameter `physics` = {name!r}: must be one of {', '.join(PHYSICS_PROFILES)}"
-            )
-        settings.append(Setting(f"physics {name}", {"physics": name}, PHYSICS_PROFILES[name]))
+        settings.append(Setting(f"physics {name}", {"physics": name}, physics_profile(name)))
     if not settings:
         settings = [Setting(f"dt {dt * 1e3:g} ms", {"dt": dt}) for dt in DEFAULT_DTS]
     return settings
@@ -389,7 +385,7 @@ def measure(
     mj = import_mujoco()
     robot_model = None if model is None else Model(model)
     before = _load()
-    params = WalkParams.preset(preset)
+    params = _params(preset, "preset")
     # An episode starts standing at its gait's Zc: both engines start there.
     start = {"stand_height": params.zc_m}
     check = same_robot(robot_model, stand_time=stand_time, stand_height=params.zc_m)

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ..exceptions import InvalidParameterError
-from ..sim import PHYSICS_PROFILES, EpisodeOptions, walk, walk_many
+from ..sim import PHYSICS_PROFILES, EpisodeOptions, physics_profile, walk, walk_many
 
 
 def _one_episode(physics: str, seed: int = 0) -> tuple[float, dict[str, Any]]:
@@ -44,10 +44,7 @@ def _stats(values: list[float]) -> dict[str, float]:
 def measure(physics: Sequence[str] = ("accurate", "fast"), repeats: int = 5, episodes: int = 8) -> dict[str, Any]:
     """Measures the profiles (the first is the ratios' base); :func:`format_report` shows the result."""
     for p in physics:
-        if p not in PHYSICS_PROFILES:
-            raise InvalidParameterError(
-                f"invalid parameter `physics` = {p!r}: must be one of {', '.join(PHYSICS_PROFILES)}"
-            )
+        physics_profile(p)  # the core's check of the name
     if repeats < 1:
         raise InvalidParameterError(f"invalid parameter `repeats` = {repeats}: must be >= 1")
     load_before = os.getloadavg()

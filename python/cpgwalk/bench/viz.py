@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import InvalidParameterError
+from ..sim import _params
 
 #: The issue's target for log time / simulation time.
 TARGET_RATIO = 0.10
@@ -80,7 +81,7 @@ def measure(
         raise InvalidParameterError(f"invalid parameter `repeat` = {repeat}: must be >= 1")
 
     name = preset or "walk"
-    params = cpgwalk.WalkParams.preset(name)
+    params = _params(name, "preset")
     walk_kwargs: dict[str, Any] = {"steps": steps, "seed": seed}
     if max_time is not None:
         walk_kwargs["max_time"] = max_time

@@ -254,17 +254,13 @@ def load_params(spec: str) -> WalkParams:
     Raises:
         CliError: neither a preset nor a file. CpgwalkError: an unreadable or invalid parameter file.
     """
-    from ..experiments.common import params_from_file
-    from ..sim import PRESETS, WalkParams
+    from ..experiments.common import is_params_file, params_from_spec
 
-    if spec in PRESETS:
-        return WalkParams.preset(spec)
-    path = Path(spec)
-    if path.suffix.lower() == ".json" or path.exists():
-        return params_from_file(path)
     try:
-        return WalkParams.preset(spec)
+        return params_from_spec(spec)
     except CpgwalkError as exc:
+        if is_params_file(spec):
+            raise  # the file's own error, naming it
         raise CliError(f"--params {spec}: no such file, and {message(exc)}") from None
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import _core
 from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
-from ..sim import END_FALL, PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
+from ..sim import END_FALL, PERTURBATIONS, PRESETS, EpisodeOptions, WalkParams, _params, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
@@ -211,6 +211,22 @@ def perr_mean(time: np.ndarray, perr: np.ndarray | None, metrics: Mapping[str, f
 
 
 # --- gaits from files -------------------------------------------------------------------------------------
+
+
+def is_params_file(spec: str) -> bool:
+    """Whether a ``--params``/``gait`` spec names a JSON file rather than a preset."""
+    path = Path(spec)
+    return spec not in PRESETS and (path.suffix.lower() == ".json" or path.exists())
+
+
+def params_from_spec(spec: str, name: str = "params") -> WalkParams:
+    """A preset by name, else the parameters of a JSON file (:func:`params_from_file`).
+
+    Raises:
+        InvalidParameterError: neither a preset nor a file (naming ``name`` and listing the presets), or an
+            invalid file. FileError: an unreadable file.
+    """
+    return params_from_file(Path(spec)) if is_params_file(spec) else _params(spec, name)
 
 
 def params_from_file(path: Path) -> WalkParams:

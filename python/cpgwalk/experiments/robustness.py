@@ -42,7 +42,7 @@ from .common import (
     column,
     flag_if,
     fmt_ci,
-    params_from_file,
+    params_from_spec,
     read_csv,
     run_trials,
     select,
@@ -111,12 +111,7 @@ class Config:
 
 def load_gait(spec: str) -> WalkParams:
     """A preset by name, else the parameters of a JSON file (fields directly or under ``"params"``)."""
-    if spec in PRESETS:
-        return WalkParams.preset(spec)
-    path = Path(spec)
-    if not path.exists():
-        raise InvalidParameterError(f"gait {spec!r}: neither a preset ({', '.join(PRESETS)}) nor a file")
-    return params_from_file(path)
+    return params_from_spec(spec, "gait")
 
 
 def gait_name(spec: str) -> str:

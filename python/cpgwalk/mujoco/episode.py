@@ -128,11 +128,8 @@ def settings_of(
             early ends, an unknown profile or perturbation set, a control period that is not a whole number
             of physics steps, ``steps`` < 1 or ``max_time`` <= 0.
     """
+    # EpisodeOptions checks its profile and perturbation names when made.
     o = options or EpisodeOptions()
-    if o.perturbations is not None and o.perturbations not in PERTURBATIONS:
-        raise InvalidParameterError(
-            f"invalid parameter `perturbations` = {o.perturbations!r}: must be one of {', '.join(PERTURBATIONS)}"
-        )
     values: dict[str, Any] = dict(PERTURBATIONS[o.perturbations or "nominal"])
     for k in values:
         if getattr(o, k, None) is not None:
@@ -152,10 +149,6 @@ def settings_of(
     if o.early_stop:
         raise InvalidParameterError("invalid parameter `early_stop` = True: the MuJoCo episode runs to its end")
     physics = o.physics or "accurate"
-    if physics not in PHYSICS_PROFILES:
-        raise InvalidParameterError(
-            f"invalid parameter `physics` = {physics!r}: must be one of {', '.join(PHYSICS_PROFILES)}"
-        )
     base = Settings()
     fields = {f.name for f in dataclasses.fields(Settings)}
     chosen = {k: v for k, v in dataclasses.asdict(o).items() if k in fields and v is not None}
