@@ -1492,6 +1492,13 @@ def physics_profile(name: str) -> dict[str, Any]:
     Raises:
         InvalidParameterError: an unknown name (the error, naming `physics`, lists the profiles).
     """
+
+def episode_defaults() -> dict[str, Any]:
+    """Every episode option's default, under the names of the Python `EpisodeOptions` (`dt`, `friction`,
+    `steps`, ...): `hsr_sim::options::EpisodeOptions::default()` resolved (the `accurate` profile, the
+    `nominal` perturbations).
+    """
+
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
     `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").

@@ -61,6 +61,12 @@ END_NUMERICAL_FAILURE = _end_reason("numerical_failure")
 END_STALLED = _end_reason("stalled")
 END_FALLING = _end_reason("falling")
 
+#: Every :class:`EpisodeOptions` field's default, as the core resolves it (``EpisodeOptions::default()`` in
+#: ``hsr_sim::options``: the ``accurate`` profile, the ``nominal`` perturbations); the brackets of the
+#: :class:`EpisodeOptions` docs state these values. A field left ``None`` takes its profile's or perturbation
+#: set's value, which is this one unless ``physics`` or ``perturbations`` is given.
+EPISODE_DEFAULTS: dict[str, Any] = dict(_core.episode_defaults())
+
 WalkParams = _core.WalkParams
 
 

@@ -78,6 +78,18 @@ pub const PERTURBATION_KEYS: [&str; 16] = [
     "push_window",
 ];
 
+/// Every episode option's default, under the names of the Python `EpisodeOptions` (`dt`, `friction`,
+/// `steps`, ...): `hsr_sim::options::EpisodeOptions::default()` resolved (the `accurate` profile, the
+/// `nominal` perturbations).
+#[pyfunction]
+pub fn episode_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in EpisodeOptions::default().settings() {
+        d.set_item(k, crate::records::json_to_py(py, &v)?)?;
+    }
+    Ok(d)
+}
+
 /// The named perturbation sets: name -> the value of each perturbation option (SI units).
 #[pyfunction]
 pub fn perturbation_sets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
@@ -178,7 +190,7 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
                     sim_err(hsr_sim::Error::invalid(
                         "push_count",
                         count,
-                        "must be an integer in 0..=1000",
+                        format!("must be an integer in 0..={}", hsr_sim::push::MAX_RANDOM_PUSHES),
                     ))
                 })?,
                 impulse: o.get("push_impulse", d.impulse)?,

@@ -125,6 +125,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(physics_profiles, m)?)?;
     m.add_function(wrap_pyfunction!(physics_profile, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::perturbation_sets, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::options::episode_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(crate::options::check_episode_options, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_model_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(walk, m)?)?;

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..parallel import backend
-from ..sim import WalkParams
+from ..sim import _params
 from . import optruns, render
 from .common import (
     CONFIG_JSON,
@@ -136,7 +136,7 @@ def _baselines_and_trials(
     c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any
 ) -> tuple[list[dict[str, float]], list[dict[str, Any]]]:
     """The baselines' fitness per run, and the trials of the baselines and of every gain set found."""
-    base = WalkParams.preset(PRESET)
+    base = _params(PRESET)
     baselines = {ZERO: (0.0, 0.0, 0.0), PRESET_GAINS: (base.k1, base.k2, base.k3)}
     baseline_fitness = [_baseline_fitness(c, o.seed, baselines) for o in outcomes]
     conditions = [

@@ -82,34 +82,38 @@ SUPPORTED_PERTURBATIONS = (
 UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not in SUPPORTED_PERTURBATIONS)
 
 
+#: The core's episode defaults (``hsr_sim::options::EpisodeOptions::default()``), the defaults of :class:`Settings`.
+_DEFAULTS: dict[str, Any] = _core.episode_defaults()
+
+
 @dataclass(frozen=True)
 class Settings:
     """The resolved options of an episode, SI; the defaults are the core's ``EpisodeOptions`` defaults (what
     ``cpgwalk walk`` uses)."""
 
-    dt: float = 0.001
-    control_period: float = _core.CONTROL_PERIOD
-    friction: float = 1.0
-    gravity: float = 9.81
-    init_perturbation: float = 0.01
-    sensor_noise: float = 0.0
-    friction_jitter: float = 0.0
-    sensor_dropout: float = 0.0
-    sensor_delay: float = 0.0
-    slope_pitch: float = 0.0
-    slope_roll: float = 0.0
-    fsr_time_constant: float = 0.010
-    fsr_saturation: float = 30.0
-    stand_time: float = 0.5
-    ramp_time: float = 1.0
-    fall_height: float = 0.6
-    fall_tilt: float = 0.8
-    max_speed: float = 100.0
-    touchdown_on: float = 0.25
-    touchdown_off: float = 0.10
-    min_swing: float = 0.05
-    steps: int = 15
-    max_time: float = 20.0
+    dt: float = _DEFAULTS["dt"]
+    control_period: float = _DEFAULTS["control_period"]
+    friction: float = _DEFAULTS["friction"]
+    gravity: float = _DEFAULTS["gravity"]
+    init_perturbation: float = _DEFAULTS["init_perturbation"]
+    sensor_noise: float = _DEFAULTS["sensor_noise"]
+    friction_jitter: float = _DEFAULTS["friction_jitter"]
+    sensor_dropout: float = _DEFAULTS["sensor_dropout"]
+    sensor_delay: float = _DEFAULTS["sensor_delay"]
+    slope_pitch: float = _DEFAULTS["slope_pitch"]
+    slope_roll: float = _DEFAULTS["slope_roll"]
+    fsr_time_constant: float = _DEFAULTS["fsr_time_constant"]
+    fsr_saturation: float = _DEFAULTS["fsr_saturation"]
+    stand_time: float = _DEFAULTS["stand_time"]
+    ramp_time: float = _DEFAULTS["ramp_time"]
+    fall_height: float = _DEFAULTS["fall_height"]
+    fall_tilt: float = _DEFAULTS["fall_tilt"]
+    max_speed: float = _DEFAULTS["max_speed"]
+    touchdown_on: float = _DEFAULTS["touchdown_on"]
+    touchdown_off: float = _DEFAULTS["touchdown_off"]
+    min_swing: float = _DEFAULTS["min_swing"]
+    steps: int = _DEFAULTS["steps"]
+    max_time: float = _DEFAULTS["max_time"]
 
     @property
     def substeps(self) -> int:
