@@ -126,3 +126,17 @@ def test_end_reason_literals_live_in_sim() -> None:
     pattern = re.compile(r"""==\s*["'](steps|fall|time_limit|numerical_failure|stalled|falling)["']""")
     hits = [p.relative_to(PACKAGE).as_posix() for p, text in _sources().items() if pattern.search(text)]
     assert hits == []
+
+
+def test_env_names_and_defaults_are_the_cores() -> None:
+    import inspect
+
+    from cpgwalk import envs
+
+    assert envs.CPG_ACTION_NAMES == cpgwalk.DEFAULT_NAMES == _core.CPG_ACTION_NAMES
+    assert envs.OBSERVATION_NAMES == _core.OBSERVATION_NAMES
+    assert envs.ENV_DEFAULTS == _core.env_defaults()
+    for cls in (envs.CPGWalkEnv, envs.JointWalkVectorEnv):
+        sig = inspect.signature(cls.__init__)
+        for name, value in _core.env_defaults().items():
+            assert sig.parameters[name].default == value, (cls, name)

@@ -1115,6 +1115,14 @@ class Replay:
     end_reason: str
     message: str
 
+CPG_ACTION_NAMES: tuple[str, ...]
+OBSERVATION_NAMES: tuple[str, ...]
+
+def env_defaults() -> dict[str, Any]:
+    """The environments' defaults (`hsr_sim::env`): `action_mode`, `action_scale`, `joint_scale` rad, the
+    reward weights `forward_weight`, `lateral_weight`, `fall_penalty`, `alive_bonus`, and `max_time` s.
+    """
+
 @final
 class _EnvCore:
     """One environment (the core of `cpgwalk.envs.CPGWalkEnv` and `JointWalkEnv`)."""
@@ -1128,12 +1136,12 @@ class _EnvCore:
         model: Model | None = None,
         *,
         action_mode: str | None = None,
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_scale: float = ...,
+        joint_scale: float = ...,
+        forward_weight: float = ...,
+        lateral_weight: float = ...,
+        fall_penalty: float = ...,
+        alive_bonus: float = ...,
     ) -> _EnvCore: ...
     def reset(self, seed: int | None = None) -> NDArray[np.float64]:
         """A new episode, of `seed` or of the next seed of the sequence; returns the observation."""
@@ -1182,12 +1190,12 @@ class _VecEnvCore:
         model: Model | None = None,
         *,
         action_mode: str | None = None,
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_scale: float = ...,
+        joint_scale: float = ...,
+        forward_weight: float = ...,
+        lateral_weight: float = ...,
+        fall_penalty: float = ...,
+        alive_bonus: float = ...,
     ) -> _VecEnvCore: ...
     def reset(self, seeds: list[int | None]) -> NDArray[np.float64]:
         """Resets every environment (i to `seeds[i]`, or its next seed where None); returns the (N, O)

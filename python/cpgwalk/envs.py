@@ -79,27 +79,17 @@ __all__ = [
 #: The environments' ids.
 ENV_IDS = ("cpgwalk/CPGWalk-v0", "cpgwalk/JointWalk-v0")
 
-#: What the 8 components of a ``CPGWalk`` action set (AX, AY, AZ, Zc in cm).
-CPG_ACTION_NAMES = ("ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3")
+#: What the 8 components of a ``CPGWalk`` action set (AX, AY, AZ, Zc in cm): the paper's eight, from the core.
+CPG_ACTION_NAMES: tuple[str, ...] = _core.CPG_ACTION_NAMES
 
-_JOINTS = [str(n) for n in _core.Model().joint_names]
-_SENSORS = [f"{foot}_{corner}" for foot in ("left", "right") for corner in ("FL", "FR", "BL", "BR")]
+#: The observation components, in order (``CPGWalk``: all; ``JointWalk``: without the oscillator's), from
+#: the core's layout (``hsr_sim::env::observation_names``).
+OBSERVATION_NAMES: tuple[str, ...] = _core.OBSERVATION_NAMES
 
-#: The observation components, in order (``CPGWalk``: all; ``JointWalk``: without the oscillator's).
-OBSERVATION_NAMES = (
-    *(f"angle_{j}" for j in _JOINTS),
-    *(f"speed_{j}" for j in _JOINTS),
-    "torso_qx",
-    "torso_qy",
-    "torso_qz",
-    "torso_qw",
-    "gyro_x",
-    "gyro_y",
-    "gyro_z",
-    *(f"force_{s}" for s in _SENSORS),
-    *(f"u{i}" for i in range(1, 7)),
-    *(f"v{i}" for i in range(1, 7)),
-)
+#: The environments' defaults, from the core (``hsr_sim::env``): the action mode and scales, the reward
+#: weights and the time limit, s.
+ENV_DEFAULTS: dict[str, Any] = _core.env_defaults()
+_D = ENV_DEFAULTS
 
 _MAX_SEED = 2**64
 
@@ -182,18 +172,18 @@ class _WalkEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self,
         params: WalkParams | str = "walk",
         *,
-        max_time: float = 10.0,
+        max_time: float = _D["max_time"],
         steps: int | None = None,
         model: Model | str | os.PathLike[str] | None = None,
         render_mode: str | None = None,
         rerun_dir: str | os.PathLike[str] | None = None,
-        action_mode: str = "residual",
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_mode: str = _D["action_mode"],
+        action_scale: float = _D["action_scale"],
+        joint_scale: float = _D["joint_scale"],
+        forward_weight: float = _D["forward_weight"],
+        lateral_weight: float = _D["lateral_weight"],
+        fall_penalty: float = _D["fall_penalty"],
+        alive_bonus: float = _D["alive_bonus"],
         **options: Any,
     ) -> None:
         if render_mode not in (None, "rerun"):
@@ -297,17 +287,17 @@ class _WalkVectorEnv(VectorEnv[NDArray[np.float64], NDArray[np.float32], NDArray
         params: WalkParams | str = "walk",
         *,
         threads: int = 0,
-        max_time: float = 10.0,
+        max_time: float = _D["max_time"],
         steps: int | None = None,
         model: Model | str | os.PathLike[str] | None = None,
         render_mode: str | None = None,
-        action_mode: str = "residual",
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_mode: str = _D["action_mode"],
+        action_scale: float = _D["action_scale"],
+        joint_scale: float = _D["joint_scale"],
+        forward_weight: float = _D["forward_weight"],
+        lateral_weight: float = _D["lateral_weight"],
+        fall_penalty: float = _D["fall_penalty"],
+        alive_bonus: float = _D["alive_bonus"],
         **options: Any,
     ) -> None:
         if render_mode is not None:

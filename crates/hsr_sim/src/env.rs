@@ -65,6 +65,20 @@ impl CpgMode {
             CpgMode::Absolute => "absolute",
         }
     }
+
+    /// The mode named `name` ([`Self::as_str`]); the error names `action_mode`.
+    pub fn parse(name: &str) -> Result<Self> {
+        [CpgMode::Residual, CpgMode::Absolute]
+            .into_iter()
+            .find(|m| m.as_str() == name)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "action_mode",
+                    format!("{name:?}"),
+                    "must be \"residual\" or \"absolute\"",
+                )
+            })
+    }
 }
 
 /// What an action sets.
@@ -84,6 +98,15 @@ pub enum ActionKind {
     },
 }
 
+/// The default `scale` of [`ActionKind::Cpg`] (`action_scale` in Python).
+pub const DEFAULT_ACTION_SCALE: f64 = 0.25;
+
+/// The default `joint_scale` of [`ActionKind::Joints`], rad.
+pub const DEFAULT_JOINT_SCALE: f64 = 0.5;
+
+/// The default time limit of an environment's episode, s ([`EnvConfig::new`]).
+pub const DEFAULT_MAX_TIME: f64 = 10.0;
+
 /// Weights of the reward terms (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RewardWeights {
@@ -99,16 +122,19 @@ pub struct RewardWeights {
 
 impl Default for RewardWeights {
     fn default() -> Self {
-        RewardWeights {
-            forward: 100.0,
-            lateral: 100.0,
-            fall: 10.0,
-            alive: 0.0,
-        }
+        Self::DEFAULT
     }
 }
 
 impl RewardWeights {
+    /// The defaults (see each field).
+    pub const DEFAULT: RewardWeights = RewardWeights {
+        forward: 100.0,
+        lateral: 100.0,
+        fall: 10.0,
+        alive: 0.0,
+    };
+
     /// Checks every weight is finite (negative weights are allowed: a user may reward the opposite).
     pub fn validate(&self) -> Result<()> {
         ensure_finite("forward_weight", self.forward)?;
@@ -139,7 +165,7 @@ impl EnvConfig {
         EnvConfig {
             params: WalkParams::default(),
             options: EpisodeOptions {
-                max_time: 10.0,
+                max_time: DEFAULT_MAX_TIME,
                 max_steps: MAX_STEPS,
                 record_links: false,
                 ..Default::default()
@@ -180,6 +206,29 @@ impl EnvConfig {
 
 /// Observation values shared by both kinds.
 const OBS_BASE: usize = 12 + 12 + 4 + 3 + 8;
+
+/// The sole-sensor corners as the observation names them (the order of [`crate::model::SENSOR_NAMES`]).
+const OBS_CORNERS: [&str; 4] = ["FL", "FR", "BL", "BR"];
+
+/// The name of each observation component, in order (see the module docs): `angle_<joint>` and
+/// `speed_<joint>` for the 12 joints, `torso_qx`..`torso_qw`, `gyro_x`..`gyro_z`, `force_<foot>_<corner>`
+/// for the 8 sole sensors, and with `oscillator` (CPG actions) the oscillator state `u1`..`u6`, `v1`..`v6`.
+pub fn observation_names(oscillator: bool) -> Vec<String> {
+    use crate::model::LEG_JOINT_NAMES;
+    let mut names: Vec<String> = LEG_JOINT_NAMES.iter().map(|j| format!("angle_{j}")).collect();
+    names.extend(LEG_JOINT_NAMES.iter().map(|j| format!("speed_{j}")));
+    names.extend(["qx", "qy", "qz", "qw"].map(|c| format!("torso_{c}")));
+    names.extend(["x", "y", "z"].map(|c| format!("gyro_{c}")));
+    for foot in ["left", "right"] {
+        names.extend(OBS_CORNERS.map(|c| format!("force_{foot}_{c}")));
+    }
+    if oscillator {
+        for state in ["u", "v"] {
+            names.extend((1..=6).map(|i| format!("{state}{i}")));
+        }
+    }
+    names
+}
 
 /// What one [`Env::step`] returns besides the observation.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -83,3 +83,20 @@ fn bad_actions_are_refused_and_leave_the_episode_unchanged() {
     assert!(env.step(&[f64::NAN; 8]).unwrap_err().to_string().contains("action[0]"));
     assert_eq!(env.episode().ticks(), 0);
 }
+
+#[test]
+fn the_observation_names_match_the_observation_layout() {
+    let cpg = config(1.0);
+    let joints = EnvConfig::new(ActionKind::Joints {
+        joint_scale: hsr_sim::env::DEFAULT_JOINT_SCALE,
+    });
+    assert_eq!(hsr_sim::env::observation_names(true).len(), cpg.observation_len());
+    assert_eq!(hsr_sim::env::observation_names(false).len(), joints.observation_len());
+    assert_eq!(hsr_sim::env::CpgMode::parse("absolute").unwrap(), CpgMode::Absolute);
+    assert!(
+        CpgMode::parse("relative")
+            .unwrap_err()
+            .to_string()
+            .contains("action_mode")
+    );
+}

@@ -1,7 +1,10 @@
 //! The cores of the Gymnasium environments (`cpgwalk.envs`): one environment, and many stepped in Rust
 //! threads with the GIL released. Actions, observations and rewards are documented in `hsr_sim::env`.
 
-use hsr_sim::env::{ActionKind, CpgMode, Env, EnvConfig, RewardWeights, StepResult, VecEnv};
+use hsr_sim::env::{
+    ActionKind, CpgMode, DEFAULT_ACTION_SCALE, DEFAULT_JOINT_SCALE, DEFAULT_MAX_TIME, Env, EnvConfig, RewardWeights,
+    StepResult, VecEnv, observation_names,
+};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -27,15 +30,7 @@ fn config(
 ) -> PyResult<(EnvConfig, PyWalkParams)> {
     let action = match kind {
         "cpg" => ActionKind::Cpg {
-            mode: match action_mode {
-                "residual" => CpgMode::Residual,
-                "absolute" => CpgMode::Absolute,
-                _ => {
-                    return Err(invalid(format!(
-                        "invalid parameter `action_mode` = {action_mode:?}: must be \"residual\" or \"absolute\""
-                    )));
-                }
-            },
+            mode: CpgMode::parse(action_mode).map_err(sim_err)?,
             scale: action_scale,
         },
         "joints" => ActionKind::Joints { joint_scale },
@@ -73,7 +68,7 @@ pub struct PyEnvCore {
 #[pymethods]
 impl PyEnvCore {
     #[new]
-    #[pyo3(signature = (kind, params, options, seed = 0, model = None, *, action_mode = None, action_scale = 0.25, joint_scale = 0.5, forward_weight = 100.0, lateral_weight = 100.0, fall_penalty = 10.0, alive_bonus = 0.0))]
+    #[pyo3(signature = (kind, params, options, seed = 0, model = None, *, action_mode = None, action_scale = DEFAULT_ACTION_SCALE, joint_scale = DEFAULT_JOINT_SCALE, forward_weight = RewardWeights::DEFAULT.forward, lateral_weight = RewardWeights::DEFAULT.lateral, fall_penalty = RewardWeights::DEFAULT.fall, alive_bonus = RewardWeights::DEFAULT.alive))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -100,7 +95,7 @@ impl PyEnvCore {
             &kind,
             params,
             &options,
-            action_mode.as_deref().unwrap_or("residual"),
+            action_mode.as_deref().unwrap_or(CpgMode::Residual.as_str()),
             action_scale,
             joint_scale,
             reward,
@@ -209,7 +204,7 @@ pub struct PyVecEnvCore {
 #[pymethods]
 impl PyVecEnvCore {
     #[new]
-    #[pyo3(signature = (kind, params, options, num_envs, seed = 0, threads = 0, model = None, *, action_mode = None, action_scale = 0.25, joint_scale = 0.5, forward_weight = 100.0, lateral_weight = 100.0, fall_penalty = 10.0, alive_bonus = 0.0))]
+    #[pyo3(signature = (kind, params, options, num_envs, seed = 0, threads = 0, model = None, *, action_mode = None, action_scale = DEFAULT_ACTION_SCALE, joint_scale = DEFAULT_JOINT_SCALE, forward_weight = RewardWeights::DEFAULT.forward, lateral_weight = RewardWeights::DEFAULT.lateral, fall_penalty = RewardWeights::DEFAULT.fall, alive_bonus = RewardWeights::DEFAULT.alive))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -240,7 +235,7 @@ impl PyVecEnvCore {
             &kind,
             params,
             &options,
-            action_mode.as_deref().unwrap_or("residual"),
+            action_mode.as_deref().unwrap_or(CpgMode::Residual.as_str()),
             action_scale,
             joint_scale,
             reward,
@@ -357,8 +352,32 @@ impl PyVecEnvCore {
     }
 }
 
+/// The environments' defaults (`hsr_sim::env`): `action_mode`, `action_scale`, `joint_scale` rad, the
+/// reward weights `forward_weight`, `lateral_weight`, `fall_penalty`, `alive_bonus`, and `max_time` s.
+#[pyfunction]
+fn env_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let r = RewardWeights::DEFAULT;
+    let d = PyDict::new(py);
+    d.set_item("action_mode", CpgMode::Residual.as_str())?;
+    d.set_item("action_scale", DEFAULT_ACTION_SCALE)?;
+    d.set_item("joint_scale", DEFAULT_JOINT_SCALE)?;
+    d.set_item("forward_weight", r.forward)?;
+    d.set_item("lateral_weight", r.lateral)?;
+    d.set_item("fall_penalty", r.fall)?;
+    d.set_item("alive_bonus", r.alive)?;
+    d.set_item("max_time", DEFAULT_MAX_TIME)?;
+    Ok(d)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyEnvCore>()?;
     m.add_class::<PyVecEnvCore>()?;
+    m.add_function(wrap_pyfunction!(env_defaults, m)?)?;
+    let cpg = hsr_sim::optimize::DEFAULT_PARAMS.map(|n| n.as_str());
+    m.add("CPG_ACTION_NAMES", pyo3::types::PyTuple::new(m.py(), cpg)?)?;
+    m.add(
+        "OBSERVATION_NAMES",
+        pyo3::types::PyTuple::new(m.py(), observation_names(true))?,
+    )?;
     Ok(())
 }

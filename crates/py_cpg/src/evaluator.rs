@@ -15,12 +15,12 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::conv::count;
+use crate::conv::json_to_py;
 use crate::conv::{self, arg};
 use crate::errors::{ModelError, core_err, sim_err};
 use crate::model::PyModel;
 use crate::objective::objective_from;
 use crate::params::PyWalkParams;
-use crate::records::json_to_py;
 
 /// The set-up a worker needs to score episodes of `objective` exactly as the driver would.
 pub fn setup_dict<'py>(py: Python<'py>, objective: &WalkingObjective) -> PyResult<Bound<'py, PyDict>> {

@@ -85,7 +85,7 @@ pub const PERTURBATION_KEYS: [&str; 16] = [
 pub fn episode_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     for (k, v) in EpisodeOptions::default().settings() {
-        d.set_item(k, crate::records::json_to_py(py, &v)?)?;
+        d.set_item(k, crate::conv::json_to_py(py, &v)?)?;
     }
     Ok(d)
 }
@@ -101,7 +101,7 @@ pub fn perturbation_sets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         let settings = e.settings();
         let d = PyDict::new(py);
         for key in PERTURBATION_KEYS {
-            d.set_item(key, crate::records::json_to_py(py, &settings[key])?)?;
+            d.set_item(key, crate::conv::json_to_py(py, &settings[key])?)?;
         }
         out.set_item(name, d)?;
     }

@@ -180,7 +180,7 @@ impl PyWalkParams {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (k, v) in FIELDS.iter().zip(self.inner.values()) {
-            d.set_item(*k, crate::records::json_to_py(py, &v)?)?;
+            d.set_item(*k, crate::conv::json_to_py(py, &v)?)?;
         }
         Ok(d)
     }

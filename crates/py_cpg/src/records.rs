@@ -17,7 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
 
-use crate::conv::{self, arg};
+use crate::conv::{self, arg, json_to_py};
 use crate::errors::{FileError, invalid};
 use crate::params::PyWalkParams;
 
@@ -26,31 +26,6 @@ pub(crate) fn frozen<'py, T>(a: Bound<'py, T>) -> PyResult<Py<PyAny>> {
     let a = a.into_any();
     a.getattr("flags")?.setattr("writeable", false)?;
     Ok(a.unbind())
-}
-
-/// A JSON value as the Python object `json.loads` would give.
-pub(crate) fn json_to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
-    Ok(match v {
-        Value::Null => py.None(),
-        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any().unbind(),
-        Value::Number(n) => match (n.as_u64(), n.as_i64(), n.as_f64()) {
-            (Some(u), _, _) => u.into_pyobject(py)?.into_any().unbind(),
-            (_, Some(i), _) => i.into_pyobject(py)?.into_any().unbind(),
-            (_, _, f) => f.unwrap_or(f64::NAN).into_pyobject(py)?.into_any().unbind(),
-        },
-        Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
-        Value::Array(a) => {
-            let items = a.iter().map(|x| json_to_py(py, x)).collect::<PyResult<Vec<_>>>()?;
-            PyList::new(py, items)?.into_any().unbind()
-        }
-        Value::Object(m) => {
-            let d = PyDict::new(py);
-            for (k, x) in m {
-                d.set_item(k, json_to_py(py, x)?)?;
-            }
-            d.into_any().unbind()
-        }
-    })
 }
 
 /// An episode's scalar metrics: `m.steps` or `m["steps"]`; a candidate scored on several episodes holds
