@@ -140,3 +140,13 @@ def test_env_names_and_defaults_are_the_cores() -> None:
         sig = inspect.signature(cls.__init__)
         for name, value in _core.env_defaults().items():
             assert sig.parameters[name].default == value, (cls, name)
+
+
+def test_the_controller_range_checks_are_the_cores() -> None:
+    # The same messages as an episode's options give (the binding keeps no copy of the check).
+    for field, bad in (("control_period", 0.0), ("control_period", 2.0), ("init_perturbation", -1.0)):
+        with pytest.raises(cpgwalk.InvalidParameterError) as controller:
+            cpgwalk.Controller(**{field: bad})
+        with pytest.raises(cpgwalk.InvalidParameterError) as options:
+            _core.check_episode_options({field: bad, "dt": 0.001} if field == "control_period" else {field: bad})
+        assert str(controller.value) == str(options.value)

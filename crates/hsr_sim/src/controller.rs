@@ -87,6 +87,11 @@ pub struct Tick {
     pub targets: [f64; 12],
 }
 
+/// `init_perturbation` must be finite and >= 0 (the error names it), as an episode's options check it.
+pub fn check_init_perturbation(init_perturbation: f64) -> Result<f64> {
+    ensure_non_negative("init_perturbation", init_perturbation)
+}
+
 /// The initial inner state of an episode's network: the documented initial state with each u_i moved by
 /// U(-`init_perturbation`, `init_perturbation`) from `seed` (random stream 3); `None` for no perturbation
 /// (the documented state itself).

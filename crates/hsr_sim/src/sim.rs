@@ -93,18 +93,25 @@ pub const MAX_SENSOR_DELAY: f64 = 1.0;
 /// steps of one tick.
 pub const MAX_CONTROL_PERIOD: f64 = 1.0;
 
+/// A control period must be finite, > 0 and at most [`MAX_CONTROL_PERIOD`]; the error names
+/// `control_period`. (A simulation also needs it to be a whole number of physics steps.)
+pub fn check_control_period(control_period: f64) -> Result<f64> {
+    ensure_positive("control_period", control_period)?;
+    if control_period > MAX_CONTROL_PERIOD {
+        return Err(Error::invalid(
+            "control_period",
+            control_period,
+            format!("must be at most {MAX_CONTROL_PERIOD} s"),
+        ));
+    }
+    Ok(control_period)
+}
+
 impl SimParams {
     /// Checks every field; returns the number of physics steps per control period.
     pub fn validate(&self) -> Result<usize> {
         self.world.validate()?;
-        ensure_positive("control_period", self.control_period)?;
-        if self.control_period > MAX_CONTROL_PERIOD {
-            return Err(Error::invalid(
-                "control_period",
-                self.control_period,
-                format!("must be at most {MAX_CONTROL_PERIOD} s"),
-            ));
-        }
+        check_control_period(self.control_period)?;
         let n = (self.control_period / self.world.dt).round();
         if n < 1.0 || (n * self.world.dt - self.control_period).abs() > 1e-9 * self.control_period.max(1.0) {
             return Err(Error::invalid(

@@ -65,16 +65,9 @@ impl PyController {
             Some(p) if !p.is_none() => params_arg(p, "params")?,
             _ => PyWalkParams::from(hsr_sim::params::WalkParams::default()),
         };
-        if !(control_period.is_finite() && control_period > 0.0 && control_period <= 1.0) {
-            return Err(invalid(format!(
-                "invalid parameter `control_period` = {control_period}: must be in (0, 1] s"
-            )));
-        }
-        if !(init_perturbation.is_finite() && init_perturbation >= 0.0) {
-            return Err(invalid(format!(
-                "invalid parameter `init_perturbation` = {init_perturbation}: must be finite and >= 0"
-            )));
-        }
+        // The core's checks (the binding converts only).
+        hsr_sim::sim::check_control_period(control_period).map_err(sim_err)?;
+        hsr_sim::controller::check_init_perturbation(init_perturbation).map_err(sim_err)?;
         let startup = StartUp { stand_time, ramp_time };
         let m = model_arg(model.as_ref());
         let inner = CpgController::new(&m, &p.inner, startup, initial_u(0, init_perturbation)).map_err(sim_err)?;
