@@ -150,3 +150,27 @@ def test_the_controller_range_checks_are_the_cores() -> None:
         with pytest.raises(cpgwalk.InvalidParameterError) as options:
             _core.check_episode_options({field: bad, "dt": 0.001} if field == "control_period" else {field: bad})
         assert str(controller.value) == str(options.value)
+
+
+def test_the_optimizer_set_up_crosses_as_one_tagged_record() -> None:
+    import json
+
+    import numpy as np
+
+    seen: list[str] = []
+
+    def capture(setup, xs, seeds):
+        seen.append(setup)
+        return _core.score_episodes(setup, xs, list(seeds), _core.Model(), threads=1)
+
+    x = np.asarray([[4.0, 5.0, 0.9, 19.8, 1.4, -0.1, -0.05, -0.4]])
+    direct = cpgwalk.walking_objective(x, steps=1, max_time=0.5)
+    remote = cpgwalk.walking_objective(x, steps=1, max_time=0.5, executor=capture)
+    assert np.array_equal(np.asarray(direct), np.asarray(remote))
+    record = json.loads(seen[0])
+    assert record["format"] == "cpgwalk.objective-setup/1"
+    assert _core.setup_model_source(seen[0]) == record["model"] == "builtin:hsr9"
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"setup.*format"):
+        _core.setup_model_source(json.dumps(record | {"format": "cpgwalk.objective-setup/0"}))
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"setup.*unknown field"):
+        _core.setup_model_source(json.dumps(record | {"extra": 1}))

@@ -139,9 +139,17 @@ def test_a_worker_with_another_model_is_refused():
         '"torque_model": {"type": "constant"}}'
     )
     assert other.fingerprint != model.fingerprint
-    setup = {"model": "builtin:hsr9", "model_fingerprint": other.fingerprint}
+    seen: list[str] = []
+
+    def capture(setup, xs, seeds):
+        seen.append(setup)
+        return cpgwalk._core.score_episodes(setup, xs, list(seeds), model, threads=1)
+
+    cpgwalk.walking_objective(
+        np.asarray([[4.0, 5.0, 0.9, 19.8, 1.4, -0.1, -0.05, -0.4]]), executor=capture, steps=1, max_time=0.5
+    )
     with pytest.raises(ModelError, match="differs from the driver"):
-        cpgwalk._core.score_episodes(setup, np.zeros((1, 8)), [0], model)
+        cpgwalk._core.score_episodes(seen[0], np.zeros((1, 8)), [0], other)
 
 
 @pytest.mark.parametrize("backend", ["processes", "ray"])

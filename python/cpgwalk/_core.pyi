@@ -1656,8 +1656,15 @@ def walking_objective(
     optimization.
     """
 
+def setup_model_source(setup: str) -> str:
+    """The model source of a driver's set-up (what a worker loads, `cpgwalk.parallel.worker_model`).
+
+    Raises:
+        InvalidParameterError: `setup` is not a set-up of this cpgwalk.
+    """
+
 def score_episodes(
-    setup: dict[str, Any],
+    setup: str,
     x: ArrayLike,
     seeds: list[int],
     model: Model,

@@ -71,8 +71,9 @@ INFLIGHT = 1
 #: The source name of the built-in robot.
 BUILTIN_MODEL = "builtin:hsr9"
 
-#: An evaluator: ``(setup, x (n, D), seeds (n,)) -> dict`` of ``cpgwalk._core.score_episodes``.
-Evaluate = Callable[[dict, np.ndarray, Sequence[int]], dict]
+#: An evaluator: ``(setup, x (n, D), seeds (n,)) -> dict`` of ``cpgwalk._core.score_episodes``; ``setup`` is
+#: the JSON text of the core's objective set-up record (``hsr_sim::optimize::ObjectiveSetup``).
+Evaluate = Callable[[str, np.ndarray, Sequence[int]], dict]
 
 _models: dict[tuple[str, int | None], Any] = {}
 _models_lock = threading.Lock()
@@ -96,9 +97,9 @@ def worker_model(source: str) -> Any:
         return _models[key]
 
 
-def score_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+def score_chunk(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict:
     """Worker side: one sub-batch of episodes, simulated in Rust on one core (see ``_core.score_episodes``)."""
-    return _core.score_episodes(setup, x, list(seeds), worker_model(setup["model"]), threads=1)
+    return _core.score_episodes(setup, x, list(seeds), worker_model(_core.setup_model_source(setup)), threads=1)
 
 
 def walk_chunk(source: str, params: Sequence[Any], options: dict, seeds: Sequence[int]) -> list[Any]:
@@ -113,11 +114,11 @@ def portable_source(source: str) -> str:
     return source
 
 
-def _score(backend: Any, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
-    """One batch of the optimizer's episodes on ``backend``, in sub-batches."""
-    setup = {**setup, "model": portable_source(setup["model"])}
+def _score(backend: Any, setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict:
+    """One batch of the optimizer's episodes on ``backend``, in sub-batches (the set-up's model source is
+    already absolute, as :func:`portable_source` makes it)."""
     calls = [(setup, x[s], list(seeds[s])) for s in _chunks(len(seeds), backend.workers)]
-    return _merge(backend.map(score_chunk, calls, setup["model"]))
+    return _merge(backend.map(score_chunk, calls, _core.setup_model_source(setup)))
 
 
 def _chunks(n: int, workers: int, per_worker: int = 4) -> list[slice]:
@@ -186,7 +187,7 @@ class ExecutorEvaluator:
                 f.cancel()
             raise
 
-    def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+    def __call__(self, setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict:
         return _score(self, setup, x, seeds)
 
 
@@ -293,7 +294,7 @@ class RayEvaluator:
             self.actors = [self._new_actor(source) for _ in range(self.num_actors)]
             self._loaded = {"source": source}
 
-    def __call__(self, setup: dict, x: np.ndarray, seeds: Sequence[int]) -> dict:
+    def __call__(self, setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict:
         return _score(self, setup, x, seeds)
 
     def map(self, fn: Callable[..., Any], calls: Sequence[tuple], source: str) -> list[Any]:

@@ -3,13 +3,13 @@
 //! `cpgwalk.parallel`'s executors and Ray actors) and the worker side ([`score_episodes`]).
 //!
 //! The wire format is plain Python data, so any `concurrent.futures` executor or Ray can carry it: the
-//! objective's set-up as a dict (the model's source and fingerprint, base parameters, names, bounds,
-//! weights, episode options as `EpisodeOptions::settings`), candidates as a float64 array and seeds as
+//! objective's set-up as the JSON text of one record, `hsr_sim::optimize::ObjectiveSetup` (the model's
+//! source and fingerprint, base parameters, names, bounds, weights, episode options), candidates as a float64 array and seeds as
 //! integers one way; fitness, end reasons, ticks, metrics and errors back. Floats travel as float64, so a
 //! worker's scores are the driver's, bit for bit.
 
 use cpg_core::qea::thread_pool;
-use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, PoolEvaluator, WalkingObjective};
+use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, ObjectiveSetup, PoolEvaluator, WalkingObjective};
 use hsr_sim::rollout::{EndReason, Metrics};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -22,29 +22,10 @@ use crate::model::PyModel;
 use crate::objective::objective_from;
 use crate::params::PyWalkParams;
 
-/// The set-up a worker needs to score episodes of `objective` exactly as the driver would.
-pub fn setup_dict<'py>(py: Python<'py>, objective: &WalkingObjective) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let w = objective.weights();
-    let space = objective.space();
-    d.set_item("model", &objective.model().source)?;
-    d.set_item("model_fingerprint", &objective.model().fingerprint)?;
-    d.set_item("params", json_to_py(py, &space.base().settings())?)?;
-    let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
-    d.set_item("names", names.clone())?;
-    let bounds: Vec<(&str, (f64, f64))> = names.iter().copied().zip(space.bounds().iter().copied()).collect();
-    d.set_item("bounds", bounds)?;
-    d.set_item("kx", w.kx)?;
-    d.set_item("ky", w.ky)?;
-    d.set_item("fall_penalty", w.fall_penalty)?;
-    let options = PyDict::new(py);
-    for (k, v) in objective.episode_options().settings() {
-        if !v.is_null() {
-            options.set_item(k, json_to_py(py, &v)?)?;
-        }
-    }
-    d.set_item("options", options)?;
-    Ok(d)
+/// The set-up a worker needs to score episodes of `objective` exactly as the driver would: the JSON of
+/// `hsr_sim::optimize::ObjectiveSetup`.
+pub fn setup_json(objective: &WalkingObjective) -> String {
+    ObjectiveSetup::of(objective).to_json()
 }
 
 /// Hands every batch of episodes to a Python callable `evaluate(setup, x, seeds) -> dict` (see
@@ -70,7 +51,7 @@ impl PyEvaluator {
         let data: Vec<f64> = jobs.iter().flat_map(|(x, _)| x.iter().copied()).collect();
         let x = conv::pyarray2(py, data, jobs.len(), dim)?;
         let seeds: Vec<u64> = jobs.iter().map(|&(_, s)| s).collect();
-        let setup = setup_dict(py, objective)?;
+        let setup = setup_json(objective);
         let out = self.callable.bind(py).call1((setup, x, seeds.clone()))?;
         scores_from(&out, &seeds)
     }
@@ -132,42 +113,48 @@ fn scores_from(out: &Bound<'_, PyAny>, seeds: &[u64]) -> PyResult<Vec<EpisodeSco
         .collect()
 }
 
-/// The objective a worker rebuilds from [`setup_dict`], on its own `model` (checked against the
-/// driver's fingerprint, `Model.fingerprint`).
-fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResult<WalkingObjective> {
-    let py = setup.py();
-    let item = |key: &str| -> PyResult<Bound<'_, PyAny>> {
-        setup
-            .get_item(key)?
-            .ok_or_else(|| crate::errors::wrong_type(format!("setup has no `{key}` (a set-up of the driver)")))
-    };
-    let expected: String = item("model_fingerprint")?.extract()?;
-    if model.get().inner.fingerprint != expected {
+/// The objective a worker rebuilds from the driver's set-up ([`setup_json`]), on its own `model` (checked
+/// against the driver's fingerprint, `Model.fingerprint`).
+fn objective_of(setup: &ObjectiveSetup, model: &Bound<'_, PyModel>) -> PyResult<WalkingObjective> {
+    let py = model.py();
+    if model.get().inner.fingerprint != setup.model_fingerprint {
         return Err(ModelError::new_err(format!(
             "the worker's model (from {:?}) differs from the driver's ({:?}): workers must load the same URDF and \
              servo config",
             model.get().inner.source,
-            item("model")?.extract::<String>()?
+            setup.model
         )));
     }
     let params = py
         .get_type::<PyWalkParams>()
-        .call_method1("from_dict", (item("params")?,))?;
+        .call_method1("from_dict", (json_to_py(py, &setup.params)?,))?;
     let params = params.cast::<PyWalkParams>()?;
-    let options = item("options")?;
-    let options = options.cast::<PyDict>()?;
+    let options = PyDict::new(py);
+    for (k, v) in &setup.options {
+        options.set_item(k, json_to_py(py, v)?)?;
+    }
+    let bounds = setup.names.iter().cloned().zip(setup.bounds.iter().copied()).collect();
     objective_from(
         Some(params),
-        options,
-        Some(item("names")?.extract()?),
-        Some(item("bounds")?.extract()?),
-        Some(item("kx")?.extract()?),
-        Some(item("ky")?.extract()?),
-        Some(item("fall_penalty")?.extract()?),
+        &options,
+        Some(setup.names.clone()),
+        Some(bounds),
+        Some(setup.kx),
+        Some(setup.ky),
+        Some(setup.fall_penalty),
         Some(1),
         0,
         Some(model),
     )
+}
+
+/// The model source of a driver's set-up (what a worker loads, `cpgwalk.parallel.worker_model`).
+///
+/// Raises:
+///     InvalidParameterError: `setup` is not a set-up of this cpgwalk.
+#[pyfunction]
+fn setup_model_source(#[pyo3(from_py_with = arg)] setup: String) -> PyResult<String> {
+    Ok(ObjectiveSetup::from_json(&setup).map_err(sim_err)?.model)
 }
 
 /// Worker side of `cpgwalk.parallel`: scores row `i` of `x` (n, D) on `seeds[i]` with the objective of
@@ -179,12 +166,13 @@ fn objective_of(setup: &Bound<'_, PyDict>, model: &Bound<'_, PyModel>) -> PyResu
 #[pyo3(signature = (setup, x, seeds, model, threads = None))]
 fn score_episodes<'py>(
     py: Python<'py>,
-    #[pyo3(from_py_with = arg)] setup: Bound<'py, PyDict>,
+    #[pyo3(from_py_with = arg)] setup: String,
     x: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = arg)] seeds: Vec<u64>,
     #[pyo3(from_py_with = arg)] model: Bound<'py, PyModel>,
     #[pyo3(from_py_with = arg)] threads: Option<i128>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let setup = ObjectiveSetup::from_json(&setup).map_err(sim_err)?;
     let objective = objective_of(&setup, &model)?;
     let dim = objective.space().dimension();
     let (data, [rows, _]) = conv::matrix(x, "x", Some(seeds.len()), Some(dim))?;
@@ -217,5 +205,6 @@ fn score_episodes<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(score_episodes, m)?)?;
+    m.add_function(wrap_pyfunction!(setup_model_source, m)?)?;
     Ok(())
 }

@@ -31,7 +31,7 @@ import numpy as np
 
 from .. import _core
 from ..optimize import DEFAULT_BOUNDS, DEFAULT_NAMES, walking_objective
-from ..parallel import INFLIGHT, RayEvaluator, _chunks, _ray, portable_source
+from ..parallel import INFLIGHT, RayEvaluator, _chunks, _ray
 from ..qea import QEA
 from ..sim import END_STEPS
 from .qea import _load
@@ -48,7 +48,7 @@ def _stats(values: Sequence[float]) -> dict[str, float]:
     return {"median": statistics.median(values), "min": min(values), "max": max(values)}
 
 
-def sleep_chunk(setup: dict, x: np.ndarray, seeds: Sequence[int], costs: Sequence[float]) -> dict:
+def sleep_chunk(setup: str, x: np.ndarray, seeds: Sequence[int], costs: Sequence[float]) -> dict:
     """An episode sub-batch of known cost: sleeps ``sum(costs)`` s and answers a full score dict of its size."""
     del setup
     time.sleep(float(sum(costs)))
@@ -91,16 +91,16 @@ def makespan(costs: Sequence[float], workers: int, inflight: int = INFLIGHT) -> 
     return end
 
 
-def _setup(x: np.ndarray) -> dict:
-    """A real set-up dict (the payload a generation sends), captured from one evaluator call."""
-    seen: dict = {}
+def _setup(x: np.ndarray) -> str:
+    """A real set-up (the payload a generation sends), captured from one evaluator call."""
+    seen: list[str] = []
 
-    def capture(setup: dict, xs: np.ndarray, seeds: Sequence[int]) -> dict:
-        seen.update(setup)
+    def capture(setup: str, xs: np.ndarray, seeds: Sequence[int]) -> dict:
+        seen.append(setup)
         return _core.score_episodes(setup, xs, list(seeds), _core.Model(), threads=1)
 
     walking_objective(x[:1], executor=capture)
-    return seen
+    return seen[0]
 
 
 def measure(population: int = 20, rounds: int = 3, cost_scale: float = 0.25, seed: int = 0) -> dict[str, Any]:
@@ -160,18 +160,18 @@ def _measure(population: int, rounds: int, cost_scale: float, seed: int) -> dict
     # Part 2: simulated scale-out with episodes of known cost.
     known = [c * cost_scale for c in costs]
     setup = _setup(x)
-    setup["model"] = portable_source(setup["model"])
+    source = _core.setup_model_source(setup)
     rows = []
     ray.init(num_cpus=max(SCALE_OUT), include_dashboard=False, log_to_driver=False)
     try:
         for n in SCALE_OUT:
             with RayEvaluator(num_actors=n) as ev:
                 calls = [(setup, x[s], [seed] * (s.stop - s.start), known[s]) for s in _chunks(population, n)]
-                ev.map(sleep_chunk, calls[:1], setup["model"])  # start and load the actors
+                ev.map(sleep_chunk, calls[:1], source)  # start and load the actors
                 walls = []
                 for _ in range(rounds):
                     t0 = time.perf_counter()
-                    ev.map(sleep_chunk, calls, setup["model"])
+                    ev.map(sleep_chunk, calls, source)
                     walls.append(time.perf_counter() - t0)
             span = makespan(known, n)
             rows.append(

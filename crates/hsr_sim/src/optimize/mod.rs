@@ -37,6 +37,7 @@
 pub mod driver;
 pub mod objective;
 pub mod report;
+pub mod setup;
 pub mod space;
 
 pub use driver::{
@@ -46,4 +47,5 @@ pub use objective::{
     CandidateScore, END_REASONS, EpisodeEvaluator, EpisodeScore, EpisodeStats, PoolEvaluator, SeedSchedule,
     WalkingObjective, episode_seed, reevaluation_seed,
 };
+pub use setup::{ObjectiveSetup, SETUP_FORMAT};
 pub use space::{ALL_PARAMS, DEFAULT_PARAMS, ParamName, SearchSpace, resolve_bounds};
