@@ -881,6 +881,8 @@ def builtin_model_urdf(name: str) -> str:
         InvalidParameterError: an unknown name.
     """
 
+WALK_PARAM_NAMES: tuple[str, ...]
+
 @final
 class WalkParams:
     """The CPG controller's parameters: the paper's eight (AX, AY, AZ, Zc, A_tau, k1, k2, k3) and switches.
@@ -933,10 +935,10 @@ class WalkParams:
         """The fields as a dict, in order."""
     def validate(self) -> WalkParams:
         """Returns `self` (the fields were checked when the parameters were made)."""
-    def commanded_gait(self, control_period: float = 0.008) -> dict[str, float]:
+    def commanded_gait(self, control_period: float = ...) -> dict[str, float]:
         """The open-loop gait the pattern commands: `period` (s), `stride` (peak-to-peak sagittal ankle
         excursion, m) and `speed` = 2 stride / period (m/s), from the network alone at step
-        `control_period` (s).
+        `control_period` (s, default 8 ms, `CONTROL_PERIOD`).
         """
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
@@ -1018,6 +1020,7 @@ class Metrics:
 METRIC_NAMES: list[str]
 SENSOR_CORNERS: tuple[str, ...]
 FEET: tuple[str, ...]
+END_REASONS: tuple[str, ...]
 
 @final
 class Rollout:
@@ -1112,6 +1115,14 @@ class Replay:
     end_reason: str
     message: str
 
+CPG_ACTION_NAMES: tuple[str, ...]
+OBSERVATION_NAMES: tuple[str, ...]
+
+def env_defaults() -> dict[str, Any]:
+    """The environments' defaults (`hsr_sim::env`): `action_mode`, `action_scale`, `joint_scale` rad, the
+    reward weights `forward_weight`, `lateral_weight`, `fall_penalty`, `alive_bonus`, and `max_time` s.
+    """
+
 @final
 class _EnvCore:
     """One environment (the core of `cpgwalk.envs.CPGWalkEnv` and `JointWalkEnv`)."""
@@ -1125,12 +1136,12 @@ class _EnvCore:
         model: Model | None = None,
         *,
         action_mode: str | None = None,
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_scale: float = ...,
+        joint_scale: float = ...,
+        forward_weight: float = ...,
+        lateral_weight: float = ...,
+        fall_penalty: float = ...,
+        alive_bonus: float = ...,
     ) -> _EnvCore: ...
     def reset(self, seed: int | None = None) -> NDArray[np.float64]:
         """A new episode, of `seed` or of the next seed of the sequence; returns the observation."""
@@ -1179,12 +1190,12 @@ class _VecEnvCore:
         model: Model | None = None,
         *,
         action_mode: str | None = None,
-        action_scale: float = 0.25,
-        joint_scale: float = 0.5,
-        forward_weight: float = 100.0,
-        lateral_weight: float = 100.0,
-        fall_penalty: float = 10.0,
-        alive_bonus: float = 0.0,
+        action_scale: float = ...,
+        joint_scale: float = ...,
+        forward_weight: float = ...,
+        lateral_weight: float = ...,
+        fall_penalty: float = ...,
+        alive_bonus: float = ...,
     ) -> _VecEnvCore: ...
     def reset(self, seeds: list[int | None]) -> NDArray[np.float64]:
         """Resets every environment (i to `seeds[i]`, or its next seed where None); returns the (N, O)
@@ -1312,7 +1323,7 @@ class Controller:
     Args:
         params: a `WalkParams` or a preset name; `None` = the `walk` preset.
         model: the robot whose legs and joint limits the IK uses; `None` = the built-in robot.
-        control_period: s (8 ms, the paper's).
+        control_period: s (default 8 ms, the paper's: `CONTROL_PERIOD`).
         stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
         init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
             `reset` seed, as in an episode.
@@ -1327,7 +1338,7 @@ class Controller:
         params: WalkParams | str | None = None,
         model: Model | None = None,
         *,
-        control_period: float = 0.008,
+        control_period: float = ...,
         stand_time: float = 0.5,
         ramp_time: float = 1.0,
         init_perturbation: float = 0.01,
@@ -1481,6 +1492,21 @@ def check_episode_options(options: dict[str, Any]) -> None:
     type, an `InvalidParameterError` naming field and value for one out of range.
     """
 
+CONTROL_PERIOD: float
+
+def physics_profile(name: str) -> dict[str, Any]:
+    """The settings of the physics profile `name`, as in `physics_profiles`.
+
+    Raises:
+        InvalidParameterError: an unknown name (the error, naming `physics`, lists the profiles).
+    """
+
+def episode_defaults() -> dict[str, Any]:
+    """Every episode option's default, under the names of the Python `EpisodeOptions` (`dt`, `friction`,
+    `steps`, ...): `hsr_sim::options::EpisodeOptions::default()` resolved (the `accurate` profile, the
+    `nominal` perturbations).
+    """
+
 def physics_profiles() -> dict[str, dict[str, Any]]:
     """The named physics profiles: name -> their settings (`dt` s, `solver_iterations`,
     `stabilization_iterations`, `servo_solver` "motor"|"implicit", `collisions` "all"|"feet").
@@ -1630,8 +1656,15 @@ def walking_objective(
     optimization.
     """
 
+def setup_model_source(setup: str) -> str:
+    """The model source of a driver's set-up (what a worker loads, `cpgwalk.parallel.worker_model`).
+
+    Raises:
+        InvalidParameterError: `setup` is not a set-up of this cpgwalk.
+    """
+
 def score_episodes(
-    setup: dict[str, Any],
+    setup: str,
     x: ArrayLike,
     seeds: list[int],
     model: Model,

@@ -30,6 +30,8 @@ PRESETS: tuple[str, ...] = tuple(_core.WalkParams.preset_names())
 #: ``collisions`` ("all", or "feet": only the feet collide). ``reference`` is the yardstick, ``accurate`` the
 #: default, ``fast`` the optimizer's search (docs/model/physics.md has their speed and deviation).
 PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
+#: The settings of one profile by name; an unknown name is the core's InvalidParameterError naming ``physics``.
+physics_profile = _core.physics_profile
 
 #: The named perturbation sets (``perturbations=`` of :class:`EpisodeOptions`): name -> the value of each
 #: perturbation option it sets (``init_perturbation``, ``sensor_noise`` N, ``friction_jitter``, ``roughness`` m,
@@ -38,6 +40,32 @@ PHYSICS_PROFILES: dict[str, dict[str, Any]] = dict(_core.physics_profiles())
 #: fitness and re-evaluation too; ``field`` the trials outside the lab (rough ground, servo spread, sensor
 #: dropout and delay, a random push).
 PERTURBATIONS: dict[str, dict[str, float]] = dict(_core.perturbation_sets())
+
+#: Why an episode can end (``Rollout.end_reason``), the core's ``EndReason`` names: ``steps`` (the target
+#: reached), ``fall``, ``time_limit``, ``numerical_failure``, and with ``early_stop`` ``stalled`` and ``falling``.
+END_REASONS: tuple[str, ...] = tuple(_core.END_REASONS)
+
+
+def _end_reason(name: str) -> str:
+    """``name``, checked once at import against the core's :data:`END_REASONS` (a rename fails here)."""
+    if name not in END_REASONS:
+        raise ImportError(f"the core has no end reason {name!r}: {END_REASONS}")
+    return name
+
+
+#: The end reasons library code compares against, each checked against the core's list.
+END_STEPS = _end_reason("steps")
+END_FALL = _end_reason("fall")
+END_TIME_LIMIT = _end_reason("time_limit")
+END_NUMERICAL_FAILURE = _end_reason("numerical_failure")
+END_STALLED = _end_reason("stalled")
+END_FALLING = _end_reason("falling")
+
+#: Every :class:`EpisodeOptions` field's default, as the core resolves it (``EpisodeOptions::default()`` in
+#: ``hsr_sim::options``: the ``accurate`` profile, the ``nominal`` perturbations); the brackets of the
+#: :class:`EpisodeOptions` docs state these values. A field left ``None`` takes its profile's or perturbation
+#: set's value, which is this one unless ``physics`` or ``perturbations`` is given.
+EPISODE_DEFAULTS: dict[str, Any] = dict(_core.episode_defaults())
 
 WalkParams = _core.WalkParams
 
@@ -50,7 +78,7 @@ class EpisodeOptions:
         physics: Physics profile, a name of :data:`PHYSICS_PROFILES` ["accurate"]; ``dt`` and
             ``solver_iterations``, if given, override its values.
         dt: Physics time step, s [the profile's: 0.001].
-        control_period: Control period, s, a multiple of ``dt`` [0.008].
+        control_period: Control period, s, a multiple of ``dt`` [8 ms, ``_core.CONTROL_PERIOD``].
         solver_iterations: rapier solver iterations per step [the profile's: 1].
         stabilization_iterations: rapier stabilization iterations per step [the profile's].
         servo_solver: ``"motor"`` or ``"implicit"`` [the profile's].

@@ -20,8 +20,9 @@ from typing import Any, Literal
 
 import numpy as np
 
+from .. import _core
 from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
-from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams, walk_many
+from ..sim import END_FALL, PERTURBATIONS, PRESETS, EpisodeOptions, WalkParams, _params, walk_many
 from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
 
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
@@ -34,8 +35,9 @@ FIGURE_PNG = "figure.png"
 SUMMARY_MD = "summary.md"
 #: Name of the experiment's configuration, as run.
 CONFIG_JSON = "config.json"
-#: Walking-parameter fields written with each trial.
-PARAM_COLUMNS = ("ax", "ay", "az", "zc", "a_tau", "k1", "k2", "k3", "lateral", "feedback")
+#: Walking-parameter fields written with each trial: the core's :class:`WalkParams` fields up to ``feedback``
+#: (the paper's eight, ``lateral`` and ``feedback``; ``variant``, ``beta`` and ``u0`` are not varied).
+PARAM_COLUMNS = _core.WALK_PARAM_NAMES[: _core.WALK_PARAM_NAMES.index("feedback") + 1]
 #: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
 #: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
 DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg")
@@ -184,7 +186,7 @@ def run_trials(
         row |= {"trial": i, "seed": s, "end_reason": r.end_reason}
         row |= {
             "total_steps": int(m["steps"]),
-            "fell": int(r.end_reason == "fall"),
+            "fell": int(r.end_reason == END_FALL),
             "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
         }
@@ -209,6 +211,22 @@ def perr_mean(time: np.ndarray, perr: np.ndarray | None, metrics: Mapping[str, f
 
 
 # --- gaits from files -------------------------------------------------------------------------------------
+
+
+def is_params_file(spec: str) -> bool:
+    """Whether a ``--params``/``gait`` spec names a JSON file rather than a preset."""
+    path = Path(spec)
+    return spec not in PRESETS and (path.suffix.lower() == ".json" or path.exists())
+
+
+def params_from_spec(spec: str, name: str = "params") -> WalkParams:
+    """A preset by name, else the parameters of a JSON file (:func:`params_from_file`).
+
+    Raises:
+        InvalidParameterError: neither a preset nor a file (naming ``name`` and listing the presets), or an
+            invalid file. FileError: an unreadable file.
+    """
+    return params_from_file(Path(spec)) if is_params_file(spec) else _params(spec, name)
 
 
 def params_from_file(path: Path) -> WalkParams:

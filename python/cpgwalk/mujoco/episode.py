@@ -43,7 +43,19 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ..controller import Controller
 from ..exceptions import InvalidParameterError
-from ..sim import PERTURBATIONS, PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params
+from ..sim import (
+    END_FALL,
+    END_NUMERICAL_FAILURE,
+    END_TIME_LIMIT,
+    PERTURBATIONS,
+    PHYSICS_PROFILES,
+    EpisodeOptions,
+    Model,
+    WalkParams,
+    _model,
+    _options,
+    _params,
+)
 from .model import MujocoMissingError, MujocoRobot, build
 
 __all__ = [
@@ -70,34 +82,38 @@ SUPPORTED_PERTURBATIONS = (
 UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not in SUPPORTED_PERTURBATIONS)
 
 
+#: The core's episode defaults (``hsr_sim::options::EpisodeOptions::default()``), the defaults of :class:`Settings`.
+_DEFAULTS: dict[str, Any] = _core.episode_defaults()
+
+
 @dataclass(frozen=True)
 class Settings:
     """The resolved options of an episode, SI; the defaults are the core's ``EpisodeOptions`` defaults (what
     ``cpgwalk walk`` uses)."""
 
-    dt: float = 0.001
-    control_period: float = 0.008
-    friction: float = 1.0
-    gravity: float = 9.81
-    init_perturbation: float = 0.01
-    sensor_noise: float = 0.0
-    friction_jitter: float = 0.0
-    sensor_dropout: float = 0.0
-    sensor_delay: float = 0.0
-    slope_pitch: float = 0.0
-    slope_roll: float = 0.0
-    fsr_time_constant: float = 0.010
-    fsr_saturation: float = 30.0
-    stand_time: float = 0.5
-    ramp_time: float = 1.0
-    fall_height: float = 0.6
-    fall_tilt: float = 0.8
-    max_speed: float = 100.0
-    touchdown_on: float = 0.25
-    touchdown_off: float = 0.10
-    min_swing: float = 0.05
-    steps: int = 15
-    max_time: float = 20.0
+    dt: float = _DEFAULTS["dt"]
+    control_period: float = _DEFAULTS["control_period"]
+    friction: float = _DEFAULTS["friction"]
+    gravity: float = _DEFAULTS["gravity"]
+    init_perturbation: float = _DEFAULTS["init_perturbation"]
+    sensor_noise: float = _DEFAULTS["sensor_noise"]
+    friction_jitter: float = _DEFAULTS["friction_jitter"]
+    sensor_dropout: float = _DEFAULTS["sensor_dropout"]
+    sensor_delay: float = _DEFAULTS["sensor_delay"]
+    slope_pitch: float = _DEFAULTS["slope_pitch"]
+    slope_roll: float = _DEFAULTS["slope_roll"]
+    fsr_time_constant: float = _DEFAULTS["fsr_time_constant"]
+    fsr_saturation: float = _DEFAULTS["fsr_saturation"]
+    stand_time: float = _DEFAULTS["stand_time"]
+    ramp_time: float = _DEFAULTS["ramp_time"]
+    fall_height: float = _DEFAULTS["fall_height"]
+    fall_tilt: float = _DEFAULTS["fall_tilt"]
+    max_speed: float = _DEFAULTS["max_speed"]
+    touchdown_on: float = _DEFAULTS["touchdown_on"]
+    touchdown_off: float = _DEFAULTS["touchdown_off"]
+    min_swing: float = _DEFAULTS["min_swing"]
+    steps: int = _DEFAULTS["steps"]
+    max_time: float = _DEFAULTS["max_time"]
 
     @property
     def substeps(self) -> int:
@@ -116,11 +132,8 @@ def settings_of(
             early ends, an unknown profile or perturbation set, a control period that is not a whole number
             of physics steps, ``steps`` < 1 or ``max_time`` <= 0.
     """
+    # EpisodeOptions checks its profile and perturbation names when made.
     o = options or EpisodeOptions()
-    if o.perturbations is not None and o.perturbations not in PERTURBATIONS:
-        raise InvalidParameterError(
-            f"invalid parameter `perturbations` = {o.perturbations!r}: must be one of {', '.join(PERTURBATIONS)}"
-        )
     values: dict[str, Any] = dict(PERTURBATIONS[o.perturbations or "nominal"])
     for k in values:
         if getattr(o, k, None) is not None:
@@ -140,10 +153,6 @@ def settings_of(
     if o.early_stop:
         raise InvalidParameterError("invalid parameter `early_stop` = True: the MuJoCo episode runs to its end")
     physics = o.physics or "accurate"
-    if physics not in PHYSICS_PROFILES:
-        raise InvalidParameterError(
-            f"invalid parameter `physics` = {physics!r}: must be one of {', '.join(PHYSICS_PROFILES)}"
-        )
     base = Settings()
     fields = {f.name for f in dataclasses.fields(Settings)}
     chosen = {k: v for k, v in dataclasses.asdict(o).items() if k in fields and v is not None}
@@ -298,15 +307,15 @@ def mujoco_episode(
             ik_reach_clamps=ctl.reach_clamps,
             ik_limit_clamps=ctl.limit_clamps,
         )
-        if judge.end_reason == "numerical_failure":
+        if judge.end_reason == END_NUMERICAL_FAILURE:
             break
         for key, v in zip(rows, (t, pose, forces, q, judge.progress[1]), strict=True):
             rows[key].append(v)
-    end = judge.end_reason or "time_limit"
+    end = judge.end_reason or END_TIME_LIMIT
     jm = judge.metrics
     metrics = {k: jm[k] for k in ("steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
     metrics |= {k: jm[k] for k in ("heading_drift", "duration")}
-    metrics["fell"] = float(end == "fall")
+    metrics["fell"] = float(end == END_FALL)
     time_s = np.array(rows["time"], dtype=np.float64)
     perr_s = np.array(rows["perr"], dtype=np.float64)
     sole = np.array(rows["forces"], dtype=np.float64).reshape(-1, 2, 4)
