@@ -71,7 +71,7 @@ nav:
       - The simulated robot: model/robot.md
       - Physics profiles: model/physics.md
       - Speed: model/speed.md
-      - A rapier patch, not adopted: upstream/README.md
+      - The rapier patch: upstream/README.md
   - Results:
       - Overview: results/README.md
       - Fig. 3 (lateral trajectory): results/fig3/summary.md

@@ -5,6 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
 
+echo "== vendor: rapier3d-f64 is exactly its crates.io source plus vendor/patches, and its multibody tests pass"
+python scripts/vendor_rapier.py check
+python scripts/vendor_rapier.py selftest
+
 echo "== rust: format and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
