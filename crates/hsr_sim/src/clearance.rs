@@ -124,24 +124,32 @@ fn segment_distance(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1:
 /// assert!((box_distance(&cube(0.0), &cube(0.75)) + 0.25).abs() < 1e-12);
 /// ```
 pub fn box_distance(a: &OrientedBox, b: &OrientedBox) -> f64 {
+    box_distance_below(a, b, f64::INFINITY)
+}
+
+/// `min(box_distance(a, b), bound)`, the same value bit for bit, without the corner and edge distances when the
+/// separating-axis gap already exceeds `bound`: the gap along any unit axis is a lower bound on the distance of
+/// two separated convex solids, so the exact distance could not be smaller.
+fn box_distance_below(a: &OrientedBox, b: &OrientedBox, bound: f64) -> f64 {
     let d = b.centre() - a.centre();
     let (aa, ba) = (a.axes(), b.axes());
-    let mut axes: Vec<Vector3<f64>> = aa.iter().chain(ba.iter()).copied().collect();
+    let gap = |n: &Vector3<f64>| d.dot(n).abs() - a.radius_along(n) - b.radius_along(n);
+    let mut separation = aa.iter().chain(ba.iter()).map(gap).fold(f64::NEG_INFINITY, f64::max);
     for u in &aa {
         for v in &ba {
             let n = u.cross(v);
             // Parallel edges: their axis is one of the face normals already listed.
             if n.norm() > 1e-9 {
-                axes.push(n.normalize());
+                separation = separation.max(gap(&n.normalize()));
             }
         }
     }
-    let separation = axes
-        .iter()
-        .map(|n| d.dot(n).abs() - a.radius_along(n) - b.radius_along(n))
-        .fold(f64::NEG_INFINITY, f64::max);
     if separation <= 0.0 {
-        return separation;
+        return separation.min(bound);
+    }
+    // The margin (1 nm) covers the rounding of the exact distance below the gap it equals for parallel faces.
+    if separation >= bound + 1e-9 {
+        return bound;
     }
     let corners = a
         .corners()
@@ -153,6 +161,7 @@ pub fn box_distance(a: &OrientedBox, b: &OrientedBox) -> f64 {
     ea.iter()
         .flat_map(|(p0, p1)| eb.iter().map(move |(q0, q1)| segment_distance(p0, p1, q0, q1)))
         .fold(corners, f64::min)
+        .min(bound)
 }
 
 /// A measured part of a foot, world frame.
@@ -160,6 +169,14 @@ pub fn box_distance(a: &OrientedBox, b: &OrientedBox) -> f64 {
 enum Solid {
     Box(OrientedBox),
     Ball(Vector3<f64>, f64),
+}
+
+/// `min(distance(a, b), bound)`; see [`box_distance_below`].
+fn solid_distance_below(a: &Solid, b: &Solid, bound: f64) -> f64 {
+    match (a, b) {
+        (Solid::Box(x), Solid::Box(y)) => box_distance_below(x, y, bound),
+        _ => solid_distance(a, b).min(bound),
+    }
 }
 
 fn solid_distance(a: &Solid, b: &Solid) -> f64 {
@@ -189,10 +206,16 @@ fn foot_solids(model: &RobotModel, body_poses: &[Isometry3<f64>], foot: usize) -
 /// The signed distance between the two feet (see the module docs), m, given the model's body poses
 /// (any one frame, e.g. [`crate::world::World::body_poses`]). Infinite if a foot has no box or sphere.
 pub fn foot_clearance(model: &RobotModel, body_poses: &[Isometry3<f64>]) -> f64 {
+    foot_clearance_below(model, body_poses, f64::INFINITY)
+}
+
+/// `min(foot_clearance(..), bound)`, bit for bit, skipping exact box distances that cannot be below `bound`: the
+/// episode's running minimum needs no more (the exact box-box distance was 2 % of a `fast` step).
+fn foot_clearance_below(model: &RobotModel, body_poses: &[Isometry3<f64>], bound: f64) -> f64 {
     let (left, right) = (foot_solids(model, body_poses, 0), foot_solids(model, body_poses, 1));
     left.iter()
-        .flat_map(|a| right.iter().map(move |b| solid_distance(a, b)))
-        .fold(f64::INFINITY, f64::min)
+        .flat_map(|a| right.iter().map(move |b| (a, b)))
+        .fold(bound, |m, (a, b)| solid_distance_below(a, b, m))
 }
 
 /// The smallest foot clearance of an episode after its standing phase (the `foot_clearance_min`
@@ -219,7 +242,7 @@ impl ClearanceTracker {
     /// non-finite poses are skipped).
     pub fn observe(&mut self, model: &RobotModel, time: f64, body_poses: &[Isometry3<f64>]) {
         if time > self.stand_time + 1e-12 {
-            self.min = self.min.min(foot_clearance(model, body_poses));
+            self.min = foot_clearance_below(model, body_poses, self.min);
         }
     }
 
@@ -243,6 +266,39 @@ mod tests {
             pose,
             half_extents: Vector3::from(h),
         }
+    }
+
+    #[test]
+    fn bounded_box_distance_is_the_minimum_with_the_bound_bit_for_bit() {
+        // Two foot-sized boxes in many relative poses (apart, touching, overlapping, parallel faces, tilted),
+        // against bounds below, near and above their distance: the skip never changes the value.
+        let a = cuboid(Isometry3::identity(), [0.05, 0.03, 0.004]);
+        let mut checked = 0;
+        for i in 0..40 {
+            let t = f64::from(i);
+            let r = UnitQuaternion::from_euler_angles(0.07 * (t % 5.0), 0.05 * (t % 3.0), 0.3 * (t % 7.0) - 0.9);
+            let offset = Vector3::new(
+                0.002 * (t % 9.0) - 0.008,
+                0.055 + 0.001 * (t % 11.0) - 0.004,
+                0.0005 * t,
+            );
+            let b = cuboid(Isometry3::from_parts(offset.into(), r), [0.05, 0.03, 0.004]);
+            let exact = box_distance(&a, &b);
+            for bound in [
+                exact - 1e-3,
+                exact - 1e-12,
+                exact,
+                exact + 1e-12,
+                exact + 1e-3,
+                0.0,
+                f64::INFINITY,
+            ] {
+                let got = box_distance_below(&a, &b, bound);
+                assert_eq!(got.to_bits(), exact.min(bound).to_bits(), "pose {i}, bound {bound}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 280);
     }
 
     #[test]
