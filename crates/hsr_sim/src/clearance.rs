@@ -127,9 +127,9 @@ pub fn box_distance(a: &OrientedBox, b: &OrientedBox) -> f64 {
     box_distance_below(a, b, f64::INFINITY)
 }
 
-/// `min(box_distance(a, b), bound)`, the same value bit for bit, without the corner and edge distances when the
-/// separating-axis gap already exceeds `bound`: the gap along any unit axis is a lower bound on the distance of
-/// two separated convex solids, so the exact distance could not be smaller.
+/// [`box_distance`], or `bound` without the corner and edge distances when the separating-axis gap already exceeds
+/// `bound`: the gap along any unit axis is a lower bound on the distance of two separated convex solids, so the
+/// exact distance could not be smaller, and `min(result, bound)` is `min(box_distance(a, b), bound)` bit for bit.
 fn box_distance_below(a: &OrientedBox, b: &OrientedBox, bound: f64) -> f64 {
     let d = b.centre() - a.centre();
     let (aa, ba) = (a.axes(), b.axes());
@@ -145,7 +145,7 @@ fn box_distance_below(a: &OrientedBox, b: &OrientedBox, bound: f64) -> f64 {
         }
     }
     if separation <= 0.0 {
-        return separation.min(bound);
+        return separation;
     }
     // The margin (1 nm) covers the rounding of the exact distance below the gap it equals for parallel faces.
     if separation >= bound + 1e-9 {
@@ -161,7 +161,6 @@ fn box_distance_below(a: &OrientedBox, b: &OrientedBox, bound: f64) -> f64 {
     ea.iter()
         .flat_map(|(p0, p1)| eb.iter().map(move |(q0, q1)| segment_distance(p0, p1, q0, q1)))
         .fold(corners, f64::min)
-        .min(bound)
 }
 
 /// A measured part of a foot, world frame.
@@ -171,11 +170,11 @@ enum Solid {
     Ball(Vector3<f64>, f64),
 }
 
-/// `min(distance(a, b), bound)`; see [`box_distance_below`].
+/// [`solid_distance`], or `bound` where [`box_distance_below`] may skip it.
 fn solid_distance_below(a: &Solid, b: &Solid, bound: f64) -> f64 {
     match (a, b) {
         (Solid::Box(x), Solid::Box(y)) => box_distance_below(x, y, bound),
-        _ => solid_distance(a, b).min(bound),
+        _ => solid_distance(a, b),
     }
 }
 
@@ -215,7 +214,7 @@ fn foot_clearance_below(model: &RobotModel, body_poses: &[Isometry3<f64>], bound
     let (left, right) = (foot_solids(model, body_poses, 0), foot_solids(model, body_poses, 1));
     left.iter()
         .flat_map(|a| right.iter().map(move |b| (a, b)))
-        .fold(bound, |m, (a, b)| solid_distance_below(a, b, m))
+        .fold(bound, |m, (a, b)| solid_distance_below(a, b, m).min(m))
 }
 
 /// The smallest foot clearance of an episode after its standing phase (the `foot_clearance_min`
@@ -293,7 +292,7 @@ mod tests {
                 0.0,
                 f64::INFINITY,
             ] {
-                let got = box_distance_below(&a, &b, bound);
+                let got = box_distance_below(&a, &b, bound).min(bound);
                 assert_eq!(got.to_bits(), exact.min(bound).to_bits(), "pose {i}, bound {bound}");
                 checked += 1;
             }
