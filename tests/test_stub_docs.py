@@ -4,18 +4,11 @@ The comparison lives in scripts/stub_docs.py; after editing a Rust doc comment i
 extension and run ``python scripts/stub_docs.py --write``.
 """
 
-import importlib.util
-from pathlib import Path
-
-SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "stub_docs.py"
+from tests.scripts import load
 
 
 def _stub_docs():
-    spec = importlib.util.spec_from_file_location("stub_docs", SCRIPT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load("stub_docs")
 
 
 def test_stub_docstrings_are_the_rust_doc_comments() -> None:

@@ -3,22 +3,18 @@
 The comparison lives in scripts/vendor_rapier.py (the test command also runs its `check` and `selftest`).
 """
 
-import importlib.util
 import shutil
 from pathlib import Path
 
 import pytest
 
+from tests.scripts import load
+
 ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = ROOT / "scripts" / "vendor_rapier.py"
 
 
 def _vendor():
-    spec = importlib.util.spec_from_file_location("vendor_rapier", SCRIPT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load("vendor_rapier")
 
 
 @pytest.fixture(scope="module")
