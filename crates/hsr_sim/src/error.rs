@@ -46,6 +46,10 @@ pub enum Error {
     /// could not be scored: a worker failed, or answered something that is not a score.
     #[error("episode evaluation failed: {0}")]
     Evaluation(String),
+    /// The run was interrupted (Ctrl-C) while the optimizer was asking or being told: the driver ends the
+    /// run with the best so far, as for its stop flag.
+    #[error("interrupted")]
+    Interrupted,
     /// A parameter is out of its valid range or not finite (from this crate or from `cpg_core`).
     #[error(transparent)]
     Core(#[from] cpg_core::Error),

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use cpg_core::fitness::{EpisodeOutcome, FitnessWeights, walking_fitness};
 use hsr_sim::episode::EpisodeOptions;
 use hsr_sim::model::RobotModel;
-use hsr_sim::optimize::{ParamName, SearchSpace, WalkingObjective, optimize};
+use hsr_sim::optimize::{ParamName, SearchSpace, WalkingObjective};
 use hsr_sim::params::WalkParams;
 use hsr_sim::rollout::EndReason;
 use optimize_support::{objective, options};
@@ -16,14 +16,16 @@ use optimize_support::{objective, options};
 #[test]
 fn bad_options_are_named() {
     let obj = objective("walk", 3, 3.0, 1, 0);
-    let e = optimize(&obj, &options(0, 2, 0, None), None, None, |_| {}).unwrap_err();
+    let e = options(0, 2, 0, None).optimize(&obj, None, None, |_| {}).unwrap_err();
     assert!(e.to_string().contains("`population`"), "{e}");
-    let e = optimize(&obj, &options(4, 0, 0, None), None, None, |_| {}).unwrap_err();
+    let e = options(4, 0, 0, None).optimize(&obj, None, None, |_| {}).unwrap_err();
     assert!(e.to_string().contains("`generations`"), "{e}");
     // An unwritable checkpoint fails before any episode is simulated.
     let mut o = options(4, 2, 0, None);
-    o.checkpoint = Some("/nonexistent/dir/checkpoint.json".into());
-    let e = optimize(&obj, &o, None, None, |_| panic!("no generation should run")).unwrap_err();
+    o.options.checkpoint = Some("/nonexistent/dir/checkpoint.json".into());
+    let e = o
+        .optimize(&obj, None, None, |_| panic!("no generation should run"))
+        .unwrap_err();
     assert!(e.to_string().contains("/nonexistent/dir"), "{e}");
 
     let model = Arc::new(RobotModel::hsr9());
@@ -94,7 +96,7 @@ fn a_blown_up_simulation_scores_the_numerical_failure_penalty() {
         ..Default::default()
     };
     let obj = WalkingObjective::new(model, space, weights, episode, 1, 0).unwrap();
-    let r = optimize(&obj, &options(3, 2, 0, Some(2)), None, None, |_| {}).unwrap();
+    let r = options(3, 2, 0, Some(2)).optimize(&obj, None, None, |_| {}).unwrap();
     let w = obj.weights();
     let ep = &r.best.episodes[0];
     assert_eq!(ep.end_reason, EndReason::NumericalFailure);

@@ -6,7 +6,7 @@
 mod optimize_support;
 
 use hsr_sim::Error;
-use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, SeedSchedule, WalkingObjective, optimize, optimize_on};
+use hsr_sim::optimize::{EpisodeEvaluator, EpisodeScore, SeedSchedule, WalkingObjective};
 use optimize_support::{assert_same, objective, options};
 
 /// Scores the jobs back to front, in sub-batches of 3, recording every batch's seeds.
@@ -33,9 +33,9 @@ impl EpisodeEvaluator for Shuffled {
 fn another_evaluator_gives_the_pool_result() {
     let obj = objective("walk", 3, 3.0, 2, 7);
     let opts = options(4, 3, 2, Some(2));
-    let pool = optimize(&obj, &opts, None, None, |_| {}).unwrap();
+    let pool = opts.optimize(&obj, None, None, |_| {}).unwrap();
     let mut shuffled = Shuffled::default();
-    let other = optimize_on(&obj, &opts, None, None, &mut shuffled, |_| {}).unwrap();
+    let other = opts.optimize_on(&obj, None, None, &mut shuffled, |_| {}).unwrap();
     assert_same(&pool, &other);
     // Statistics are counted on the driver, whatever simulated the episodes.
     assert_eq!(pool.search_stats, other.search_stats);
@@ -56,7 +56,9 @@ impl EpisodeEvaluator for Failing {
 #[test]
 fn a_failing_evaluator_ends_the_run_with_its_error() {
     let obj = objective("walk", 3, 3.0, 1, 0);
-    let e = optimize_on(&obj, &options(4, 3, 0, None), None, None, &mut Failing, |_| {}).unwrap_err();
+    let e = options(4, 3, 0, None)
+        .optimize_on(&obj, None, None, &mut Failing, |_| {})
+        .unwrap_err();
     assert!(e.to_string().contains("worker 3 cannot open the model"), "{e}");
 }
 
@@ -70,7 +72,9 @@ fn the_generation_schedule_shares_fresh_seeds_per_generation() {
     assert_eq!(fresh.generation_seeds(1), vec![102, 103]);
     assert_eq!(fresh.generation_seeds(5), vec![110, 111]);
     let mut seen = Shuffled::default();
-    let r = optimize_on(&fresh, &options(3, 3, 1, None), None, None, &mut seen, |_| {}).unwrap();
+    let r = options(3, 3, 1, None)
+        .optimize_on(&fresh, None, None, &mut seen, |_| {})
+        .unwrap();
     // Every candidate of generation g is simulated on generation g's seeds.
     for (g, batch) in seen.batches[..3].iter().enumerate() {
         let seeds = fresh.generation_seeds(g as u64);
@@ -83,7 +87,7 @@ fn the_generation_schedule_shares_fresh_seeds_per_generation() {
         vec![100, 101]
     );
     // Generation 0 is the same under both schedules.
-    let same = optimize(&run, &options(3, 1, 1, None), None, None, |_| {}).unwrap();
+    let same = options(3, 1, 1, None).optimize(&run, None, None, |_| {}).unwrap();
     assert_eq!(same.history[0].best.to_bits(), r.history[0].best.to_bits());
 }
 

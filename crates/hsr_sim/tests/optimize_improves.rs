@@ -11,7 +11,6 @@ mod optimize_support;
 use std::sync::Arc;
 
 use hsr_sim::model::RobotModel;
-use hsr_sim::optimize::optimize;
 use optimize_support::{objective_in, options, sec32_space};
 
 #[test]
@@ -19,7 +18,7 @@ fn the_best_fitness_improves_over_the_first_generation() {
     let model = Arc::new(RobotModel::hsr9());
     let obj = objective_in(model.clone(), sec32_space(&model), 6, 6.0, 1, 0);
     let start = obj.evaluate(&obj.space().base_vector());
-    let r = optimize(&obj, &options(6, 5, 0, None), None, None, |_| {}).unwrap();
+    let r = options(6, 5, 0, None).optimize(&obj, None, None, |_| {}).unwrap();
     let first = r.history[0].best;
     let x = &r.x;
     eprintln!(

@@ -3,15 +3,14 @@
 
 mod optimize_support;
 
-use hsr_sim::optimize::optimize;
 use optimize_support::{assert_same, objective, options};
 
 #[test]
 fn one_and_two_threads_give_identical_results() {
     // Two episodes per candidate, so the parallel job list interleaves candidates and seeds.
     let obj = objective("walk", 3, 3.0, 2, 11);
-    let one = optimize(&obj, &options(4, 3, 5, Some(1)), None, None, |_| {}).unwrap();
-    let two = optimize(&obj, &options(4, 3, 5, Some(2)), None, None, |_| {}).unwrap();
+    let one = options(4, 3, 5, Some(1)).optimize(&obj, None, None, |_| {}).unwrap();
+    let two = options(4, 3, 5, Some(2)).optimize(&obj, None, None, |_| {}).unwrap();
     assert_same(&one, &two);
     assert_eq!(one.evaluations, 12);
     assert_eq!(obj.seeds(), &[11, 12]);

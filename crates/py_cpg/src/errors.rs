@@ -47,6 +47,7 @@ pub fn sim_err(e: hsr_sim::Error) -> PyErr {
             ModelError::new_err(e.to_string())
         }
         E::Evaluation(_) => SimulationError::new_err(e.to_string()),
+        E::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
         E::Core(c) => core_err(c),
     }
 }

@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod analysis;
+mod ask_tell;
 mod controller;
 mod conv;
 mod env;

@@ -9,14 +9,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use cpg_core::qea::{QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
-    ALL_PARAMS, Checkpoint, DEFAULT_PARAMS, EpisodeEvaluator, OptimizeOptions, PoolEvaluator, Reevaluate, Rescore,
-    SeedSchedule, optimize_on,
+    ALL_PARAMS, AskTell, Checkpoint, DEFAULT_PARAMS, EpisodeEvaluator, OptimizeOptions, PoolEvaluator, QeaOptimizer,
+    Reevaluate, Rescore, SeedSchedule, optimize_on, paper_qea,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::ask_tell::PyAskTell;
 use crate::conv::count;
 use crate::conv::{self, arg};
 use crate::errors::{core_err, sim_err, sim_err_for};
@@ -29,29 +30,23 @@ use crate::records::{PyGenerationRecord, PyOptimizeResult};
 use crate::objective::objective_from;
 use crate::options::{Opts, options_from};
 
-/// QEA options (population, bits, seed and the `qea_options` dict) and the termination.
+/// QEA options (population, bits, seed and the `qea_options` dict) and the termination the dict may set.
 fn qea_from(
     population: Option<i128>,
     bits: Option<i128>,
     seed: i128,
-    generations: Option<i128>,
     extra: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<(QeaOptions, Termination)> {
-    let run = OptimizeOptions::default();
-    let d = run.qea;
+    let d = paper_qea(0);
     let population = population.unwrap_or(d.population as i128);
     let bits = bits.unwrap_or(i128::from(d.bits));
-    let generations = generations.map_or(Ok(run.termination.generations), |g| count("generations", g).map(Some))?;
     let mut qea = QeaOptions {
         population: count("population", population)?.min(u32::MAX.into()) as usize,
         bits: count("bits", bits)?.min(u32::MAX.into()) as u32,
         seed: count("seed", seed)?,
         ..d.clone()
     };
-    let mut termination = Termination {
-        generations,
-        ..Default::default()
-    };
+    let mut termination = Termination::default();
     if let Some(extra) = extra {
         let mut o = Opts::new(extra, "QEA");
         qea.delta = o.get("delta", d.delta)?;
@@ -73,13 +68,57 @@ fn qea_from(
     Ok((qea, termination))
 }
 
-/// The walking optimization: the QEA on eq. (15) of simulated episodes; the GIL is released except in the
-/// per-generation callback. An argument left `None` takes the core's default.
+/// The termination: `generations` (default 50), and `target` / `max_evaluations` given as arguments or (for
+/// the QEA) in `qea_options`, not both.
+fn termination_from(
+    generations: Option<i128>,
+    target: Option<f64>,
+    max_evaluations: Option<i128>,
+    from_qea: Termination,
+) -> PyResult<Termination> {
+    let twice = |name: &str| {
+        crate::errors::invalid(format!(
+            "invalid parameter `{name}`: given both as an argument and in qea_options"
+        ))
+    };
+    if target.is_some() && from_qea.target.is_some() {
+        return Err(twice("target"));
+    }
+    if max_evaluations.is_some() && from_qea.max_evaluations.is_some() {
+        return Err(twice("max_evaluations"));
+    }
+    let default = OptimizeOptions::default().termination.generations;
+    Ok(Termination {
+        generations: generations.map_or(Ok(default), |g| count("generations", g).map(Some))?,
+        target: target.or(from_qea.target),
+        max_evaluations: max_evaluations
+            .map(|m| count("max_evaluations", m))
+            .transpose()?
+            .or(from_qea.max_evaluations),
+    })
+}
+
+/// The arguments only the QEA takes must be `None` with another optimizer: an `InvalidParameterError` naming
+/// the first one given and the optimizer.
+fn only_for_qea(optimizer: &str, given: &[(&str, bool)]) -> PyResult<()> {
+    match given.iter().find(|(_, g)| *g) {
+        Some((name, _)) => Err(crate::errors::invalid(format!(
+            "invalid parameter `{name}`: an option of the QEA, not of the optimizer {optimizer:?} (give that \
+             optimizer's own options to it)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The walking optimization: the QEA (or the ask/tell object `optimizer`) on eq. (15) of simulated episodes;
+/// the GIL is released except in the per-generation callback and the optimizer's calls. An argument left
+/// `None` takes the core's default.
 #[pyfunction]
 #[pyo3(signature = (params, options, *, names = None, bounds = None, kx = None, ky = None, fall_penalty = None,
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
     qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
-    rescore_options = None, reevaluate = 0, reevaluate_options = None, seed_schedule = None, evaluator = None))]
+    rescore_options = None, reevaluate = 0, reevaluate_options = None, seed_schedule = None, evaluator = None,
+    optimizer = None, target = None, max_evaluations = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -107,6 +146,9 @@ fn optimize_walk<'py>(
     #[pyo3(from_py_with = arg)] reevaluate_options: Option<Bound<'py, PyDict>>,
     #[pyo3(from_py_with = arg)] seed_schedule: Option<String>,
     evaluator: Option<Py<PyAny>>,
+    optimizer: Option<Bound<'py, PyAny>>,
+    #[pyo3(from_py_with = arg)] target: Option<f64>,
+    #[pyo3(from_py_with = arg)] max_evaluations: Option<i128>,
 ) -> PyResult<PyOptimizeResult> {
     if let Some(p) = &progress {
         conv::callable("progress", p.bind(py))?;
@@ -128,7 +170,26 @@ fn optimize_walk<'py>(
         model.as_ref(),
     )?
     .with_schedule(schedule);
-    let (qea, termination) = qea_from(population, bits, seed, generations, qea_options.as_ref())?;
+    let dimension = objective.space().dimension();
+    let mut python_optimizer = optimizer.as_ref().map(|o| PyAskTell::new(o, dimension)).transpose()?;
+    let (qea, from_qea) = match &python_optimizer {
+        Some(o) => {
+            only_for_qea(
+                &o.name(),
+                &[
+                    ("population", population.is_some()),
+                    ("bits", bits.is_some()),
+                    ("qea_options", qea_options.is_some()),
+                ],
+            )?;
+            (None, Termination::default())
+        }
+        None => {
+            let (q, t) = qea_from(population, bits, seed, qea_options.as_ref())?;
+            (Some(q), t)
+        }
+    };
+    let termination = termination_from(generations, target, max_evaluations, from_qea)?;
     let threads = threads.map(|t| count("threads", t).map(|t| t as usize)).transpose()?;
     let resume = resume
         .map(|p| Checkpoint::read(&p))
@@ -160,7 +221,7 @@ fn optimize_walk<'py>(
         }
     };
     let opts = OptimizeOptions {
-        qea,
+        seed: count("seed", seed)?,
         termination,
         threads,
         checkpoint,
@@ -181,14 +242,25 @@ fn optimize_walk<'py>(
         (None, Some(l)) => l,
         (None, None) => unreachable!("a pool is built when there is no evaluator"),
     };
+    let mut native = match qea {
+        Some(q) => Some(QeaOptimizer::new(objective.space().bounds(), q).map_err(sim_err)?),
+        None => None,
+    };
+    if let Some(o) = &python_optimizer
+        && resume.is_none()
+    {
+        o.setup(py, objective.space().bounds(), opts.seed)?;
+    }
+    let chosen: &mut (dyn AskTell + Send) = match (&mut python_optimizer, &mut native) {
+        (Some(o), _) => o,
+        (None, Some(q)) => q,
+        (None, None) => unreachable!("the QEA is built when there is no Python optimizer"),
+    };
     let result = py.detach(|| {
-        optimize_on(&objective, &opts, resume, Some(&stop), &mut *evaluator, |q| {
+        optimize_on(&objective, chosen, &opts, resume, Some(&stop), &mut *evaluator, |r| {
             Python::attach(|py| {
                 let outcome = py.check_signals().and_then(|()| match &progress {
-                    Some(f) => match q.history().last() {
-                        Some(r) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
-                        None => Ok(()),
-                    },
+                    Some(f) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
                     None => Ok(()),
                 });
                 if let Err(e) = outcome {
@@ -205,8 +277,9 @@ fn optimize_walk<'py>(
         // The worker's own exception (a model it cannot load, a Ctrl-C while waiting for it), not a copy.
         // A file the driver could not write is the checkpoint.
         Err(e) => {
-            return Err(remote
-                .and_then(|r| r.error)
+            return Err(python_optimizer
+                .and_then(|o| o.error)
+                .or_else(|| remote.and_then(|r| r.error))
                 .unwrap_or_else(|| sim_err_for("checkpoint", e)));
         }
     };

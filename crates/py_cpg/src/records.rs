@@ -560,7 +560,7 @@ impl PyOptimizeResult {
                 .transpose()?,
             reevaluation_episodes: r.reevaluated.as_ref().map_or(Ok(Vec::new()), |c| episodes(py, c))?,
             search_stats: json_to_py(py, &json["search_stats"])?,
-            seed: options.qea.seed,
+            seed: options.seed,
             settings: json_to_py(py, &json["settings"])?,
             json,
         })

@@ -223,8 +223,9 @@ impl Qea {
         self.tell_observed(observed, fitness)
     }
 
-    /// One generation given the observation P(t) and its fitness.
-    pub(super) fn tell_observed(&mut self, observed: Vec<Vec<u64>>, fitness: &[f64]) -> Result<()> {
+    /// One generation given the observation P(t) (from [`Qea::observe`], kept so it is not drawn twice) and
+    /// its fitness.
+    pub fn tell_observed(&mut self, observed: Vec<Vec<u64>>, fitness: &[f64]) -> Result<()> {
         let p = self.options.population;
         if fitness.len() != p {
             return Err(Error::shape(

@@ -1,29 +1,36 @@
-//! Running the QEA on the walking objective: parallel population evaluation, a checkpoint file written
-//! after every generation, the stop flag, resume, and the result with the best candidate's episodes.
+//! Running an optimizer ([`AskTell`]) on the walking objective: parallel population evaluation, a checkpoint
+//! file written after every generation, the stop flag, resume, re-scoring, re-evaluation, and the result
+//! with the best candidate's episodes.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use cpg_core::qea::{GenerationRecord, Qea, QeaOptions, StopReason, Termination, thread_pool};
+use std::time::Instant;
+
+use cpg_core::qea::{GenerationRecord, MAX_POPULATION, QeaOptions, StopReason, Termination, thread_pool};
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use sha2::{Digest, Sha256};
 
 use crate::episode::EpisodeOptions;
 use crate::error::{Error, Result};
 use crate::params::WalkParams;
 
+use super::ask_tell::{AskTell, QeaOptimizer};
 use super::objective::{
     CandidateScore, EpisodeEvaluator, EpisodeStats, PoolEvaluator, WalkingObjective, reevaluation_seed,
 };
 
-/// How the optimization runs.
+/// How the optimization runs, whatever the optimizer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimizeOptions {
-    /// QEA options: population, bits per parameter, the run seed (which also derives the episode seeds,
-    /// see [`WalkingObjective::new`]), gate and migration settings.
-    pub qea: QeaOptions,
-    /// When to stop (generations count the initial population).
+    /// The run seed: recorded, checked on resume, and the base of the re-evaluation seeds (the episode
+    /// seeds are the objective's, see [`WalkingObjective::new`]; the optimizer's draws are its own, the QEA
+    /// takes the same seed in its options).
+    pub seed: u64,
+    /// When to stop (generations count the initial population; `max_evaluations` counts candidates: a
+    /// generation runs only if its whole population fits).
     pub termination: Termination,
     /// Worker threads simulating the population (`None` = one per core). Results do not depend on it.
     pub threads: Option<usize>,
@@ -69,13 +76,10 @@ pub struct RescoredCandidate {
 }
 
 impl Default for OptimizeOptions {
-    /// The paper-sized run: population 20, 50 generations, 16 bits, seed 0, all cores, no checkpoint.
+    /// The paper-sized run's termination (50 generations), seed 0, all cores, no checkpoint.
     fn default() -> Self {
         OptimizeOptions {
-            qea: QeaOptions {
-                population: 20,
-                ..Default::default()
-            },
+            seed: 0,
             termination: Termination {
                 generations: Some(50),
                 ..Default::default()
@@ -85,6 +89,15 @@ impl Default for OptimizeOptions {
             rescore: None,
             reevaluate: None,
         }
+    }
+}
+
+/// The paper's QEA options for a run seeded `seed`: population 20, 16 bits, the paper's gates.
+pub fn paper_qea(seed: u64) -> QeaOptions {
+    QeaOptions {
+        population: 20,
+        seed,
+        ..Default::default()
     }
 }
 
@@ -102,14 +115,19 @@ pub struct OptimizeResult {
     pub best: CandidateScore,
     /// Why the run ended.
     pub reason: StopReason,
-    /// Per-generation history (best, mean, worst fitness; evaluations; wall time).
+    /// Per-generation history (best so far, mean and worst of the generation; evaluations; wall time).
     pub history: Vec<GenerationRecord>,
     /// Generations evaluated (including generation 0).
     pub generations: u64,
     /// Candidates evaluated (each `episodes_per_candidate` episodes).
     pub evaluations: u64,
-    /// Resolution floor of the encoding per parameter (vector units), (hi - lo) / (2^bits - 1).
+    /// The optimizer's smallest step per parameter (vector units): the QEA's (hi - lo) / (2^bits - 1),
+    /// 0 for a continuous optimizer.
     pub resolution: Vec<f64>,
+    /// The optimizer's name ([`AskTell::name`]).
+    pub optimizer: String,
+    /// The optimizer's settings ([`AskTell::settings`]).
+    pub optimizer_settings: Value,
     /// What the search simulated in this call (a resumed run counts from the resume): episodes,
     /// simulated seconds, and what early ends saved. The final re-simulation of `best` and the
     /// re-scoring are not included.
@@ -121,14 +139,115 @@ pub struct OptimizeResult {
     pub reevaluated: Option<CandidateScore>,
 }
 
-const FORMAT: &str = "cpgwalk.optimize/2";
-/// The format of the checkpoints of older versions, which have no checksum: refused by name.
-const FORMAT_WITHOUT_CHECKSUM: &str = "cpgwalk.optimize/1";
+const FORMAT: &str = "cpgwalk.optimize/3";
+/// The formats of older versions' checkpoints: refused by name (/1 has no checksum, /2 holds a QEA only).
+const OLDER_FORMATS: [&str; 2] = ["cpgwalk.optimize/1", "cpgwalk.optimize/2"];
 /// The checkpoint file's key of the checksum.
 const CHECKSUM_KEY: &str = "sha256";
 
-/// A checkpoint: the QEA state with a description of the objective it was optimizing, so a resume with
-/// a different set-up is refused instead of silently mixing two problems.
+/// A candidate the driver remembers: its vector and (search) fitness.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Candidate {
+    /// The vector (cm for the lengths).
+    pub x: Vec<f64>,
+    /// Its fitness in the search.
+    #[serde(with = "cpg_core::qea::serde_float")]
+    pub fitness: f64,
+}
+
+/// What the driver knows of a run between generations, whatever the optimizer: the generation count, the
+/// history and the best candidates evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunState {
+    /// Generations evaluated (the next one's index).
+    pub generation: u64,
+    /// Candidates evaluated.
+    pub evaluations: u64,
+    /// One record per generation.
+    pub history: Vec<GenerationRecord>,
+    /// The best distinct candidates evaluated, best first (the earlier among equal fitness), at most
+    /// `archive_size`: what the re-scoring takes for an optimizer without its own memory.
+    pub archive: Vec<Candidate>,
+    /// How many candidates `archive` keeps.
+    pub archive_size: usize,
+    /// Wall time of the generations so far, s (summed over resumed runs).
+    pub wall_time_s: f64,
+}
+
+impl RunState {
+    fn new(archive_size: usize) -> Self {
+        RunState {
+            generation: 0,
+            evaluations: 0,
+            history: Vec::new(),
+            archive: Vec::new(),
+            archive_size,
+            wall_time_s: 0.0,
+        }
+    }
+
+    /// The criterion that ends the run before the next generation, if any (target, then generations).
+    fn stop_reason(&self, termination: &Termination) -> Option<StopReason> {
+        let best = self.history.last().map(|h| h.best);
+        if let (Some(target), Some(best)) = (termination.target, best)
+            && best <= target
+        {
+            return Some(StopReason::Target);
+        }
+        if termination.generations.is_some_and(|g| self.generation >= g) {
+            return Some(StopReason::Generations);
+        }
+        None
+    }
+
+    /// Records one generation: its history row (best so far, the generation's mean and worst) and the
+    /// archive.
+    fn record(&mut self, xs: &[Vec<f64>], fitness: &[f64], wall_time_s: f64) {
+        for (x, &f) in xs.iter().zip(fitness) {
+            if self.archive.iter().any(|c| c.x == *x) {
+                continue;
+            }
+            let at = self.archive.partition_point(|c| c.fitness <= f);
+            if at < self.archive_size {
+                self.archive.insert(
+                    at,
+                    Candidate {
+                        x: x.clone(),
+                        fitness: f,
+                    },
+                );
+                self.archive.truncate(self.archive_size);
+            }
+        }
+        self.evaluations += xs.len() as u64;
+        let previous = self.history.last().map_or(f64::INFINITY, |h| h.best);
+        let least = fitness.iter().copied().fold(f64::INFINITY, f64::min);
+        self.history.push(GenerationRecord {
+            generation: self.generation,
+            best: previous.min(least),
+            mean: fitness.iter().sum::<f64>() / fitness.len() as f64,
+            worst: fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            evaluations: self.evaluations,
+            wall_time_s,
+        });
+        self.generation += 1;
+    }
+}
+
+/// The optimizer's part of a checkpoint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OptimizerState {
+    name: String,
+    settings: Value,
+    state: Value,
+}
+
+/// A checkpoint: the optimizer's state and the driver's, with a description of the objective they were
+/// optimizing, so a resume with a different set-up or optimizer is refused instead of silently mixing two
+/// problems.
 ///
 /// The file is this struct as a JSON object plus a `sha256` key: the SHA-256 (64 lowercase hex digits)
 /// of the UTF-8 bytes of the rest of the object written by serde_json as a `serde_json::Value`, compact,
@@ -140,8 +259,12 @@ pub struct Checkpoint {
     format: String,
     /// The objective's set-up, part by part (model, names, bounds, base, weights, episode, seeds).
     setup: BTreeMap<String, String>,
-    /// The optimizer (see `cpg_core::qea` checkpoints).
-    qea: Qea,
+    /// The run seed.
+    seed: u64,
+    /// The optimizer: name, settings and state ([`AskTell::state`]).
+    optimizer: OptimizerState,
+    /// The driver's state.
+    run: RunState,
 }
 
 /// The set-up of `objective` as text, part by part (`{:?}` of f64 is exact, so equal text is equal values).
@@ -164,7 +287,7 @@ fn setup_of(objective: &WalkingObjective) -> BTreeMap<String, String> {
 }
 
 /// The checksum of a checkpoint's `value` without its checksum (see [`Checkpoint`]).
-fn checksum(value: &serde_json::Value) -> Result<String> {
+fn checksum(value: &Value) -> Result<String> {
     let text = serde_json::to_string(value).map_err(|e| Error::invalid("checkpoint", "(state)", e.to_string()))?;
     Ok(Sha256::digest(text.as_bytes())
         .iter()
@@ -173,21 +296,37 @@ fn checksum(value: &serde_json::Value) -> Result<String> {
 }
 
 impl Checkpoint {
-    /// The checkpoint of `qea` optimizing `objective`.
-    pub fn new(objective: &WalkingObjective, qea: &Qea) -> Self {
-        Checkpoint {
+    /// The checkpoint of `optimizer` and `run` optimizing `objective` with run seed `seed`.
+    fn new(objective: &WalkingObjective, seed: u64, optimizer: &dyn AskTell, run: &RunState) -> Result<Self> {
+        Ok(Checkpoint {
             format: FORMAT.to_string(),
             setup: setup_of(objective),
-            qea: qea.clone(),
-        }
+            seed,
+            optimizer: OptimizerState {
+                name: optimizer.name(),
+                settings: optimizer.settings()?,
+                state: optimizer.state()?,
+            },
+            run: run.clone(),
+        })
     }
 
-    /// The optimizer state.
-    pub fn qea(&self) -> &Qea {
-        &self.qea
+    /// The optimizer's name.
+    pub fn optimizer(&self) -> &str {
+        &self.optimizer.name
     }
 
-    /// As JSON (f64 exact, see `cpg_core::qea`), with its checksum.
+    /// The optimizer's state ([`AskTell::state`]).
+    pub fn optimizer_state(&self) -> &Value {
+        &self.optimizer.state
+    }
+
+    /// The driver's state.
+    pub fn run(&self) -> &RunState {
+        &self.run
+    }
+
+    /// As JSON (f64 exact), with its checksum.
     pub fn to_json(&self) -> Result<String> {
         let bad = |e: serde_json::Error| Error::invalid("checkpoint", "(state)", e.to_string());
         let mut value = serde_json::to_value(self).map_err(bad)?;
@@ -199,23 +338,20 @@ impl Checkpoint {
         serde_json::to_string(&value).map_err(bad)
     }
 
-    /// From [`Self::to_json`] output: the checksum is verified, then the QEA state validated.
+    /// From [`Self::to_json`] output: the checksum is verified, then the layout.
     pub fn from_json(json: &str) -> Result<Self> {
         let bad = |e: serde_json::Error| Error::invalid("checkpoint", "(file)", e.to_string());
-        let mut value: serde_json::Value = serde_json::from_str(json).map_err(bad)?;
+        let mut value: Value = serde_json::from_str(json).map_err(bad)?;
         let format = value
             .get("format")
             .and_then(|f| f.as_str())
             .unwrap_or("(none)")
             .to_string();
-        if format == FORMAT_WITHOUT_CHECKSUM {
+        if OLDER_FORMATS.contains(&format.as_str()) {
             return Err(Error::invalid(
                 "checkpoint",
                 format!("{format:?}"),
-                format!(
-                    "written by an older cpgwalk, without the checksum that {FORMAT} checkpoints carry: it cannot \
-                     be verified, start a new run"
-                ),
+                format!("written by an older cpgwalk: {FORMAT} checkpoints hold any optimizer; start a new run"),
             ));
         }
         if format != FORMAT {
@@ -258,57 +394,65 @@ impl Checkpoint {
         std::fs::rename(&tmp, path).map_err(|e| Error::file(path, &e))
     }
 
-    /// Checks that this checkpoint was optimizing `objective` with `options`; the error names the part
-    /// that differs and shows both values.
-    pub fn check_matches(&self, objective: &WalkingObjective, options: &QeaOptions) -> Result<()> {
-        let now = setup_of(objective);
-        for (key, value) in &now {
+    /// Checks that this checkpoint was optimizing `objective` with run seed `seed` and an optimizer of
+    /// `optimizer`'s name and settings; the error names the part that differs and shows both values.
+    pub fn check_matches(&self, objective: &WalkingObjective, seed: u64, optimizer: &dyn AskTell) -> Result<()> {
+        let differs = |what: &str, saved: &dyn std::fmt::Display, now: &dyn std::fmt::Display| {
+            Error::invalid(
+                "resume",
+                format!("(checkpoint {what})"),
+                format!("the checkpoint optimized with a different {what}: {saved}; this run: {now}"),
+            )
+        };
+        let name = optimizer.name();
+        if self.optimizer.name != name {
+            return Err(differs("optimizer", &self.optimizer.name, &name));
+        }
+        let settings = optimizer.settings()?;
+        if self.optimizer.settings != settings {
+            return Err(differs("optimizer settings", &self.optimizer.settings, &settings));
+        }
+        for (key, value) in &setup_of(objective) {
             let saved = self.setup.get(key).map_or("(missing)", String::as_str);
             if saved != value {
-                return Err(Error::invalid(
-                    "resume",
-                    format!("(checkpoint {key})"),
-                    format!("the checkpoint optimized a different {key}: {saved}; this run: {value}"),
-                ));
+                return Err(differs(key, &saved, value));
             }
         }
-        if self.qea.options() != options {
-            return Err(Error::invalid(
-                "resume",
-                "(checkpoint QEA options)",
-                format!("the checkpoint used {:?}; this run: {options:?}", self.qea.options()),
-            ));
+        if self.seed != seed {
+            return Err(differs("seed", &self.seed, &seed));
         }
         Ok(())
     }
 }
 
-/// Minimises `objective` with the QEA, simulating each population in parallel.
+/// Minimises `objective` with the QEA of `qea` options (seeded `options.seed`, see [`paper_qea`]), simulating
+/// each population in parallel on a pool of `options.threads` workers: [`optimize_on`] with a
+/// [`QeaOptimizer`] and a [`PoolEvaluator`].
 ///
-/// - Each generation's `P * K` episodes are one parallel job list on a pool of `options.threads`
-///   workers; everything else is sequential, so the result is bit-identical for any thread count.
-/// - Before the first and after every generation the checkpoint (if asked) is written; then
-///   `on_generation` sees the optimizer (progress display, live logging).
-/// - `stop` is checked between generations: raising it (Ctrl-C) ends the run cleanly with the best so
-///   far ([`StopReason::Stopped`]); generation 0 always completes.
-/// - `resume`: continue from a checkpoint of the same set-up ([`Checkpoint::check_matches`]); the final
-///   result equals that of the uninterrupted run (the random draws are pure functions of the seed,
-///   generation and individual). `termination` counts from the start of the optimization.
-///
-/// Errors: invalid options, a mismatched checkpoint, a checkpoint that cannot be written.
+/// Errors: as [`optimize_on`]; `qea.seed != options.seed`.
 pub fn optimize<G>(
     objective: &WalkingObjective,
+    qea: &QeaOptions,
     options: &OptimizeOptions,
     resume: Option<Checkpoint>,
     stop: Option<&AtomicBool>,
     on_generation: G,
 ) -> Result<OptimizeResult>
 where
-    G: FnMut(&Qea),
+    G: FnMut(&GenerationRecord),
 {
+    if qea.seed != options.seed {
+        return Err(Error::invalid(
+            "seed",
+            qea.seed,
+            format!("the QEA's seed must be the run seed ({})", options.seed),
+        ));
+    }
     let pool = thread_pool(options.threads)?;
+    let mut optimizer = QeaOptimizer::new(objective.space().bounds(), qea.clone())?;
     optimize_on(
         objective,
+        &mut optimizer,
         options,
         resume,
         stop,
@@ -317,14 +461,51 @@ where
     )
 }
 
-/// [`optimize`] with every episode (search, re-scoring, the result's episodes and its re-evaluation)
-/// simulated by `evaluator` instead of a local thread pool; `options.threads` is not used. The result is
-/// the same as [`optimize`]'s, bit for bit, for any evaluator that meets [`EpisodeEvaluator`]'s contract.
+/// Checks a population the optimizer asked for: at least one row, at most [`MAX_POPULATION`], each inside
+/// the search space (the error names the optimizer, the row and the field).
+fn check_population(objective: &WalkingObjective, name: &str, xs: &[Vec<f64>]) -> Result<()> {
+    if xs.is_empty() || xs.len() > MAX_POPULATION {
+        return Err(Error::invalid(
+            "optimizer",
+            name,
+            format!("asked for {} candidates: must be 1..={MAX_POPULATION}", xs.len()),
+        ));
+    }
+    for (i, x) in xs.iter().enumerate() {
+        objective.space().check(x, i).map_err(|e| {
+            Error::invalid(
+                "optimizer",
+                name,
+                format!("asked for a candidate outside the space: {e}"),
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// Minimises `objective` with `optimizer`, every episode (search, re-scoring, the result's episodes and
+/// its re-evaluation) simulated by `evaluator`; `options.threads` is not used.
 ///
-/// Errors: as [`optimize`], and the evaluator's (the run ends; the checkpoint holds the last complete
-/// generation).
+/// - Each generation: `optimizer.ask()`, the population checked, its `P * K` episodes as one job list
+///   to `evaluator`, `optimizer.tell(...)`; everything but the episodes is sequential, so the result is
+///   bit-identical for any thread count and any evaluator that meets [`EpisodeEvaluator`]'s contract.
+/// - Before the first and after every generation the checkpoint (if asked) is written; then
+///   `on_generation` sees the generation's record (progress display, live logging).
+/// - `stop` is checked between generations: raising it (Ctrl-C) ends the run cleanly with the best so far
+///   ([`StopReason::Stopped`]), as does [`Error::Interrupted`] from the optimizer after generation 0;
+///   generation 0 always completes.
+/// - `resume`: continue from a checkpoint of the same set-up, seed and optimizer
+///   ([`Checkpoint::check_matches`]); the final result equals that of the uninterrupted run when the
+///   optimizer restores exactly. `termination` counts from the start of the optimization.
+/// - The result is the optimizer's best ([`AskTell::leaders`]) or the best candidate evaluated; with
+///   [`OptimizeOptions::rescore`], the best re-scored of its top candidates.
+///
+/// Errors: invalid options, a mismatched checkpoint, a checkpoint that cannot be written, an optimizer
+/// that fails or asks for candidates outside the space, the evaluator's (the checkpoint then holds the
+/// last complete generation).
 pub fn optimize_on<G>(
     objective: &WalkingObjective,
+    optimizer: &mut dyn AskTell,
     options: &OptimizeOptions,
     resume: Option<Checkpoint>,
     stop: Option<&AtomicBool>,
@@ -332,18 +513,11 @@ pub fn optimize_on<G>(
     mut on_generation: G,
 ) -> Result<OptimizeResult>
 where
-    G: FnMut(&Qea),
+    G: FnMut(&GenerationRecord),
 {
-    let space = objective.space();
     let stats_before = objective.stats();
-    let mut qea = match resume {
-        Some(c) => {
-            c.check_matches(objective, &options.qea)?;
-            c.qea
-        }
-        None => Qea::new(space.bounds(), options.qea.clone())?,
-    };
-    options.termination.validate(options.qea.population)?;
+    let termination = &options.termination;
+    termination.validate(1)?;
     if let Some(r) = &options.rescore {
         if r.top_k == 0 {
             return Err(Error::invalid("rescore_top", 0, "must be >= 1"));
@@ -361,61 +535,94 @@ where
                     format!("must be at most {}", super::objective::MAX_EPISODES),
                 ));
             }
-            let seeds = (0..r.episodes)
-                .map(|i| reevaluation_seed(options.qea.seed, i))
-                .collect();
+            let seeds = (0..r.episodes).map(|i| reevaluation_seed(options.seed, i)).collect();
             objective.with_seeds(r.episode.clone(), seeds)
         })
         .transpose()?;
+    let top_k = options.rescore.as_ref().map_or(1, |r| r.top_k);
+    let mut run = match resume {
+        Some(c) => {
+            c.check_matches(objective, options.seed, optimizer)?;
+            if c.run.archive_size < top_k {
+                return Err(Error::invalid(
+                    "rescore_top",
+                    top_k,
+                    format!(
+                        "the checkpoint kept the best {} candidates: resume with rescore_top <= that",
+                        c.run.archive_size
+                    ),
+                ));
+            }
+            optimizer.restore(c.optimizer.state)?;
+            c.run
+        }
+        None => RunState::new(top_k),
+    };
+    let name = optimizer.name();
+    let save = |optimizer: &dyn AskTell, run: &RunState| match &options.checkpoint {
+        Some(path) => Checkpoint::new(objective, options.seed, optimizer, run)?.write(path),
+        None => Ok(()),
+    };
     // Written once up front as well, so an unwritable path fails now rather than after a generation.
-    if let Some(path) = &options.checkpoint {
-        Checkpoint::new(objective, &qea).write(path)?;
-    }
-    let halt = AtomicBool::new(false);
-    let mut failure: Option<Error> = None;
-    let mut evaluation_failure: Option<Error> = None;
-    let mut generation = qea.generation();
-    let reason = qea.run_with(
-        &options.termination,
-        Some(&halt),
-        |xs| {
-            let seeds = objective.generation_seeds(generation);
-            generation += 1;
-            match objective.score_all_on(xs, &seeds, &mut *evaluator) {
-                Ok(scores) => Some(scores.into_iter().map(|c| c.fitness).collect()),
-                Err(e) => {
-                    evaluation_failure = Some(e);
-                    None
-                }
+    save(optimizer, &run)?;
+    let (clock, wall_before) = (Instant::now(), run.wall_time_s);
+    let reason = loop {
+        if let Some(reason) = run.stop_reason(termination) {
+            break reason;
+        }
+        let started = run.generation > 0;
+        if started && stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            break StopReason::Stopped;
+        }
+        let xs = match optimizer.ask() {
+            Ok(xs) => xs,
+            Err(Error::Interrupted) if started => break StopReason::Stopped,
+            Err(e) => return Err(e),
+        };
+        check_population(objective, &name, &xs)?;
+        if let Some(m) = termination.max_evaluations
+            && run.evaluations + xs.len() as u64 > m
+        {
+            if !started {
+                return Err(Error::invalid(
+                    "max_evaluations",
+                    m,
+                    format!("must be >= the population the optimizer asks for ({})", xs.len()),
+                ));
             }
-        },
-        |q| {
-            if let Some(path) = &options.checkpoint
-                && failure.is_none()
-                && let Err(e) = Checkpoint::new(objective, q).write(path)
-            {
-                failure = Some(e);
-                halt.store(true, Ordering::Relaxed);
-                return;
-            }
-            on_generation(q);
-            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-                halt.store(true, Ordering::Relaxed);
-            }
-        },
-    )?;
-    if let Some(e) = evaluation_failure.or(failure) {
-        return Err(e);
-    }
-    let best = qea
-        .best()
+            break StopReason::Evaluations;
+        }
+        let seeds = objective.generation_seeds(run.generation);
+        let fitness: Vec<f64> = objective
+            .score_all_on(&xs, &seeds, &mut *evaluator)?
+            .into_iter()
+            .map(|c| c.fitness)
+            .collect();
+        match optimizer.tell(&xs, &fitness) {
+            Ok(()) => {}
+            Err(Error::Interrupted) if started => break StopReason::Stopped,
+            Err(e) => return Err(e),
+        }
+        run.wall_time_s = wall_before + clock.elapsed().as_secs_f64();
+        run.record(&xs, &fitness, run.wall_time_s);
+        save(optimizer, &run)?;
+        on_generation(run.history.last().expect("a generation was just recorded"));
+    };
+    let leaders = optimizer.leaders(top_k).unwrap_or_else(|| {
+        run.archive
+            .iter()
+            .take(top_k)
+            .map(|c| (c.x.clone(), c.fitness))
+            .collect()
+    });
+    let (mut x, mut fitness) = leaders
+        .first()
+        .cloned()
         .ok_or_else(|| Error::invalid("generations", 0, "no generation was evaluated"))?;
     let search_stats = objective.stats().since(&stats_before);
-    let (mut x, mut fitness) = (best.x, best.fitness);
     let mut rescored = Vec::new();
     if let Some(r) = &options.rescore {
         let exact = objective.with_episode_options(r.episode.clone())?;
-        let leaders = top_distinct(&qea, r.top_k);
         let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
         let scores = exact.score_all_on(&xs, exact.seeds(), &mut *evaluator)?;
         rescored = leaders
@@ -451,32 +658,14 @@ where
         fitness,
         best: scored,
         reason,
-        history: qea.history().to_vec(),
-        generations: qea.generation(),
-        evaluations: qea.evaluations(),
-        resolution: qea.resolution(),
+        resolution: optimizer.resolution(objective.space().dimension()),
+        optimizer: name,
+        optimizer_settings: optimizer.settings()?,
+        history: run.history,
+        generations: run.generation,
+        evaluations: run.evaluations,
         search_stats,
         rescored,
         reevaluated,
     })
-}
-
-/// Up to `k` distinct candidates of the QEA's per-individual bests B(t), best fitness first (the lower
-/// individual index among equals): the population's memory of the best it has seen, which a resumed run
-/// restores from its checkpoint, so the re-scoring is the same after a resume.
-fn top_distinct(qea: &Qea, k: usize) -> Vec<(Vec<f64>, f64)> {
-    let mut order: Vec<usize> = (0..qea.best_solutions().len()).collect();
-    let b = qea.best_solutions();
-    order.sort_by(|&i, &j| b[i].fitness.total_cmp(&b[j].fitness).then(i.cmp(&j)));
-    let mut out: Vec<(Vec<f64>, f64)> = Vec::new();
-    for i in order {
-        if out.len() == k {
-            break;
-        }
-        let x = qea.encoding().decode(&b[i].bits);
-        if !out.iter().any(|(y, _)| *y == x) {
-            out.push((x, b[i].fitness));
-        }
-    }
-    out
 }

@@ -10,7 +10,7 @@ use super::driver::{OptimizeOptions, OptimizeResult};
 use super::objective::{CandidateScore, END_REASONS, EpisodeScore, EpisodeStats, WalkingObjective};
 
 /// The format tag of `best.json`.
-pub const FORMAT: &str = "cpgwalk.best/2";
+pub const FORMAT: &str = "cpgwalk.best/3";
 
 /// Names and values of [`Metrics`] as a JSON object.
 pub fn metrics_json(values: &[f64; Metrics::LEN]) -> Value {
@@ -76,7 +76,7 @@ pub fn stats_json(s: &EpisodeStats) -> Value {
 }
 
 /// The run's set-up: what, together with the code, defines its result.
-pub fn settings_json(objective: &WalkingObjective, options: &OptimizeOptions) -> Value {
+pub fn settings_json(result: &OptimizeResult, objective: &WalkingObjective, options: &OptimizeOptions) -> Value {
     let w = objective.weights();
     let space = objective.space();
     let names: Vec<&str> = space.names().iter().map(|n| n.as_str()).collect();
@@ -94,7 +94,8 @@ pub fn settings_json(objective: &WalkingObjective, options: &OptimizeOptions) ->
         "episode_seeds": objective.seeds(),
         "seed_schedule": objective.schedule().as_str(),
         "episode_options": objective.episode_options().settings(),
-        "qea": options.qea,
+        "optimizer": result.optimizer,
+        "optimizer_settings": result.optimizer_settings,
         "termination": options.termination,
         "rescore_top": options.rescore.as_ref().map_or(0, |r| r.top_k),
         "reevaluate": options.reevaluate.as_ref().map_or(0, |r| r.episodes),
@@ -128,14 +129,14 @@ pub fn best_json(result: &OptimizeResult, objective: &WalkingObjective, options:
         "metrics": metrics,
         "names": names,
         "bounds": bounds,
-        "seed": options.qea.seed,
+        "seed": options.seed,
         "stop_reason": result.reason.as_str(),
         "nit": result.generations,
         "nfev": result.evaluations,
         "resolution": result.resolution,
         "episodes": episodes,
         "search_stats": stats_json(&result.search_stats),
-        "settings": settings_json(objective, options),
+        "settings": settings_json(result, objective, options),
     });
     if let Some(me) = result.rescored.iter().find(|c| c.x == result.x) {
         let (metrics, episodes) = candidate_json(&me.score);

@@ -4,10 +4,15 @@
 use std::sync::Arc;
 
 use cpg_core::fitness::FitnessWeights;
+use std::sync::atomic::AtomicBool;
+
 use cpg_core::qea::{GenerationRecord, QeaOptions, Termination};
 use hsr_sim::episode::EpisodeOptions;
 use hsr_sim::model::RobotModel;
-use hsr_sim::optimize::{OptimizeOptions, OptimizeResult, ParamName, SearchSpace, WalkingObjective};
+use hsr_sim::optimize::{
+    Checkpoint, EpisodeEvaluator, OptimizeOptions, OptimizeResult, ParamName, QeaOptimizer, SearchSpace,
+    WalkingObjective, optimize, optimize_on,
+};
 use hsr_sim::params::WalkParams;
 
 /// The paper's eight parameters within their default bounds around `base`, scored on `k` episodes of
@@ -51,22 +56,62 @@ pub fn sec32_space(model: &RobotModel) -> SearchSpace {
     .unwrap()
 }
 
-/// Options of a run: `population`, `generations`, `seed`, `threads`.
-pub fn options(population: usize, generations: u64, seed: u64, threads: Option<usize>) -> OptimizeOptions {
-    OptimizeOptions {
+/// A QEA run: its QEA options and the driver's.
+pub struct Run {
+    pub qea: QeaOptions,
+    pub options: OptimizeOptions,
+}
+
+/// A QEA run of `population`, `generations`, `seed`, `threads`.
+pub fn options(population: usize, generations: u64, seed: u64, threads: Option<usize>) -> Run {
+    Run {
         qea: QeaOptions {
             population,
             seed,
             ..Default::default()
         },
-        termination: Termination {
-            generations: Some(generations),
-            ..Default::default()
+        options: OptimizeOptions {
+            seed,
+            termination: Termination {
+                generations: Some(generations),
+                ..Default::default()
+            },
+            threads,
+            checkpoint: None,
+            rescore: None,
+            reevaluate: None,
         },
-        threads,
-        checkpoint: None,
-        rescore: None,
-        reevaluate: None,
+    }
+}
+
+impl Run {
+    /// [`optimize`] of this run.
+    pub fn optimize(
+        &self,
+        obj: &WalkingObjective,
+        resume: Option<Checkpoint>,
+        stop: Option<&AtomicBool>,
+        on_generation: impl FnMut(&GenerationRecord),
+    ) -> hsr_sim::Result<OptimizeResult> {
+        optimize(obj, &self.qea, &self.options, resume, stop, on_generation)
+    }
+
+    /// A fresh QEA of this run over `obj`'s space.
+    pub fn optimizer(&self, obj: &WalkingObjective) -> hsr_sim::Result<QeaOptimizer> {
+        QeaOptimizer::new(obj.space().bounds(), self.qea.clone())
+    }
+
+    /// [`optimize_on`] of this run with `evaluator`.
+    pub fn optimize_on(
+        &self,
+        obj: &WalkingObjective,
+        resume: Option<Checkpoint>,
+        stop: Option<&AtomicBool>,
+        evaluator: &mut dyn EpisodeEvaluator,
+        on_generation: impl FnMut(&GenerationRecord),
+    ) -> hsr_sim::Result<OptimizeResult> {
+        let mut q = self.optimizer(obj)?;
+        optimize_on(obj, &mut q, &self.options, resume, stop, evaluator, on_generation)
     }
 }
 
