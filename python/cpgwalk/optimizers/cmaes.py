@@ -8,7 +8,9 @@ from a ``numpy.random.RandomState`` held by the instance (``self._rng``) and tak
 ``CmaEsSampler`` uses. One catch, handled here: ``CMA.__getstate__`` drops that RandomState and ``__setstate__``
 puts a fresh *unseeded* one in its place, so a pickled ``CMA`` alone would not resume exactly. The adapter
 therefore reseeds it (``CMA.reseed_rng``) at every generation from the run seed, the restart index and the
-generation, which makes each population a function of the run's history only.
+generation, which makes each population a function of the run's history only. A second catch: ``CMA`` pickles
+its covariance matrix as the upper triangle, but after an update it is not bitwise symmetric, so the restored
+matrix differs in the last bits; the adapter pickles the matrix itself too and puts it back.
 
 The search runs in the unit box: CMA-ES sees ``u`` in ``[0, 1]^D`` (``bounds=[[0, 1]] * D``), the driver sees
 ``x = lo + u (hi - lo)`` in the parameters' own units (cm for AX, AY, AZ, Zc), so ``sigma0`` is a fraction of
@@ -75,6 +77,18 @@ class CmaEs:
         self._asked: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None  # (u, x) pending a tell
         self.restart = 0  # restarts done so far
 
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        if self._cma is not None:  # CMA's own pickle keeps only C's upper triangle (see the module docstring)
+            state["_cma_cov"] = np.array(self._cma._C, copy=True)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        cov = state.pop("_cma_cov", None)
+        self.__dict__.update(state)
+        if cov is not None:
+            self._cma._C = cov
+
     def settings(self) -> dict[str, Any]:
         """The options, JSON-able (``popsize`` None: cmaes's default for the dimension)."""
         return {
@@ -134,5 +148,5 @@ class CmaEs:
         self._asked = None
         if self.restart < self.restarts and self._cma.should_stop():
             self.restart += 1
-            fresh = np.random.default_rng(_checks.seed_for(self._seed, _MEAN, self.restart)).random(len(u))
+            fresh = np.random.default_rng(_checks.seed_for(self._seed, _MEAN, self.restart)).random(len(self._lo))
             self._cma = self._new_cma(fresh, 2 * self._cma.population_size)

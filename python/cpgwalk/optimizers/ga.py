@@ -28,10 +28,11 @@ from ..exceptions import InvalidParameterError, MissingExtraError
 from . import _checks
 
 try:
-    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.algorithms.soo.nonconvex.ga import GA, comp_by_cv_and_fitness
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.problem import Problem
     from pymoo.core.termination import NoTermination
+    from pymoo.operators.selection.tournament import TournamentSelection
     from pymoo.problems.static import StaticProblem
 except ImportError as exc:  # the optimizers extra is optional
     raise MissingExtraError(
@@ -39,6 +40,13 @@ except ImportError as exc:  # the optimizers extra is optional
     ) from exc
 
 __all__ = ["GeneticAlgorithm"]
+
+
+def _compare(pop: Any, pairs: Any, random_state: Any = None, **kwargs: Any) -> Any:
+    """pymoo's GA tournament (``comp_by_cv_and_fitness``: the feasible, then the fitter, wins) under a module-level
+    name: pymoo's own is wrapped by its ``default_random_state`` decorator in a local function, which pickle
+    cannot name, so a GA built with it could not be checkpointed."""
+    return comp_by_cv_and_fitness(pop, pairs, random_state=random_state, **kwargs)
 
 
 class _Box(Problem):  # type: ignore[misc]
@@ -80,7 +88,11 @@ class GeneticAlgorithm:
         self._algorithm = self._new_algorithm()
 
     def _new_algorithm(self) -> Any:
-        algorithm = GA(pop_size=self.pop_size, eliminate_duplicates=self.eliminate_duplicates)
+        algorithm = GA(
+            pop_size=self.pop_size,
+            selection=TournamentSelection(func_comp=_compare),  # pymoo's default tournament, picklable
+            eliminate_duplicates=self.eliminate_duplicates,
+        )
         algorithm.setup(
             self._problem, seed=_checks.seed_for(self._seed, self.restart), termination=NoTermination(), verbose=False
         )
