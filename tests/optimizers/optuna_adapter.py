@@ -27,8 +27,9 @@ class OptunaCmaEs:
         optuna.logging.set_verbosity(optuna.logging.WARNING)  # no line per trial
         b = np.asarray(bounds, dtype=np.float64)
         self._names = [f"x{i}" for i in range(len(b))]
-        self._distributions = {
-            n: optuna.distributions.FloatDistribution(float(lo), float(hi)) for n, (lo, hi) in zip(self._names, b)
+        self._distributions: dict[str, optuna.distributions.BaseDistribution] = {
+            n: optuna.distributions.FloatDistribution(float(lo), float(hi))
+            for n, (lo, hi) in zip(self._names, b, strict=True)
         }
         # The sampler's first trial comes from its independent (random) sampler; it says so in a log line
         # only, which warn_independent_sampling=False keeps quiet.
@@ -43,6 +44,6 @@ class OptunaCmaEs:
         return np.array([[t.params[n] for n in self._names] for t in self._trials], dtype=np.float64)
 
     def tell(self, x: ArrayLike, fitness: ArrayLike) -> None:
-        for trial, value in zip(self._trials, np.asarray(fitness, dtype=np.float64)):
+        for trial, value in zip(self._trials, np.asarray(fitness, dtype=np.float64), strict=True):
             self._study.tell(trial, float(value))
         self._trials = []

@@ -141,15 +141,15 @@ def test_cmaes_restarts_double_the_population_when_it_stops() -> None:
 @pytest.mark.parametrize(("name", "options"), BUILTINS, ids=IDS)
 def test_a_run_leaves_the_global_random_states_alone(name: str, options: dict[str, Any]) -> None:
     make(name, options=options)  # imports the library first: only the run is judged
-    np.random.seed(123)
+    # The legacy global RNG is what is being guarded, so it is used here on purpose.
+    np.random.seed(123)  # noqa: NPY002
     random.seed(123)
-    before_np, before_py = np.random.get_state(), random.getstate()
+    before_np, before_py = pickle.dumps(np.random.get_state()), random.getstate()  # noqa: NPY002
     opt = make(name, options=options)
     opt.setup(BOUNDS, 2)
     generations(opt, off_centre, 5)
     generations(pickle.loads(pickle.dumps(opt)), off_centre, 5)
-    after_np = np.random.get_state()
-    assert before_np[0] == after_np[0] and np.array_equal(before_np[1], after_np[1]) and before_np[2:] == after_np[2:]
+    assert pickle.dumps(np.random.get_state()) == before_np  # noqa: NPY002
     assert random.getstate() == before_py
 
 
@@ -219,19 +219,31 @@ def test_an_unknown_option_is_refused_with_the_accepted_ones() -> None:
         ("cmaes", {"sigma0": 0.0}, InvalidParameterError, r'`optimizer_options\["sigma0"\]` = 0\.0 \(float\)'),
         ("cmaes", {"sigma0": -1.0}, InvalidParameterError, r'`optimizer_options\["sigma0"\]` = -1\.0'),
         ("cmaes", {"sigma0": float("nan")}, InvalidParameterError, r'`optimizer_options\["sigma0"\]` = nan'),
-        ("cmaes", {"sigma0": "0.3"}, ParameterTypeError, r"optimizer_options\[\"sigma0\"\]: expected a float, got '0.3'"),
+        (
+            "cmaes",
+            {"sigma0": "0.3"},
+            ParameterTypeError,
+            r"optimizer_options\[\"sigma0\"\]: expected a float, got '0.3'",
+        ),
         ("cmaes", {"popsize": 0}, InvalidParameterError, r'`optimizer_options\["popsize"\]` = 0 \(int\): must be >= 1'),
         ("cmaes", {"popsize": 2.5}, ParameterTypeError, r'optimizer_options\["popsize"\]: expected an int, got 2.5'),
         ("cmaes", {"popsize": True}, ParameterTypeError, r'optimizer_options\["popsize"\]: expected an int, got True'),
         ("cmaes", {"lr_adapt": 1}, ParameterTypeError, r'optimizer_options\["lr_adapt"\]: expected a bool, got 1'),
         ("cmaes", {"restarts": -1}, InvalidParameterError, r'`optimizer_options\["restarts"\]` = -1 \(int\)'),
-        ("cmaes", {"mean": [1.0, float("nan")]}, InvalidParameterError, r'`optimizer_options\["mean"\]` = \[1.0, nan\]'),
+        (
+            "cmaes",
+            {"mean": [1.0, float("nan")]},
+            InvalidParameterError,
+            r'`optimizer_options\["mean"\]` = \[1.0, nan\]',
+        ),
         ("ga", {"pop_size": 0}, InvalidParameterError, r'`optimizer_options\["pop_size"\]` = 0 \(int\)'),
         ("ga", {"eliminate_duplicates": "no"}, ParameterTypeError, r"eliminate_duplicates\"\]: expected a bool"),
         ("random", {"batch": -3}, InvalidParameterError, r'`optimizer_options\["batch"\]` = -3 \(int\)'),
     ],
 )
-def test_a_bad_option_value_is_refused_with_its_name(name: str, options: dict[str, Any], error: type, message: str) -> None:
+def test_a_bad_option_value_is_refused_with_its_name(
+    name: str, options: dict[str, Any], error: type, message: str
+) -> None:
     with pytest.raises(error, match=message):
         make(name, options=options)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import numbers
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -114,4 +115,3 @@ def seed_for(run_seed: int, *stream: int) -> int:
 def in_box(u: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
     """``x = lo + u (hi - lo)`` for unit-box rows ``u``, clipped so rounding never leaves ``[lo, hi]``."""
     return np.asarray(np.clip(lo + u * (hi - lo), lo, hi), dtype=np.float64)
-

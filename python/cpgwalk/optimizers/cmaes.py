@@ -33,7 +33,7 @@ from ..exceptions import InvalidParameterError, MissingExtraError, _describe
 from . import _checks
 
 try:
-    from cmaes import CMA
+    from cmaes import CMA  # type: ignore[import-untyped]
 except ImportError as exc:  # a default dependency, but an install may lack it
     raise MissingExtraError(
         'CMA-ES needs the `cmaes` package (a dependency of cpgwalk): pip install "cmaes>=0.11"'

@@ -28,12 +28,12 @@ from ..exceptions import InvalidParameterError, MissingExtraError
 from . import _checks
 
 try:
-    from pymoo.algorithms.soo.nonconvex.ga import GA, comp_by_cv_and_fitness
-    from pymoo.core.evaluator import Evaluator
-    from pymoo.core.problem import Problem
-    from pymoo.core.termination import NoTermination
-    from pymoo.operators.selection.tournament import TournamentSelection
-    from pymoo.problems.static import StaticProblem
+    from pymoo.algorithms.soo.nonconvex.ga import GA, comp_by_cv_and_fitness  # type: ignore[import-untyped]
+    from pymoo.core.evaluator import Evaluator  # type: ignore[import-untyped]
+    from pymoo.core.problem import Problem  # type: ignore[import-untyped]
+    from pymoo.core.termination import NoTermination  # type: ignore[import-untyped]
+    from pymoo.operators.selection.tournament import TournamentSelection  # type: ignore[import-untyped]
+    from pymoo.problems.static import StaticProblem  # type: ignore[import-untyped]
 except ImportError as exc:  # the optimizers extra is optional
     raise MissingExtraError(
         'the GA needs the `optimizers` extra: pip install "cpgwalk[optimizers]" (or pip install "pymoo>=0.6.2")'
@@ -49,7 +49,7 @@ def _compare(pop: Any, pairs: Any, random_state: Any = None, **kwargs: Any) -> A
     return comp_by_cv_and_fitness(pop, pairs, random_state=random_state, **kwargs)
 
 
-class _Box(Problem):  # type: ignore[misc]
+class _Box(Problem):
     """The search box for pymoo, one objective; never evaluated by pymoo (the driver simulates)."""
 
     def __init__(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> None:
