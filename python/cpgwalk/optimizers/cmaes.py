@@ -8,7 +8,7 @@ from a ``numpy.random.RandomState`` held by the instance (``self._rng``) and tak
 ``CmaEsSampler`` uses. One catch, handled here: ``CMA.__getstate__`` drops that RandomState and ``__setstate__``
 puts a fresh *unseeded* one in its place, so a pickled ``CMA`` alone would not resume exactly. The adapter
 therefore reseeds it (``CMA.reseed_rng``) at every generation from the run seed, the restart index and the
-generation, which makes each population a function of the run's history only. A second catch: ``CMA`` pickles
+generation, so each population depends on the run seed and the fitness told so far only. A second catch: ``CMA`` pickles
 its covariance matrix as the upper triangle, but after an update it is not bitwise symmetric, so the restored
 matrix differs in the last bits; the adapter pickles the matrix itself too and puts it back.
 
