@@ -133,7 +133,7 @@ def test_stop_after_k_generations_and_resume_gives_the_uninterrupted_result(tmp_
     with pytest.raises(Halt):
         optimize(**SHORT | {"generations": 4}, checkpoint=ck, progress=stop_after_two)
     assert seen == [0, 1]
-    assert json.loads(ck.read_text())["qea"]["generation"] == 2
+    assert json.loads(ck.read_text())["run"]["generation"] == 2
     resumed = optimize(**SHORT | {"generations": 4}, checkpoint=ck, resume=ck)
     assert reproducible(resumed) == reproducible(full)
     # A resumed run with another set-up is refused, naming what differs.

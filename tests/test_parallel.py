@@ -306,7 +306,7 @@ def test_ctrl_c_during_a_generation_on_workers_resumes_from_the_checkpoint(tmp_p
 
         with pytest.raises(KeyboardInterrupt):
             cpgwalk.optimize(executor=pool, checkpoint=cp, progress=interrupt_in_generation_2, **run)
-    assert json.loads(cp.read_text())["qea"]["generation"] == 2
+    assert json.loads(cp.read_text())["run"]["generation"] == 2
     with ProcessPoolExecutor(2) as pool:
         resumed = cpgwalk.optimize(executor=pool, resume=cp, **run)
     same_result(full, resumed)

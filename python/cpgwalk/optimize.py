@@ -1,7 +1,10 @@
-"""The walking optimization of Park et al. (Sec. 2.4): the QEA minimising eq. (15) of simulated episodes.
+"""The walking optimization of Park et al. (Sec. 2.4): an optimizer minimising eq. (15) of simulated episodes.
 
-:func:`optimize` runs the whole optimization in Rust with the GIL released: each generation's episodes are
-simulated in parallel (one world per episode), and the result is bit-identical whatever the thread count.
+The optimizer is the paper's QEA (native, the default) or any other behind the ask/tell protocol of
+:mod:`cpgwalk.optimizers`: ``"cmaes"`` (CMA-ES), ``"ga"`` (pymoo's GA), ``"random"`` (random search), or an
+object with ``ask()`` and ``tell(x, fitness)``. :func:`optimize` runs the whole optimization in Rust with the
+GIL released except for the optimizer's calls: each generation's episodes are simulated in parallel (one world
+per episode), and the result is bit-identical whatever the thread count, for every optimizer.
 A candidate's fitness is eq. (15), ``f = kx T1/d + ky sum|Perr| + BP`` (``cpg_core::fitness``: a fall costs
 ``BP (1 + missing steps / steps)``, no progress caps the speed term at ``kx / 0.01 m/s``, and an episode that
 blows up numerically or cannot be simulated scores ``kx / 0.01 + ky sum|Perr| + 2 BP``), averaged over
@@ -32,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._core import GenerationRecord, OptimizeResult
+from . import optimizers as _optimizers
 from .exceptions import InvalidParameterError, ParameterTypeError, _describe
 from .parallel import evaluator_for
 from .sim import PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params
@@ -158,15 +162,20 @@ def optimize(
     model: Model | str | os.PathLike[str] | None = None,
     seed_schedule: str = "run",
     executor: Any = None,
+    optimizer: str | Any = "qea",
+    optimizer_options: Mapping[str, Any] | None = None,
+    target: float | None = None,
+    max_evaluations: int | None = None,
 ) -> OptimizeResult:
-    """Optimizes the CPG's walking parameters with the QEA on eq. (15) of simulated episodes.
+    """Optimizes the CPG's walking parameters with the QEA (or another optimizer) on eq. (15) of simulated
+    episodes.
 
     Args:
         kx: Weight of the inverse speed T1/d, s/m [the paper's 500].
         ky: Weight of the summed lateral error, per m [100; the paper: 100 or 200].
         fall_penalty: BP [1e5].
         generations: Generations, counting the initial population (``generations * population`` candidates) [50].
-        population: QEA population size (1..=100000) [20].
+        population: Population size [the QEA: 20; CMA-ES: 4 + 3 ln D, 10 for the paper's eight; GA: 20; random: 20].
         threads: Worker threads simulating the population; ``None`` = one per core. Results do not depend on it.
         seed: Run seed: the QEA's draws and the episode seeds ``seed + 0 .. seed + K - 1``.
         params: Base parameters (a :class:`~cpgwalk.sim.WalkParams` or a preset name; default ``"walk"``):
@@ -192,9 +201,10 @@ def optimize(
         checkpoint: Write the whole state here after every generation.
         resume: Continue from a checkpoint written by a run with the same arguments (the set-up is checked);
             the result equals that of the uninterrupted run. ``generations`` may be raised to extend a run.
-        bits: Bits per parameter of the QEA's binary encoding [16].
-        qea_options: Further QEA options: ``delta``, ``local_group``, ``local_period``, ``global_period``,
-            ``h_epsilon``, ``gray`` (see :class:`~cpgwalk.qea.QEA`), ``target``, ``max_evaluations``.
+        bits: Bits per parameter of the QEA's binary encoding [16] (the QEA only).
+        qea_options: Further QEA options (the QEA only): ``delta``, ``local_group``, ``local_period``,
+            ``global_period``, ``h_epsilon``, ``gray`` (see :class:`~cpgwalk.qea.QEA`); ``target`` and
+            ``max_evaluations`` are also accepted here (or as arguments, not both).
         progress: Called from Python after every generation with a :class:`GenerationRecord`; an exception
             it raises stops the run (the checkpoint is written) and propagates.
         options: Episode options (noise, pushes, ``dt``, ...); ``steps``/``max_time``/``physics``/``early_stop``
@@ -208,6 +218,14 @@ def optimize(
         executor: Where the episodes run (:mod:`cpgwalk.parallel`): ``None`` for Rust threads here, a
             :class:`concurrent.futures.Executor`, ``"ray"`` / ``"ray:ADDRESS"`` or a
             :class:`~cpgwalk.parallel.RayEvaluator`. The result is the same, bit for bit, on every backend.
+        optimizer: ``"qea"`` (the paper's, native), ``"cmaes"``, ``"ga"`` or ``"random"``
+            (:data:`cpgwalk.optimizers.NAMES`), or an object with ``ask()`` and ``tell(x, fitness)`` (the protocol
+            of :mod:`cpgwalk.optimizers`; it must pickle for checkpoints). Recorded in ``settings["optimizer"]``.
+        optimizer_options: The named optimizer's own options (e.g. ``{"sigma0": 0.2}`` for CMA-ES; see
+            :mod:`cpgwalk.optimizers`); not for the QEA (``qea_options``) or an object.
+        target: Stop once the best fitness is <= target.
+        max_evaluations: Candidate budget: a generation runs only if its whole population fits
+            (``max_evaluations * episodes_per_candidate`` episodes at most).
 
     Returns:
         The :class:`OptimizeResult`. Ctrl-C stops the run cleanly between generations and returns the best so
@@ -216,10 +234,13 @@ def optimize(
     Raises:
         ValueError: An invalid argument (named in the message): unknown name, ``lo >= hi``, NaN bounds, zero
             population, a bound the robot cannot use (e.g. Zc beyond the leg's reach), a checkpoint of another
-            set-up.
-        TypeError: An unknown ``qea_options`` key or episode option.
+            set-up or optimizer, an unknown optimizer name, options of another optimizer (``bits`` or
+            ``qea_options`` with CMA-ES).
+        TypeError: An unknown ``qea_options`` / ``optimizer_options`` key or episode option, an optimizer object
+            without ``ask``/``tell``.
         FileNotFoundError: ``resume`` does not exist.
     """
+    chosen = _optimizer(optimizer, optimizer_options, population)
     search = _episode_options(options, steps, max_time, physics, early_stop)
     # Made whether or not they are used (the core reads them for rescore_top > 0 or reevaluate > 0, and refuses
     # counts that are not ints, naming them).
@@ -237,7 +258,7 @@ def optimize(
             fall_penalty=fall_penalty,
             episodes_per_candidate=episodes_per_candidate,
             generations=generations,
-            population=population,
+            population=population if chosen is None else None,
             bits=bits,
             seed=seed,
             threads=threads,
@@ -252,9 +273,37 @@ def optimize(
             reevaluate_options=fresh,
             seed_schedule=seed_schedule,
             evaluator=evaluator,
+            optimizer=chosen,
+            target=target,
+            max_evaluations=max_evaluations,
         )
     finally:
         close()
+
+
+def _optimizer(optimizer: Any, options: Mapping[str, Any] | None, population: int | None) -> Any:
+    """The ask/tell object the core runs: ``None`` for the native QEA, a built-in made by name, or the caller's
+    object (checked for ``ask``/``tell``); options that belong to another optimizer are refused by name."""
+    if isinstance(optimizer, str):
+        if optimizer == "qea":
+            if options is not None:
+                raise InvalidParameterError(
+                    f"invalid parameter `optimizer_options` = {_describe(options)}: not for the QEA "
+                    "(give its options as qea_options and bits)"
+                )
+            return None
+        return _optimizers.make(optimizer, population=population, options=options)
+    if options is not None:
+        raise InvalidParameterError(
+            f"invalid parameter `optimizer_options` = {_describe(options)}: only for an optimizer given by name "
+            f"(configure {_describe(optimizer)} itself)"
+        )
+    if population is not None:
+        raise InvalidParameterError(
+            f"invalid parameter `population` = {_describe(population)}: only for an optimizer given by name "
+            f"(configure {_describe(optimizer)} itself)"
+        )
+    return _optimizers.check_ask_tell(optimizer)
 
 
 def walking_objective(

@@ -173,7 +173,7 @@ def test_a_run_killed_mid_generation_resumes_to_the_same_result(tmp_path: Path) 
     cmd = [sys.executable, "-m", "cpgwalk", *args, "--out", str(out)]
 
     def checkpointed() -> int:
-        return int(json.loads(cp.read_text())["qea"]["generation"])  # also: the file is whole JSON
+        return int(json.loads(cp.read_text())["run"]["generation"])  # also: the file is whole JSON
 
     seen = _kill_after_progress_line([*cmd, "--force"], 2)
     assert [x.split(" |")[0] for x in seen] == ["gen 1/6", "gen 2/6"]
@@ -197,8 +197,8 @@ def test_an_edited_checkpoint_is_refused_naming_the_file(tmp_path: Path, capsys:
     assert main([*run, "--generations", "1"]) == 0
     cp = tmp_path / "checkpoint.json"
     state = json.loads(cp.read_text())
-    assert state["qea"]["best"], "a checkpoint after one generation holds B(t)"
-    state["qea"]["best"][0]["fitness"] = -1e308  # a fitness no episode gives, still a valid number
+    assert state["optimizer"]["state"]["best"], "a checkpoint after one generation holds B(t)"
+    state["optimizer"]["state"]["best"][0]["fitness"] = -1e308  # a fitness no episode gives, still a valid number
     cp.write_text(json.dumps(state))
     capsys.readouterr()
     assert main([*run, "--generations", "2", "--resume", str(cp)]) == 2

@@ -100,11 +100,11 @@ fn termination_from(
 
 /// The arguments only the QEA takes must be `None` with another optimizer: an `InvalidParameterError` naming
 /// the first one given and the optimizer.
-fn only_for_qea(optimizer: &str, given: &[(&str, bool)]) -> PyResult<()> {
-    match given.iter().find(|(_, g)| *g) {
-        Some((name, _)) => Err(crate::errors::invalid(format!(
-            "invalid parameter `{name}`: an option of the QEA, not of the optimizer {optimizer:?} (give that \
-             optimizer's own options to it)"
+fn only_for_qea(optimizer: &str, given: &[(&str, Option<String>)]) -> PyResult<()> {
+    match given.iter().find_map(|(name, v)| v.as_ref().map(|v| (name, v))) {
+        Some((name, value)) => Err(crate::errors::invalid(format!(
+            "invalid parameter `{name}` = {value}: an option of the QEA, not of the optimizer {optimizer:?} \
+             (give that optimizer's own options to it)"
         ))),
         None => Ok(()),
     }
@@ -177,9 +177,9 @@ fn optimize_walk<'py>(
             only_for_qea(
                 &o.name(),
                 &[
-                    ("population", population.is_some()),
-                    ("bits", bits.is_some()),
-                    ("qea_options", qea_options.is_some()),
+                    ("population", population.map(|p| p.to_string())),
+                    ("bits", bits.map(|b| b.to_string())),
+                    ("qea_options", qea_options.as_ref().map(|d| d.to_string())),
                 ],
             )?;
             (None, Termination::default())

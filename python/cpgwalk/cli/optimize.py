@@ -1,4 +1,5 @@
-"""``cpgwalk optimize``: the QEA walking optimization from the command line (see ``EPILOG``).
+"""``cpgwalk optimize``: the walking optimization from the command line (see ``EPILOG``): the QEA, CMA-ES, a GA or
+random search (``--optimizer``).
 
 Writes ``best.json`` (replay it: ``cpgwalk walk --params DIR/best.json``), ``history.csv`` and ``fitness.png``
 into ``--out``, and ``checkpoint.json`` after every generation (``--resume`` continues from it).
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import os
 import sys
 import time
@@ -21,10 +23,14 @@ from . import _common
 
 #: Rerun application id of optimization recordings.
 APP_ID = "cpgwalk_optimize"
-DESCRIPTION = "Optimize the CPG walking parameters with the QEA on the fitness of eq. (15) of simulated episodes."
+DESCRIPTION = (
+    "Optimize the CPG walking parameters on the fitness of eq. (15) of simulated episodes, with the paper's QEA "
+    "or another optimizer (--optimizer)."
+)
 EPILOG = """examples:
   cpgwalk optimize --out runs/a                       # the paper's size: population 20, 50 generations
   cpgwalk optimize --generations 5 --population 6 --steps 6 --names AX,AY,A_tau --bounds ax=2:5 --out runs/b
+  cpgwalk optimize --optimizer cmaes --max-evaluations 1000 --out runs/c   # CMA-ES, 1,000 candidates
   cpgwalk optimize --resume runs/a/checkpoint.json --out runs/a   # continue after Ctrl-C (same arguments)
   cpgwalk walk --params runs/a/best.json --spawn      # watch the best gait
 Ctrl-C stops between generations and writes the best so far (a generation is population x K episodes).
@@ -41,7 +47,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 
     p = sub.add_parser(
         "optimize",
-        help="optimize the walking parameters with the QEA (eq. 15)",
+        help="optimize the walking parameters with the QEA, CMA-ES, a GA or random search (eq. 15)",
         description=DESCRIPTION,
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -52,10 +58,23 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         "--ky", type=float, default=100.0, help="weight of sum |Perr|, per m (default: 100; paper: 100, 200)"
     )
     f.add_argument("--fall-penalty", type=float, default=None, metavar="BP", help="BP (default: 1e5)")
-    q = p.add_argument_group("QEA")
+    q = p.add_argument_group("optimizer")
+    add_optimizer_args(q)
     q.add_argument("--generations", type=int, default=50, help="generations incl. the first (default: 50)")
-    q.add_argument("--population", type=int, default=20, help="population size (default: 20)")
-    q.add_argument("--bits", type=int, default=16, help="bits per parameter (default: 16)")
+    q.add_argument(
+        "--max-evaluations",
+        type=int,
+        default=None,
+        metavar="N",
+        help="candidate budget: stop before a generation that would exceed it (default: none)",
+    )
+    q.add_argument(
+        "--population",
+        type=int,
+        default=None,
+        help="population size (default: the optimizer's: QEA 20, CMA-ES 4 + 3 ln D, GA 20, random 20)",
+    )
+    q.add_argument("--bits", type=int, default=None, help="bits per parameter, the QEA only (default: 16)")
     q.add_argument("--seed", type=int, default=0, help="run seed; episode seeds are seed, seed+1, ... (default: 0)")
     _common.add_threads(q, what="worker threads simulating the population")
     _common.add_ray(q)
@@ -217,12 +236,52 @@ def _optimize(
         checkpoint=out / "checkpoint.json" if args.checkpoint_every_generation else None,
         resume=args.resume,
         bits=args.bits,
+        optimizer=args.optimizer,
+        optimizer_options=optimizer_options(args),
+        max_evaluations=args.max_evaluations,
         progress=progress,
         options=episode_options(dt=args.dt, perturbations=args.perturbations),
         model=None if args.model is None else os.fspath(args.model),
         seed_schedule=args.seed_schedule,
         executor=_common.executor_of(args),
     )
+
+
+def add_optimizer_args(group: Any) -> None:
+    """``--optimizer NAME`` and ``--optimizer-option KEY=VALUE`` (:mod:`cpgwalk.optimizers`)."""
+    from ..optimizers import NAMES
+
+    group.add_argument(
+        "--optimizer",
+        choices=NAMES,
+        default="qea",
+        help="qea: the paper's QEA; cmaes: CMA-ES (the cmaes package); ga: pymoo's GA (extra `optimizers`); "
+        "random: random search (default: qea)",
+    )
+    group.add_argument(
+        "--optimizer-option",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="an option of the chosen optimizer, VALUE read as JSON if it can be (e.g. sigma0=0.2, "
+        "lr_adapt=true); repeatable; the QEA takes --bits instead",
+    )
+
+
+def optimizer_options(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The ``--optimizer-option`` items as a dict (None if none): VALUE as JSON if it parses, else the text."""
+    if not args.optimizer_option:
+        return None
+    out: dict[str, Any] = {}
+    for item in args.optimizer_option:
+        key, sep, text = item.partition("=")
+        if not (sep and key.strip()):
+            raise _common.CliError(f"--optimizer-option {item!r}: expected KEY=VALUE, e.g. sigma0=0.2")
+        try:
+            out[key.strip()] = json.loads(text)
+        except json.JSONDecodeError:
+            out[key.strip()] = text
+    return out
 
 
 def _parse_bounds(items: list[str]) -> dict[str, tuple[float, float]] | None:
@@ -365,8 +424,9 @@ def plot_fitness(history: Any, path: Path, *, title: str = "") -> Path:
 
 
 def _title(result: Any, args: argparse.Namespace) -> str:
+    name = {"qea": "QEA", "cmaes": "CMA-ES", "ga": "GA", "random": "random search"}.get(args.optimizer, args.optimizer)
     return (
-        f"QEA: population {args.population}, {result.nit} generations, kx {args.kx:g}, ky {args.ky:g}, "
+        f"{name}: {result.nfev} candidates in {result.nit} generations, kx {args.kx:g}, ky {args.ky:g}, "
         f"K {args.episodes_per_candidate}, seed {result.seed}"
     )
 
