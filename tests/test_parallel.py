@@ -319,3 +319,12 @@ def python_ctrl_c():
     old = signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
     signal.signal(signal.SIGINT, old)
+
+
+def test_another_optimizer_on_ray_gives_the_threads_result(local_ray):
+    """CMA-ES (a Python optimizer) with its episodes on Ray actors: the threads' result, bit for bit."""
+    here = cpgwalk.optimize(optimizer="cmaes", threads=2, **RUN)
+    with parallel.RayEvaluator(num_actors=2) as ev:
+        there = cpgwalk.optimize(optimizer="cmaes", executor=ev, **RUN)
+    same_result(here, there)
+    assert there.settings["optimizer"] == "cmaes"

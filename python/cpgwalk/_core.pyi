@@ -1546,7 +1546,7 @@ class RescoredCandidate:
 
 @final
 class OptimizeResult:
-    """The outcome of `cpgwalk.optimize`: the QEA's result fields plus the walking set-up. `save(path)` writes
+    """The outcome of `cpgwalk.optimize`: the optimizer's result fields plus the walking set-up. `save(path)` writes
     `best.json` (`cpgwalk walk --params best.json` replays it).
     """
 
@@ -1563,7 +1563,7 @@ class OptimizeResult:
     history: History
     """Per-generation history."""
     resolution: NDArray[np.float64]
-    """Resolution floor of the encoding per name, (hi - lo) / (2**bits - 1)."""
+    """The optimizer's smallest step per name: the QEA's (hi - lo) / (2**bits - 1), 0 for a continuous optimizer."""
     params: WalkParams
     """The best candidate's walking parameters."""
     names: tuple[str, ...]
@@ -1631,9 +1631,13 @@ def optimize_walk(
     reevaluate_options: dict[str, Any] | None = None,
     seed_schedule: str | None = None,
     evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
+    optimizer: Any = None,
+    target: float | None = None,
+    max_evaluations: int | None = None,
 ) -> OptimizeResult:
-    """The walking optimization: the QEA on eq. (15) of simulated episodes; the GIL is released except in the
-    per-generation callback. An argument left `None` takes the core's default.
+    """The walking optimization: the QEA (or the ask/tell object `optimizer`) on eq. (15) of simulated episodes;
+    the GIL is released except in the per-generation callback and the optimizer's calls. An argument left
+    `None` takes the core's default.
     """
 
 def walking_objective(

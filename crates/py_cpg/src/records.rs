@@ -423,7 +423,7 @@ pub struct PyRescoredCandidate {
     episodes: Vec<Py<PyEpisodeScore>>,
 }
 
-/// The outcome of `cpgwalk.optimize`: the QEA's result fields plus the walking set-up. `save(path)` writes
+/// The outcome of `cpgwalk.optimize`: the optimizer's result fields plus the walking set-up. `save(path)` writes
 /// `best.json` (`cpgwalk walk --params best.json` replays it).
 #[pyclass(name = "OptimizeResult", module = "cpgwalk._core", frozen)]
 pub struct PyOptimizeResult {
@@ -445,7 +445,7 @@ pub struct PyOptimizeResult {
     /// Per-generation history.
     #[pyo3(get)]
     history: Py<PyHistory>,
-    /// Resolution floor of the encoding per name, (hi - lo) / (2**bits - 1).
+    /// The optimizer's smallest step per name: the QEA's (hi - lo) / (2**bits - 1), 0 for a continuous optimizer.
     #[pyo3(get)]
     resolution: Py<PyAny>,
     /// The best candidate's walking parameters.
