@@ -34,8 +34,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._core import GenerationRecord, OptimizeResult
 from . import optimizers as _optimizers
+from ._core import GenerationRecord, OptimizeResult
 from .exceptions import InvalidParameterError, ParameterTypeError, _describe
 from .parallel import evaluator_for
 from .sim import PHYSICS_PROFILES, EpisodeOptions, Model, WalkParams, _model, _options, _params

@@ -22,7 +22,7 @@ EPILOG = f"""examples:
   cpgwalk experiment fig4 --trials 50 --out results/fig4
   cpgwalk experiment fig5 --runs 5 --generations 20 --population 12
   cpgwalk experiment sec34 --runs 3 --generations 10
-  cpgwalk experiment optimizers --budget 160 --seeds 1 2 3 --out docs   # QEA against CMA-ES
+  cpgwalk experiment optimizers --budgets 1000 --seeds 3 --ray   # the optimizer study (resumes when rerun)
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
 _OPTIMIZATION_FLAGS = (
@@ -138,28 +138,149 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
 
 
 def _add_optimizers(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """``experiment optimizers``: the QEA against CMA-ES at one budget (:mod:`cpgwalk.experiments.optimizers`)."""
+    """``experiment optimizers``: the optimizer study at equal episode budgets
+    (:mod:`cpgwalk.experiments.optimizers`)."""
     from ..experiments import optimizers
+    from ..optimizers import NAMES
+    from ..sim import PERTURBATIONS
 
+    d = optimizers.Config()
     q = names.add_parser(
         "optimizers",
-        help="the QEA against CMA-ES on the walking objective, same budget and seeds (needs pycma)",
+        help="the QEA, CMA-ES, the GA and random search at equal episode budgets (checkpointed; resumes)",
         description=(optimizers.__doc__ or "").replace("``", ""),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    q.add_argument("--budget", type=int, default=200, help="objective evaluations per run (default: 200)")
-    q.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="run seeds (default: 1 2 3)")
-    _common.add_threads(q)
-    _common.add_out(q, "experiment-optimizers", what="folder of the JSON and PNG")
+    q.add_argument(
+        "--optimizers",
+        nargs="+",
+        choices=NAMES,
+        default=None,
+        metavar="NAME",
+        help=f"optimizers compared: {', '.join(NAMES)} (default: all)",
+    )
+    q.add_argument(
+        "--budgets",
+        type=int,
+        nargs="+",
+        default=None,
+        metavar="EPISODES",
+        help=f"search budgets in episodes (default: {' '.join(map(str, d.budgets))})",
+    )
+    q.add_argument(
+        "--seeds",
+        type=int,
+        nargs="+",
+        default=None,
+        metavar="N",
+        help=f"seeds per budget, one count per budget (default: {' '.join(map(str, d.seeds))})",
+    )
+    q.add_argument(
+        "--episodes-per-candidate",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"perturbed episodes averaged per candidate (default: {d.episodes_per_candidate})",
+    )
+    q.add_argument(
+        "--perturbations",
+        default=None,
+        metavar="NAME",
+        help=f"perturbation set of every episode: {', '.join(PERTURBATIONS)} (default: {d.perturbations})",
+    )
+    q.add_argument(
+        "--seed-schedule",
+        choices=("run", "generation"),
+        default=None,
+        help=f"episode seeds of the search (see cpgwalk optimize; default: {d.seed_schedule})",
+    )
+    q.add_argument("--steps", type=int, default=None, metavar="N", help=f"steps per episode (default: {d.steps})")
+    q.add_argument(
+        "--max-time", type=float, default=None, metavar="S", help=f"episode time limit, s (default: {d.max_time:g})"
+    )
+    q.add_argument(
+        "--rescore-top",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"best candidates re-scored on accurate (default: {d.rescore_top})",
+    )
+    q.add_argument(
+        "--reevaluate",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"fresh episodes each result is re-evaluated on (default: {d.reevaluate})",
+    )
+    q.add_argument(
+        "--population",
+        type=int,
+        default=None,
+        metavar="P",
+        help="one population size for every optimizer (default: each optimizer's own: QEA 20, CMA-ES 10, GA 20, "
+        "random 20)",
+    )
+    q.add_argument(
+        "--report",
+        action="store_true",
+        help="only rewrite runs.csv, README.md and the figures from the run records in --out",
+    )
+    _common.add_threads(q, what="simulation threads (the results do not depend on it)")
+    _common.add_ray(q)
+    _common.add_out(q, "experiment-optimizers", what="folder of the study (a study there resumes)")
     q.set_defaults(handler=run_optimizers)
 
 
-def run_optimizers(args: argparse.Namespace) -> int:
-    """Run ``cpgwalk experiment optimizers`` with parsed arguments; returns the exit status."""
-    from ..experiments.optimizers import study
+#: ``experiment optimizers`` flags copied into its Config when given (tuples for the lists).
+_STUDY_FLAGS = (
+    "optimizers",
+    "budgets",
+    "seeds",
+    "episodes_per_candidate",
+    "perturbations",
+    "seed_schedule",
+    "steps",
+    "max_time",
+    "rescore_top",
+    "reevaluate",
+    "population",
+    "threads",
+)
 
-    print(study(args.budget, args.seeds, args.threads, args.out))
+
+def run_optimizers(args: argparse.Namespace) -> int:
+    """Run ``cpgwalk experiment optimizers`` with parsed arguments; returns the exit status (130 when stopped)."""
+    from ..experiments import optimizers
+
+    if args.report:
+        print(_report_text(optimizers.report(args.out)))
+        return 0
+    changes: dict[str, Any] = {"out": args.out}
+    for key in _STUDY_FLAGS:
+        value = getattr(args, key)
+        if value is not None:
+            changes[key] = tuple(value) if isinstance(value, list) else value
+    config = dataclasses.replace(optimizers.Config(), **changes)
+    t0 = time.perf_counter()
+    try:
+        result = optimizers.run(config, log=_log, executor=_common.executor_of(args))
+    except KeyboardInterrupt:
+        print(
+            "interrupted: every finished run and the last complete generation of the current one are kept; "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 130
+    if result.stopped or result.report is None:
+        print("stopped: run the same command again to resume", file=sys.stderr)
+        return 130
+    print(_report_text(result.report))
+    print(f"cpgwalk experiment optimizers: done in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
+
+
+def _report_text(report: Any) -> str:
+    return "\n".join(f"{role}: {path}" for role, path in report.files.items())
 
 
 def _common_flags(q: argparse.ArgumentParser, name: str, defaults: Any) -> None:

@@ -1,6 +1,8 @@
 """Confidence intervals of the experiments: Student t intervals of means and Welch intervals of differences.
 
-Paired samples (e.g. optimization runs that share a seed) get the t interval of the paired differences.
+Paired samples (e.g. optimization runs that share a seed) get the t interval of the paired differences. The
+optimizer study adds rank-based statistics: Wilcoxon's signed-rank test of paired samples (SciPy, from the
+``optimizers`` extra), Holm's correction of several p values, and quartiles.
 Exact Student t quantiles for integer degrees of freedom from the closed-form CDF (Abramowitz & Stegun
 26.7.3-4), so no SciPy is needed; Welch's non-integer degrees of freedom are floored (a slightly wider,
 conservative interval).
@@ -170,3 +172,67 @@ def _normal_quantile(q: float) -> float:
         else:
             hi = mid
     return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class PairedTest:
+    """Wilcoxon's signed-rank test of paired samples ``a[i]``, ``b[i]``: ``n`` pairs, the median of the paired
+    differences a - b and the two-sided p value (NaN without a pair; 1 when every difference is zero)."""
+
+    n: int
+    median_difference: float
+    p: float
+
+
+def wilcoxon_paired(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> PairedTest:
+    """The two-sided Wilcoxon signed-rank test of the differences ``a - b`` (``scipy.stats.wilcoxon``: exact for
+    small samples without ties or zeros, else the normal approximation). Rank-based, so one fall (fitness
+    ~1e5 against ~1e4) weighs as one rank, not as its size. With n pairs the smallest two-sided p is
+    2 / 2**n: 0.0625 at 5 pairs, so 5 pairs can never reach p < 0.05.
+
+    Raises:
+        ValueError: ``a`` and ``b`` differ in length.
+        MissingExtraError: SciPy is not installed (the message has the pip command).
+    """
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.shape != y.shape:
+        raise ValueError(f"paired samples need equal lengths, got {x.size} and {y.size}")
+    d = x - y
+    if d.size == 0:
+        return PairedTest(0, math.nan, math.nan)
+    median = float(np.median(d))
+    if np.all(d == 0.0):
+        return PairedTest(int(d.size), median, 1.0)
+    try:
+        from scipy.stats import wilcoxon
+    except ImportError:
+        from ..exceptions import MissingExtraError
+
+        raise MissingExtraError(
+            'the signed-rank tests need SciPy, from the `optimizers` extra: pip install "cpgwalk[optimizers]" '
+            "(or pip install scipy)"
+        ) from None
+    return PairedTest(int(d.size), median, float(wilcoxon(d).pvalue))
+
+
+def holm(pvalues: Sequence[float]) -> list[float]:
+    """Holm's step-down adjustment of ``pvalues`` (family-wise error over all of them), in their order: the
+    i-th smallest of m is multiplied by m - i + 1 (i from 1), kept monotone and capped at 1. NaN values stay
+    NaN and do not count in m."""
+    finite = sorted((p, i) for i, p in enumerate(pvalues) if not math.isnan(p))
+    m = len(finite)
+    out = [math.nan] * len(pvalues)
+    running = 0.0
+    for rank, (p, i) in enumerate(finite):
+        running = max(running, min(1.0, (m - rank) * p))
+        out[i] = running
+    return out
+
+
+def quartiles(values: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
+    """The 25th, 50th and 75th percentiles (numpy's linear interpolation); NaN for no values."""
+    x = np.asarray(values, dtype=float)
+    if x.size == 0:
+        return (math.nan, math.nan, math.nan)
+    q1, q2, q3 = np.percentile(x, [25.0, 50.0, 75.0])
+    return (float(q1), float(q2), float(q3))
