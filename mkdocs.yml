@@ -87,7 +87,6 @@ nav:
       - Sim-to-sim, Fig. 4: results/sim2sim/fig4/summary.md
       - Sim-to-sim, optimized gait: results/sim2sim/optimized/summary.md
       - Random search on CPGWalk-v0: results/random-search/README.md
-      - QEA vs CMA-ES: qea_vs_cma.md
   - API reference:
       - cpgwalk: api/index.md
       - cpgwalk.sim: api/sim.md
