@@ -26,7 +26,7 @@ from cpgwalk.sim import EpisodeOptions
 pytest.importorskip("scipy")
 
 #: Two optimizers, budgets of one and two generations of 4 candidates (K = 1), 2-step episodes.
-TINY = dict(
+TINY = study.Config(
     optimizers=("random", "cmaes"),
     budgets=(4, 8),
     seeds=(2, 1),
@@ -37,13 +37,20 @@ TINY = dict(
     reevaluate=1,
     population=4,
 )
+
+
+def tiny(out: Path, **changes: Any) -> study.Config:
+    """The tiny study into ``out``, with ``changes``."""
+    return dataclasses.replace(TINY, out=out, **changes)
+
+
 KEYS = ["random-4-s0", "cmaes-4-s0", "random-4-s1", "cmaes-4-s1", "random-8-s0", "cmaes-8-s0"]
 
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory: pytest.TempPathFactory) -> study.StudyResult:
     out = tmp_path_factory.mktemp("study")
-    return study.run(study.Config(**TINY, out=out))
+    return study.run(tiny(out))
 
 
 def _json(path: Path) -> dict[str, Any]:
@@ -89,7 +96,7 @@ def test_runs_csv_and_readme_hold_the_numbers_of_the_run_records(finished: study
         funs = [_best(out, f"{opt}-4-s{s}")["reevaluation"]["fun"] for s in (0, 1)]
         q1, q2, q3 = np.percentile(funs, [25, 50, 75])
         assert f"| {opt} | 2 | {q2:.0f} [{q1:.0f}, {q3:.0f}] |" in text
-    from scipy.stats import wilcoxon
+    from scipy.stats import wilcoxon  # type: ignore[import-untyped]
 
     d = [
         _best(out, f"random-4-s{s}")["reevaluation"]["fun"] - _best(out, f"cmaes-4-s{s}")["reevaluation"]["fun"]
@@ -142,7 +149,7 @@ class _Stop(Exception):
 def test_a_study_stopped_mid_run_resumes_it_and_skips_the_finished(
     finished: study.StudyResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    config = study.Config(**TINY, out=tmp_path)
+    config = tiny(tmp_path)
 
     def stop_in_the_last_run(run: study.Run, record: Any) -> None:
         if run.key == "cmaes-8-s0" and record.generation == 0:
@@ -169,7 +176,7 @@ def test_a_study_stopped_mid_run_resumes_it_and_skips_the_finished(
 
 
 def test_ctrl_c_leaves_the_run_unfinished_and_stops_the_study(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    config = study.Config(**(TINY | {"budgets": (4,), "seeds": (1,)}), out=tmp_path)
+    config = tiny(tmp_path, budgets=(4,), seeds=(1,))
     real = study._optimize
 
     class Stopped:  # what cpgwalk.optimize returns after Ctrl-C: the best so far, stop_reason "stopped"
@@ -191,7 +198,7 @@ def test_ctrl_c_leaves_the_run_unfinished_and_stops_the_study(tmp_path: Path, mo
 
 
 def test_another_configuration_is_refused_and_threads_are_free(finished: study.StudyResult) -> None:
-    config = study.Config(**TINY, out=finished.out)
+    config = tiny(finished.out)
     with pytest.raises(InvalidParameterError, match=r"reevaluate = 1 there, 2 here"):
         study.run(dataclasses.replace(config, reevaluate=2))
     with pytest.raises(InvalidParameterError, match=r"budgets"):

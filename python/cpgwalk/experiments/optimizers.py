@@ -53,7 +53,7 @@ from ..parallel import backend
 from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams
 from . import render
 from .common import CONFIG_JSON, Log, check_count, write_csv
-from .stats import holm, quartiles, wilcoxon_paired, wilson_interval
+from .stats import PairedTest, holm, quartiles, wilcoxon_paired, wilson_interval
 
 NAME = "optimizers"
 TITLE = "The QEA, CMA-ES, the GA and random search at equal episode budgets"
@@ -509,7 +509,7 @@ class Comparison:
     budget: int
     a: str
     b: str
-    test: Any
+    test: PairedTest
     p_holm: float
 
 

@@ -204,7 +204,7 @@ def wilcoxon_paired(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.nda
     if np.all(d == 0.0):
         return PairedTest(int(d.size), median, 1.0)
     try:
-        from scipy.stats import wilcoxon
+        from scipy.stats import wilcoxon  # type: ignore[import-untyped]
     except ImportError:
         from ..exceptions import MissingExtraError
 
