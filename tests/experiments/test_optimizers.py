@@ -201,10 +201,20 @@ def test_another_configuration_is_refused_and_threads_are_free(finished: study.S
     config = tiny(finished.out)
     with pytest.raises(InvalidParameterError, match=r"reevaluate = 1 there, 2 here"):
         study.run(dataclasses.replace(config, reevaluate=2))
-    with pytest.raises(InvalidParameterError, match=r"budgets"):
-        study.run(dataclasses.replace(config, budgets=(4, 12)))
+    with pytest.raises(InvalidParameterError, match=r"episodes_per_candidate = 1 there, 2 here"):
+        study.run(dataclasses.replace(config, episodes_per_candidate=2))
     again = study.run(dataclasses.replace(config, threads=1))  # changes no result: every run is skipped
     assert again.finished == [] and again.skipped == KEYS
+
+
+def test_a_study_may_be_resumed_at_another_size_reusing_its_runs(finished: study.StudyResult, tmp_path: Path) -> None:
+    out = tmp_path / "copy"
+    shutil.copytree(finished.out, out)
+    smaller = study.run(tiny(out, budgets=(4,), seeds=(1,)))
+    assert smaller.finished == [] and smaller.skipped == ["random-4-s0", "cmaes-4-s0"]
+    assert _json(out / "config.json")["budgets"] == [4]
+    assert len(read_csv(out / study.RUNS_CSV)) == 2  # the report covers the runs of the size asked for
+    assert "Finished runs: 2 of 2." in (out / study.README_MD).read_text(encoding="utf-8")
 
 
 def test_the_command_rewrites_the_report_and_names_a_changed_field(

@@ -27,8 +27,9 @@ early ends), computed on the seed's generation-0 episode seeds; a run's episodes
 The study is checkpointed: each run writes ``runs/<optimizer>-<budget>-s<seed>/checkpoint.json`` after every
 generation and ``record.json`` and ``best.json`` when done. Run again with the same configuration, a study skips
 the finished runs (``best.json`` present), resumes an unfinished one from its checkpoint (the result equals that
-of an uninterrupted run) and refuses a folder whose ``config.json`` says otherwise. :func:`report` rewrites
-``runs.csv``, ``README.md`` and the figures from the run records alone.
+of an uninterrupted run) and refuses a folder whose ``config.json`` has another set-up; the size (optimizers,
+budgets, seeds) may change, so a study run at a smaller size is extended by reusing its finished runs.
+:func:`report` rewrites ``runs.csv``, ``README.md`` and the figures from the run records alone.
 
 Run: ``cpgwalk experiment optimizers --ray --out docs/results/optimizers`` (the full size: 1,000 episodes x 10
 seeds and 4,000 x 5, for each of the four optimizers).
@@ -78,6 +79,9 @@ RECORD_FORMAT = "cpgwalk.optimizer-study-run/1"
 RESULTS_DIR = "docs/results/optimizers"
 #: Config fields that do not change any result, so a study may resume with other values.
 _FREE_FIELDS = ("out", "threads")
+#: Config fields of the study's size: a study may be resumed larger or smaller (runs are keyed by optimizer,
+#: budget and seed, and no run depends on the others); its config.json then says the new size.
+_SIZE_FIELDS = ("optimizers", "budgets", "seeds")
 
 
 @dataclass(frozen=True)
@@ -244,8 +248,9 @@ def _config_dict(c: Config) -> dict[str, Any]:
 
 
 def check_config(out: Path, c: Config) -> None:
-    """Writes ``out/config.json``, or, if the folder holds a study already, checks that its configuration is
-    ``c`` (``out`` and ``threads`` aside: they change no result).
+    """Writes ``out/config.json``, or, if the folder holds a study already, checks that its set-up is that of
+    ``c`` (``out`` and ``threads`` aside: they change no result) and writes the size of ``c`` (optimizers,
+    budgets, seeds: the finished runs of the old size are kept and reused).
 
     Raises:
         InvalidParameterError: the folder's study has another configuration (naming the fields).
@@ -254,14 +259,16 @@ def check_config(out: Path, c: Config) -> None:
     new = _config_dict(c)
     if path.exists():
         old = json.loads(path.read_text(encoding="utf-8"))
-        differ = [k for k in sorted(set(old) | set(new)) if k not in _FREE_FIELDS and old.get(k) != new.get(k)]
+        free = (*_FREE_FIELDS, *_SIZE_FIELDS)
+        differ = [k for k in sorted(set(old) | set(new)) if k not in free and old.get(k) != new.get(k)]
         if differ:
             what = "; ".join(f"{k} = {old.get(k)!r} there, {new.get(k)!r} here" for k in differ)
             raise InvalidParameterError(
-                f"{out} holds a study of another configuration ({what}): give the same settings to resume it, "
-                "or another --out"
+                f"{out} holds a study of another set-up ({what}): give the same settings to resume it (the "
+                "optimizers, budgets and seeds may change), or another --out"
             )
-        return
+        if all(old.get(k) == new.get(k) for k in _SIZE_FIELDS):
+            return
     out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(new, indent=2) + "\n", encoding="utf-8")
 
@@ -402,10 +409,13 @@ class RunRecord:
         return seen[-1] if seen else math.nan
 
 
-def load_runs(out: Path) -> list[RunRecord]:
-    """The finished runs of the study in ``out`` (``runs/*/best.json`` and its ``record.json``)."""
+def load_runs(out: Path, keys: Sequence[str] | None = None) -> list[RunRecord]:
+    """The finished runs of the study in ``out`` (``runs/*/best.json`` and its ``record.json``); only those
+    named in ``keys`` (:attr:`Run.key`) if given."""
     records = []
     for best_path in sorted((Path(out) / RUNS_DIR).glob(f"*/{BEST_JSON}")):
+        if keys is not None and best_path.parent.name not in keys:
+            continue
         best = json.loads(best_path.read_text(encoding="utf-8"))
         rec = json.loads((best_path.parent / RECORD_JSON).read_text(encoding="utf-8"))
         ree = best["reevaluation"]
@@ -576,10 +586,14 @@ def report(out: Path) -> Report:
     in ``out`` (its ``config.json`` and ``runs/*/best.json``, ``record.json``) alone."""
     out = Path(out)
     config = json.loads((out / CONFIG_JSON).read_text(encoding="utf-8"))
-    records = load_runs(out)
+    size = Config(
+        optimizers=tuple(config["optimizers"]), budgets=tuple(config["budgets"]), seeds=tuple(config["seeds"])
+    )
+    keys = [r.key for r in runs_of(size)]
+    records = load_runs(out, keys)
     optimizers = [o for o in config["optimizers"] if any(r.optimizer == o for r in records)]
     budgets = [b for b in config["budgets"] if any(r.budget == b for r in records)]
-    expected = sum(n for n in config["seeds"]) * len(config["optimizers"])
+    expected = len(keys)
     files = {
         "runs": write_csv(out / RUNS_CSV, run_rows(records)),
         "time_to_target": time_to_target_figure(out / TIME_TO_TARGET_PNG, records, optimizers, budgets),
