@@ -166,6 +166,7 @@ def optimize(
     optimizer_options: Mapping[str, Any] | None = None,
     target: float | None = None,
     max_evaluations: int | None = None,
+    validate: str | None = None,
 ) -> OptimizeResult:
     """Optimizes the CPG's walking parameters with the QEA (or another optimizer) on eq. (15) of simulated
     episodes.
@@ -226,6 +227,10 @@ def optimize(
         target: Stop once the best fitness is <= target.
         max_evaluations: Candidate budget: a generation runs only if its whole population fits
             (``max_evaluations * episodes_per_candidate`` episodes at most).
+        validate: ``"mujoco"``: the ``rescore_top`` re-scored candidates are also simulated in MuJoCo on the same
+            options and seeds (:mod:`cpgwalk.mujoco.validate`, the ``mujoco`` extra), and the result is the one
+            whose worse engine scores best, so the choice does not rest on rapier's contact model alone
+            (``RescoredCandidate.validation_fun``; ``best.json["validation"]``). ``None``: rapier only.
 
     Returns:
         The :class:`OptimizeResult`. Ctrl-C stops the run cleanly between generations and returns the best so
@@ -241,6 +246,7 @@ def optimize(
         FileNotFoundError: ``resume`` does not exist.
     """
     chosen = _optimizer(optimizer, optimizer_options, population)
+    validator = _validator(validate, rescore_top)
     search = _episode_options(options, steps, max_time, physics, early_stop)
     # Made whether or not they are used (the core reads them for rescore_top > 0 or reevaluate > 0, and refuses
     # counts that are not ints, naming them).
@@ -276,9 +282,35 @@ def optimize(
             optimizer=chosen,
             target=target,
             max_evaluations=max_evaluations,
+            validator=validator,
+            validator_name=None if validator is None else validate,
         )
     finally:
         close()
+
+
+#: The engines that can validate an optimization's re-scored candidates (``optimize(validate=...)``).
+VALIDATORS = ("mujoco",)
+
+
+def _validator(validate: str | None, rescore_top: int) -> Any:
+    """The evaluator of the validating engine ``validate`` (None: none), checked before any episode runs."""
+    if validate is None:
+        return None
+    if validate not in VALIDATORS:
+        raise InvalidParameterError(
+            f"invalid parameter `validate` = {_describe(validate)}: one of {', '.join(VALIDATORS)} (or None)"
+        )
+    if not (isinstance(rescore_top, int) and rescore_top > 0):
+        raise InvalidParameterError(
+            f"invalid parameter `validate` = {validate!r}: it validates the re-scored candidates, so rescore_top "
+            f"must be >= 1 (got {_describe(rescore_top)})"
+        )
+    from .mujoco.model import import_mujoco
+    from .mujoco.validate import score_episodes
+
+    import_mujoco()  # MujocoMissingError with the pip command, now rather than after the search
+    return score_episodes
 
 
 def _optimizer(optimizer: Any, options: Mapping[str, Any] | None, population: int | None) -> Any:

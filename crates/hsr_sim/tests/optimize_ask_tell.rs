@@ -194,6 +194,7 @@ fn rescoring_takes_the_best_distinct_candidates_evaluated() {
     opts.rescore = Some(hsr_sim::optimize::Rescore {
         top_k: 4,
         episode: obj.episode_options().clone(),
+        validator: None,
     });
     let r = optimize_on(
         &obj,

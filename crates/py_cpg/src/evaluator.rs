@@ -203,7 +203,66 @@ fn score_episodes<'py>(
     Ok(d)
 }
 
+/// What another physics engine needs to score candidate `x` (one row, vector units: cm for ax, ay, az, zc) of
+/// the driver's `setup` as the driver would: its walking parameters and the episode options (a dict of
+/// `EpisodeOptions` fields), on the worker's `model` (checked against the setup's fingerprint).
+///
+/// Raises:
+///     InvalidParameterError: `x` outside the setup's bounds, or not a setup of this cpgwalk.
+///     ModelError: the worker's model differs from the driver's.
+#[pyfunction]
+fn setup_candidate<'py>(
+    py: Python<'py>,
+    #[pyo3(from_py_with = arg)] setup: String,
+    #[pyo3(from_py_with = arg)] x: Vec<f64>,
+    #[pyo3(from_py_with = arg)] model: Bound<'py, PyModel>,
+) -> PyResult<(PyWalkParams, Bound<'py, PyDict>)> {
+    let setup = ObjectiveSetup::from_json(&setup).map_err(sim_err)?;
+    let objective = objective_of(&setup, &model)?;
+    objective.space().check(&x, 0).map_err(sim_err)?;
+    let options = PyDict::new(py);
+    for (k, v) in &setup.options {
+        options.set_item(k, json_to_py(py, v)?)?;
+    }
+    Ok((PyWalkParams::from(objective.space().params(&x)), options))
+}
+
+/// Eq. (15) of one episode under the driver's `setup` weights, from its end reason and metrics (an episode
+/// simulated elsewhere, e.g. in MuJoCo, judged by `EpisodeJudge`): the same `cpg_core::fitness` as the
+/// driver's own episodes (`model`: the worker's, checked against the setup's fingerprint).
+///
+/// Raises:
+///     InvalidParameterError: an unknown end reason, or not a setup of this cpgwalk.
+#[pyfunction]
+fn setup_fitness(
+    #[pyo3(from_py_with = arg)] setup: String,
+    #[pyo3(from_py_with = arg)] end_reason: String,
+    metrics: PyRef<'_, crate::records::PyMetrics>,
+    #[pyo3(from_py_with = arg)] model: Bound<'_, PyModel>,
+) -> PyResult<f64> {
+    let setup = ObjectiveSetup::from_json(&setup).map_err(sim_err)?;
+    let objective = objective_of(&setup, &model)?;
+    let end = EndReason::parse(&end_reason).ok_or_else(|| {
+        crate::errors::invalid(format!(
+            "invalid parameter `end_reason` = {end_reason:?}: not an end reason of an episode"
+        ))
+    })?;
+    let m = |k: &str| metrics.value(k).unwrap_or(0.0);
+    let outcome = cpg_core::fitness::EpisodeOutcome {
+        t1_s: m("T1"),
+        distance_m: m("distance"),
+        perr_abs_sum_m: m("perr_sum"),
+        steps: m("steps") as u32,
+        fell: matches!(end, EndReason::Fall | EndReason::Falling),
+        numerical_failure: end == EndReason::NumericalFailure,
+        stalled_horizon_s: None,
+    };
+    Ok(cpg_core::fitness::walking_fitness(&outcome, objective.weights()))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(setup_candidate, m)?)?;
+    m.add_function(wrap_pyfunction!(setup_fitness, m)?)?;
     m.add_function(wrap_pyfunction!(score_episodes, m)?)?;
     m.add_function(wrap_pyfunction!(setup_model_source, m)?)?;
     Ok(())

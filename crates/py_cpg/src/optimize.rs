@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use cpg_core::qea::{QeaOptions, Termination, thread_pool};
 use hsr_sim::optimize::{
     ALL_PARAMS, AskTell, Checkpoint, DEFAULT_PARAMS, EpisodeEvaluator, OptimizeOptions, PoolEvaluator, QeaOptimizer,
-    Reevaluate, Rescore, SeedSchedule, optimize_on, paper_qea,
+    Reevaluate, Rescore, SeedSchedule, optimize_with, paper_qea,
 };
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -118,7 +118,7 @@ fn only_for_qea(optimizer: &str, given: &[(&str, Option<String>)]) -> PyResult<(
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
     qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
     rescore_options = None, reevaluate = 0, reevaluate_options = None, seed_schedule = None, evaluator = None,
-    optimizer = None, target = None, max_evaluations = None))]
+    optimizer = None, target = None, max_evaluations = None, validator = None, validator_name = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -149,12 +149,22 @@ fn optimize_walk<'py>(
     optimizer: Option<Bound<'py, PyAny>>,
     #[pyo3(from_py_with = arg)] target: Option<f64>,
     #[pyo3(from_py_with = arg)] max_evaluations: Option<i128>,
+    validator: Option<Py<PyAny>>,
+    #[pyo3(from_py_with = arg)] validator_name: Option<String>,
 ) -> PyResult<PyOptimizeResult> {
     if let Some(p) = &progress {
         conv::callable("progress", p.bind(py))?;
     }
     if let Some(e) = &evaluator {
         conv::callable("evaluator", e.bind(py))?;
+    }
+    if let Some(v) = &validator {
+        conv::callable("validator", v.bind(py))?;
+    }
+    if validator.is_some() != validator_name.is_some() {
+        return Err(crate::errors::invalid(
+            "invalid parameter `validator`: give it with validator_name (the engine's name), or neither",
+        ));
     }
     let schedule: SeedSchedule = seed_schedule.as_deref().unwrap_or("run").parse().map_err(sim_err)?;
     let objective = objective_from(
@@ -201,6 +211,7 @@ fn optimize_walk<'py>(
         (top_k, Some(d)) => Some(Rescore {
             top_k,
             episode: options_from(&d)?,
+            validator: validator_name.clone(),
         }),
         (_, None) => {
             return Err(crate::errors::invalid(
@@ -256,21 +267,37 @@ fn optimize_walk<'py>(
         (None, Some(q)) => q,
         (None, None) => unreachable!("the QEA is built when there is no Python optimizer"),
     };
+    if validator.is_some() && opts.rescore.is_none() {
+        return Err(crate::errors::invalid(
+            "invalid parameter `validator`: the validation scores the re-scored candidates: set rescore_top > 0",
+        ));
+    }
+    let mut validating = validator.map(PyEvaluator::new);
     let result = py.detach(|| {
-        optimize_on(&objective, chosen, &opts, resume, Some(&stop), &mut *evaluator, |r| {
-            Python::attach(|py| {
-                let outcome = py.check_signals().and_then(|()| match &progress {
-                    Some(f) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
-                    None => Ok(()),
-                });
-                if let Err(e) = outcome {
-                    stop.store(true, Ordering::Relaxed);
-                    if !e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                        callback_error = Some(e);
+        let validate = validating.as_mut().map(|v| v as &mut dyn EpisodeEvaluator);
+        optimize_with(
+            &objective,
+            chosen,
+            &opts,
+            resume,
+            Some(&stop),
+            &mut *evaluator,
+            validate,
+            |r| {
+                Python::attach(|py| {
+                    let outcome = py.check_signals().and_then(|()| match &progress {
+                        Some(f) => f.call1(py, (PyGenerationRecord::of(r),)).map(|_| ()),
+                        None => Ok(()),
+                    });
+                    if let Err(e) = outcome {
+                        stop.store(true, Ordering::Relaxed);
+                        if !e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                            callback_error = Some(e);
+                        }
                     }
-                }
-            });
-        })
+                });
+            },
+        )
     });
     let result = match result {
         Ok(r) => r,
@@ -280,6 +307,7 @@ fn optimize_walk<'py>(
             return Err(python_optimizer
                 .and_then(|o| o.error)
                 .or_else(|| remote.and_then(|r| r.error))
+                .or_else(|| validating.and_then(|v| v.error))
                 .unwrap_or_else(|| sim_err_for("checkpoint", e)));
         }
     };

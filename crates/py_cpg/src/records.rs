@@ -421,6 +421,12 @@ pub struct PyRescoredCandidate {
     metrics: Py<PyMetrics>,
     /// Its re-scored episodes.
     episodes: Vec<Py<PyEpisodeScore>>,
+    /// Its fitness in the validating engine (`None` without validation).
+    validation_fun: Option<f64>,
+    /// Its mean metrics in the validating engine (`None` without validation).
+    validation_metrics: Option<Py<PyMetrics>>,
+    /// Its episodes in the validating engine (empty without validation).
+    validation_episodes: Vec<Py<PyEpisodeScore>>,
 }
 
 /// The outcome of `cpgwalk.optimize`: the optimizer's result fields plus the walking set-up. `save(path)` writes
@@ -523,6 +529,13 @@ impl PyOptimizeResult {
                         fun: c.score.fitness,
                         metrics: Py::new(py, PyMetrics::new(report::candidate_metrics(&c.score)))?,
                         episodes: episodes(py, &c.score)?,
+                        validation_fun: c.validation.as_ref().map(|v| v.fitness),
+                        validation_metrics: c
+                            .validation
+                            .as_ref()
+                            .map(|v| Py::new(py, PyMetrics::new(report::candidate_metrics(v))))
+                            .transpose()?,
+                        validation_episodes: c.validation.as_ref().map_or(Ok(Vec::new()), |v| episodes(py, v))?,
                     },
                 )
             })

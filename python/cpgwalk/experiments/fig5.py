@@ -80,8 +80,12 @@ class Config:
         kx: Weight of the inverse speed in eq. (15).
         kys: The ky values compared (the paper's 100 and 200), in increasing order.
         runs: Optimization runs per ky, >= 2 (the samples of the comparison).
-        generations: QEA generations per run (the initial population counts as one).
-        population: QEA population size.
+        generations: Generations per run (the initial population counts as one).
+        population: Population size.
+        optimizer: The optimizer (:data:`cpgwalk.optimizers.NAMES`; the paper's ``"qea"``).
+        rescore_top: Best candidates of each search re-scored on the trials' physics (the result is the best).
+        validate: ``"mujoco"``: the re-scored candidates are also simulated in MuJoCo and the result is the one
+            whose worse engine is best (:func:`cpgwalk.optimize`'s ``validate``); ``None``: rapier only.
         trials: Re-evaluation episodes of each run's best gait, >= 2.
         base: Preset supplying the parameters that are not optimized, and the centre of the search box.
         names: Optimized parameters (``None``: the optimizer's default, the paper's eight).
@@ -112,6 +116,9 @@ class Config:
     runs: int = 20
     generations: int = 8
     population: int = 10
+    optimizer: str = "qea"
+    rescore_top: int = 3
+    validate: str | None = None
     trials: int = 10
     base: str = "walk"
     names: tuple[str, ...] | None = None
@@ -145,11 +152,9 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     check_count("trials", c.trials, 2)
     if list(c.kys) != sorted(set(c.kys)) or len(c.kys) < 2:
         raise InvalidParameterError(f"kys must be at least two distinct values in increasing order, got {c.kys}")
-    names = c.names or DEFAULT_NAMES
-    bounds = None if c.search_box is None else optruns.local_box(_params(c.base, "base"), names, c.search_box)
     outcomes = []
     with backend(executor) as evaluator:
-        outcomes = _optimize_all(c, names, bounds, log, evaluator)
+        outcomes = _optimize_all(c, log, evaluator)
         rows = _trials(c, outcomes, log, evaluator)
     kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
     out = Path(c.out)
@@ -205,32 +210,39 @@ def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, eval
     )
 
 
-def _optimize_all(c: Config, names: Any, bounds: Any, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
+def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
+    """The :func:`cpgwalk.optimize` arguments of one Fig. 5 search with weight ``ky`` (the seed aside)."""
+    names = c.names or DEFAULT_NAMES
+    bounds = None if c.search_box is None else optruns.local_box(_params(c.base, "base"), names, c.search_box)
+    return {
+        "kx": c.kx,
+        "ky": ky,
+        "generations": c.generations,
+        "population": c.population,
+        "optimizer": c.optimizer,
+        "rescore_top": c.rescore_top,
+        "validate": c.validate,
+        "threads": c.threads,
+        "params": c.base,
+        "names": names,
+        "bounds": bounds,
+        "episodes_per_candidate": c.episodes_per_candidate,
+        "options": EpisodeOptions(perturbations=c.search_perturbations),
+        "seed_schedule": c.seed_schedule,
+        "steps": c.steps,
+        "max_time": c.max_time,
+        **optruns.setup_kwargs(c.model, c.physics),
+    }
+
+
+def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
     """Every optimization run, ky by ky, on the same evaluator."""
     outcomes = []
     for i, ky in enumerate(c.kys):
         for r in range(c.runs):
             outcomes.append(
                 optruns.optimize_run(
-                    group_label(i, c.kx, ky),
-                    r,
-                    c.seed + r,
-                    log,
-                    kx=c.kx,
-                    ky=ky,
-                    generations=c.generations,
-                    population=c.population,
-                    threads=c.threads,
-                    params=c.base,
-                    names=names,
-                    bounds=bounds,
-                    episodes_per_candidate=c.episodes_per_candidate,
-                    options=EpisodeOptions(perturbations=c.search_perturbations),
-                    seed_schedule=c.seed_schedule,
-                    steps=c.steps,
-                    max_time=c.max_time,
-                    executor=evaluator,
-                    **optruns.setup_kwargs(c.model, c.physics),
+                    group_label(i, c.kx, ky), r, c.seed + r, log, executor=evaluator, **search_kwargs(c, ky)
                 )
             )
     return outcomes

@@ -207,6 +207,8 @@ class Episode:
         friction: The ground friction the episode ran on.
         settings: The resolved options.
         weight: m g, N.
+        judge_metrics: The episode judge's :class:`~cpgwalk.Metrics` (all of ``Rollout.metrics``' keys; NaN for
+            one whose input MuJoCo does not give), what eq. (15) is computed from.
     """
 
     time: NDArray[np.float64]
@@ -220,6 +222,7 @@ class Episode:
     friction: float
     settings: Settings
     weight: float
+    judge_metrics: Any = None
 
 
 def mujoco_episode(
@@ -332,6 +335,7 @@ def mujoco_episode(
         friction=float(friction),
         settings=s,
         weight=judge.weight,
+        judge_metrics=jm,
     )
 
 

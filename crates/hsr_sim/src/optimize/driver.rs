@@ -56,12 +56,15 @@ pub struct Reevaluate {
 /// The final re-scoring of a search run on a cheaper physics profile (multi-fidelity).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rescore {
-    /// How many of the search's best distinct candidates (from the QEA's per-individual bests B(t)) are
-    /// re-scored. >= 1.
+    /// How many of the search's best distinct candidates (the optimizer's [`AskTell::leaders`], e.g. the
+    /// QEA's per-individual bests B(t), else the best evaluated) are re-scored. >= 1.
     pub top_k: usize,
     /// The episode options they are re-scored on (typically the `accurate` profile without early
     /// stops); the same seeds and weights as the search.
     pub episode: EpisodeOptions,
+    /// The name of the engine that validates the re-scored candidates ([`optimize_with`]'s validator,
+    /// e.g. "mujoco"), recorded in `best.json`; `None`: no validation.
+    pub validator: Option<String>,
 }
 
 /// One re-scored candidate.
@@ -73,6 +76,20 @@ pub struct RescoredCandidate {
     pub search_fitness: f64,
     /// Its episodes and fitness on the re-scoring options.
     pub score: CandidateScore,
+    /// With a validator (a second physics engine, [`optimize_with`]): its episodes and fitness there, on
+    /// the same options and seeds.
+    pub validation: Option<CandidateScore>,
+}
+
+impl RescoredCandidate {
+    /// What the result is chosen by: the re-scored fitness, or with a validation the worse of the two
+    /// engines' (a gait is only as good as it is in the engine it does worst in).
+    pub fn selection_fitness(&self) -> f64 {
+        match &self.validation {
+            Some(v) => self.score.fitness.max(v.fitness),
+            None => self.score.fitness,
+        }
+    }
 }
 
 impl Default for OptimizeOptions {
@@ -510,6 +527,39 @@ pub fn optimize_on<G>(
     resume: Option<Checkpoint>,
     stop: Option<&AtomicBool>,
     evaluator: &mut dyn EpisodeEvaluator,
+    on_generation: G,
+) -> Result<OptimizeResult>
+where
+    G: FnMut(&GenerationRecord),
+{
+    optimize_with(
+        objective,
+        optimizer,
+        options,
+        resume,
+        stop,
+        evaluator,
+        None,
+        on_generation,
+    )
+}
+
+/// [`optimize_on`] with the re-scored candidates also scored by `validator` (another physics engine, e.g.
+/// MuJoCo through the evaluator protocol) on the re-scoring's options and seeds: the result is then the
+/// candidate whose worse engine is best ([`RescoredCandidate::selection_fitness`]), so the search's choice
+/// does not rest on one engine's contact model. Without [`OptimizeOptions::rescore`] the validator is not
+/// used.
+///
+/// Errors: as [`optimize_on`], and the validator's.
+#[allow(clippy::too_many_arguments)]
+pub fn optimize_with<G>(
+    objective: &WalkingObjective,
+    optimizer: &mut dyn AskTell,
+    options: &OptimizeOptions,
+    resume: Option<Checkpoint>,
+    stop: Option<&AtomicBool>,
+    evaluator: &mut dyn EpisodeEvaluator,
+    mut validator: Option<&mut dyn EpisodeEvaluator>,
     mut on_generation: G,
 ) -> Result<OptimizeResult>
 where
@@ -523,6 +573,14 @@ where
             return Err(Error::invalid("rescore_top", 0, "must be >= 1"));
         }
         r.episode.validate()?;
+    }
+    let named = options.rescore.as_ref().and_then(|r| r.validator.as_deref());
+    if named.is_some() != validator.is_some() {
+        return Err(Error::invalid(
+            "validator",
+            named.unwrap_or("None"),
+            "a validation needs both the validator's name (with re-scoring) and the validator",
+        ));
     }
     let reevaluation = options
         .reevaluate
@@ -625,20 +683,34 @@ where
         let exact = objective.with_episode_options(r.episode.clone())?;
         let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
         let scores = exact.score_all_on(&xs, exact.seeds(), &mut *evaluator)?;
+        let validations: Vec<Option<CandidateScore>> = match validator.as_deref_mut() {
+            Some(v) => exact
+                .score_all_on(&xs, exact.seeds(), v)?
+                .into_iter()
+                .map(Some)
+                .collect(),
+            None => vec![None; xs.len()],
+        };
         rescored = leaders
             .into_iter()
             .zip(scores)
-            .map(|((x, search_fitness), score)| RescoredCandidate {
+            .zip(validations)
+            .map(|(((x, search_fitness), score), validation)| RescoredCandidate {
                 x,
                 search_fitness,
                 score,
+                validation,
             })
             .collect();
-        // The lowest re-scored fitness; the better search fitness among equals (the list is sorted).
+        // The lowest selection fitness; the better search fitness among equals (the list is sorted).
         let pick = rescored
             .iter()
             .enumerate()
-            .min_by(|a, b| a.1.score.fitness.total_cmp(&b.1.score.fitness).then(a.0.cmp(&b.0)))
+            .min_by(|a, b| {
+                a.1.selection_fitness()
+                    .total_cmp(&b.1.selection_fitness())
+                    .then(a.0.cmp(&b.0))
+            })
             .map(|(_, c)| c)
             .expect("top_k >= 1 and one generation evaluated");
         (x, fitness) = (pick.x.clone(), pick.search_fitness);

@@ -48,7 +48,7 @@ pub mod space;
 pub use ask_tell::{AskTell, QeaOptimizer};
 pub use driver::{
     Candidate, Checkpoint, OptimizeOptions, OptimizeResult, Reevaluate, Rescore, RescoredCandidate, RunState, optimize,
-    optimize_on, paper_qea,
+    optimize_on, optimize_with, paper_qea,
 };
 pub use objective::{
     CandidateScore, END_REASONS, EpisodeEvaluator, EpisodeScore, EpisodeStats, PoolEvaluator, SeedSchedule,

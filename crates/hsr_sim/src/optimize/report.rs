@@ -98,6 +98,7 @@ pub fn settings_json(result: &OptimizeResult, objective: &WalkingObjective, opti
         "optimizer_settings": result.optimizer_settings,
         "termination": options.termination,
         "rescore_top": options.rescore.as_ref().map_or(0, |r| r.top_k),
+        "validator": options.rescore.as_ref().and_then(|r| r.validator.clone()),
         "reevaluate": options.reevaluate.as_ref().map_or(0, |r| r.episodes),
         "reevaluate_options": options.reevaluate.as_ref().map(|r| {
             let mut e = r.episode.clone();
@@ -143,7 +144,14 @@ pub fn best_json(result: &OptimizeResult, objective: &WalkingObjective, options:
         let candidates: Vec<Value> = result
             .rescored
             .iter()
-            .map(|c| json!({"x": c.x, "search_fun": c.search_fitness, "fun": c.score.fitness}))
+            .map(|c| {
+                json!({
+                    "x": c.x,
+                    "search_fun": c.search_fitness,
+                    "fun": c.score.fitness,
+                    "validation_fun": c.validation.as_ref().map(|v| v.fitness),
+                })
+            })
             .collect();
         d["rescore"] = json!({
             "fun": me.score.fitness,
@@ -151,6 +159,16 @@ pub fn best_json(result: &OptimizeResult, objective: &WalkingObjective, options:
             "episodes": episodes,
             "candidates": candidates,
         });
+        if let Some(v) = &me.validation {
+            let (metrics, episodes) = candidate_json(v);
+            d["validation"] = json!({
+                "engine": options.rescore.as_ref().and_then(|r| r.validator.clone()),
+                "fun": v.fitness,
+                "fall_rate": fall_rate(v),
+                "metrics": metrics,
+                "episodes": episodes,
+            });
+        }
     }
     if let Some(c) = &result.reevaluated {
         let (metrics, episodes) = candidate_json(c);

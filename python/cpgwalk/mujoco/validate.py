@@ -1,0 +1,44 @@
+"""MuJoCo as the validating engine of an optimization: the evaluator protocol of :mod:`cpgwalk.parallel`
+(``evaluate(setup, x, seeds) -> dict``) answered with MuJoCo episodes instead of rapier ones.
+
+:func:`cpgwalk.optimize` with ``validate="mujoco"`` hands the re-scored candidates to :func:`score_episodes`:
+each is simulated in MuJoCo on the re-scoring's options and seeds (:func:`~cpgwalk.mujoco.episode.mujoco_episode`,
+judged by the same episode judge) and scored by the same eq. (15) (``_core.setup_fitness``), and the result is
+the candidate whose worse engine is best. So the search's choice does not rest on one contact model. The MuJoCo
+episode draws its ground friction from its own seed (the rapier one from rapier's), on the same distribution.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import _core
+from ..rollout import Metrics
+from ..sim import EpisodeOptions
+from .episode import mujoco_episode
+
+#: The engine's name, recorded in ``best.json`` (``settings["validator"]``).
+NAME = "mujoco"
+
+
+def score_episodes(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[str, Any]:
+    """Row ``i`` of ``x`` on ``seeds[i]`` in MuJoCo, in the answer format of ``cpgwalk._core.score_episodes``."""
+    from ..parallel import worker_model
+
+    model = worker_model(_core.setup_model_source(setup))
+    out: dict[str, list[Any]] = {k: [] for k in ("fitness", "end_reason", "ticks", "metrics", "error")}
+    for row, seed in zip(np.asarray(x, dtype=np.float64), seeds, strict=True):
+        params, options = _core.setup_candidate(setup, row.tolist(), model)
+        episode = mujoco_episode(params, seed=int(seed), options=EpisodeOptions(**options), model=model)
+        metrics: Metrics = episode.judge_metrics
+        out["fitness"].append(_core.setup_fitness(setup, episode.end_reason, metrics, model))
+        out["end_reason"].append(episode.end_reason)
+        out["ticks"].append(len(episode.time))
+        # NaN marks a metric MuJoCo's loop does not give (e.g. torque-limited steps); the record keeps 0.
+        out["metrics"].append([0.0 if np.isnan(metrics[k]) else float(metrics[k]) for k in metrics.keys()])
+        out["error"].append(None)
+    metrics_array = np.asarray(out["metrics"], dtype=np.float64).reshape(len(seeds), -1)
+    return {"seed": list(seeds), **out, "metrics": metrics_array}
