@@ -22,13 +22,15 @@ EPILOG = f"""examples:
   cpgwalk experiment fig4 --trials 50 --out results/fig4
   cpgwalk experiment fig5 --runs 5 --generations 20 --population 12
   cpgwalk experiment sec34 --runs 3 --generations 10
+  cpgwalk experiment fig5 --optimizer cmaes --validate mujoco
   cpgwalk experiment optimizers --budgets 1000 --seeds 3 --ray   # the optimizer study (resumes when rerun)
+  cpgwalk experiment transfer --seeds 0 1 2 3     # rapier's choice against the MuJoCo-validated one
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
 _OPTIMIZATION_FLAGS = (
     ("--runs", "runs", int, "optimization runs (seeds --seed, --seed + 1, ...)"),
-    ("--generations", "generations", int, "QEA generations per run, the initial population included"),
-    ("--population", "population", int, "QEA population size"),
+    ("--generations", "generations", int, "generations per run, the initial population included"),
+    ("--population", "population", int, "population size"),
     ("--kx", "kx", float, "weight kx of the inverse speed in eq. (15)"),
 )
 _METAVARS = {"runs": "R", "generations": "G", "population": "P", "kx": "KX"}
@@ -37,7 +39,7 @@ RESULTS = ("trials.csv", "summary.md")
 #: Flags copied into the Config field of the same name when given.
 _CONFIG_FLAGS = ("trials", "out", "threads", "seed", "max_time", "physics", "dt")
 #: Flags of some experiments only, copied likewise when given.
-_OPTIONAL_CONFIG_FLAGS = ("episodes_per_candidate", "search_perturbations", "seed_schedule")
+_OPTIONAL_CONFIG_FLAGS = ("episodes_per_candidate", "search_perturbations", "seed_schedule", "optimizer", "validate")
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argparse.ArgumentParser:
@@ -73,6 +75,23 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                     metavar=_METAVARS[field],
                     help=f"{text} (default: {getattr(defaults, field):g})",
                 )
+        if "optimizer" in fields:
+            from ..optimizers import NAMES
+
+            q.add_argument(
+                "--optimizer",
+                choices=NAMES,
+                default=None,
+                help=f"the searches' optimizer (default: {defaults.optimizer})",
+            )
+        if "validate" in fields:
+            q.add_argument(
+                "--validate",
+                choices=("mujoco",),
+                default=None,
+                help="also simulate each search's re-scored candidates in MuJoCo and keep the one whose worse "
+                "engine is best (default: rapier only)",
+            )
         if "kys" in fields:
             q.add_argument(
                 "--ky",
@@ -134,7 +153,70 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
             q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {defaults.ky:g})")
         q.set_defaults(handler=run)
     _add_optimizers(names)
+    _add_transfer(names)
     return p
+
+
+def _add_transfer(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``experiment transfer``: rapier's choice against the MuJoCo-validated choice of the Fig. 5 search
+    (:mod:`cpgwalk.experiments.transfer`)."""
+    from ..experiments import transfer
+
+    d = transfer.Config()
+    q = names.add_parser(
+        "transfer",
+        help="the Fig. 5 search chosen on rapier alone and with MuJoCo validation, both gaits in both engines",
+        description=(transfer.__doc__ or "").replace("``", ""),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    q.add_argument(
+        "--seeds",
+        type=int,
+        nargs="+",
+        default=None,
+        metavar="S",
+        help=f"search seeds (default: {' '.join(map(str, d.seeds))})",
+    )
+    q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {d.ky:g})")
+    q.add_argument(
+        "--rescore-top",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"candidates re-scored, and validated in MuJoCo (default: {d.rescore_top})",
+    )
+    q.add_argument(
+        "--trials", type=int, default=None, metavar="N", help=f"trials per gait and engine (default: {d.trials})"
+    )
+    q.add_argument(
+        "--optimizer",
+        default=None,
+        metavar="NAME",
+        help=f"the search's optimizer (default: {d.search.optimizer})",
+    )
+    _common.add_ray(q)
+    _common.add_out(q, "experiment-transfer", what="folder of the comparison")
+    q.set_defaults(handler=run_transfer)
+
+
+def run_transfer(args: argparse.Namespace) -> int:
+    """Run ``cpgwalk experiment transfer`` with parsed arguments; returns the exit status."""
+    from ..experiments import transfer
+
+    d = transfer.Config()
+    search = d.search if args.optimizer is None else dataclasses.replace(d.search, optimizer=args.optimizer)
+    config = dataclasses.replace(
+        d,
+        seeds=d.seeds if args.seeds is None else tuple(args.seeds),
+        ky=d.ky if args.ky is None else args.ky,
+        rescore_top=d.rescore_top if args.rescore_top is None else args.rescore_top,
+        trials=d.trials if args.trials is None else args.trials,
+        search=search,
+        out=args.out,
+    )
+    transfer.run(config, log=_log, executor=_common.executor_of(args))
+    print(f"wrote {config.out}/README.md, gaits.csv, trials.csv, transfer.json")
+    return 0
 
 
 def _add_optimizers(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

@@ -73,8 +73,9 @@ class Config:
         kx: Weight of the inverse speed in eq. (15).
         ky: Weight of the summed lateral error (the paper does not say which it used here).
         runs: Optimization runs (seeds ``seed``, ``seed + 1``, ...), >= 1.
-        generations: QEA generations per run (the initial population counts as one).
-        population: QEA population size.
+        generations: Generations per run (the initial population counts as one).
+        population: Population size.
+        optimizer: The optimizer (:data:`cpgwalk.optimizers.NAMES`; the paper's ``"qea"``).
         trials: Re-evaluation episodes per condition and run, >= 2.
         bounds: Bounds of k1, k2, k3 (``None``: the optimizer's defaults).
         steps: Episodes end after this many steps.
@@ -94,6 +95,7 @@ class Config:
     runs: int = 2
     generations: int = 5
     population: int = 8
+    optimizer: str = "qea"
     trials: int = 5
     bounds: dict[str, tuple[float, float]] | None = None
     steps: int = 15
@@ -174,6 +176,7 @@ def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.Ru
             ky=c.ky,
             generations=c.generations,
             population=c.population,
+            optimizer=c.optimizer,
             threads=c.threads,
             params=PRESET,
             names=("k1", "k2", "k3"),
