@@ -230,7 +230,10 @@ def optimize(
         validate: ``"mujoco"``: the ``rescore_top`` re-scored candidates are also simulated in MuJoCo on the same
             options and seeds (:mod:`cpgwalk.mujoco.validate`, the ``mujoco`` extra), and the result is the one
             whose worse engine scores best, so the choice does not rest on rapier's contact model alone
-            (``RescoredCandidate.validation_fun``; ``best.json["validation"]``). ``None``: rapier only.
+            (``RescoredCandidate.validation_fun``; ``best.json["validation"]``). ``"mujoco-search"``: that, and
+            every search episode simulated in both engines and scored by the worse
+            (:func:`cpgwalk.mujoco.validate.worse_of_engines`; MuJoCo's episodes run one by one, here, so
+            ``executor`` must be ``None``). ``None``: rapier only.
 
     Returns:
         The :class:`OptimizeResult`. Ctrl-C stops the run cleanly between generations and returns the best so
@@ -247,6 +250,15 @@ def optimize(
     """
     chosen = _optimizer(optimizer, optimizer_options, population)
     validator = _validator(validate, rescore_top)
+    if validate == "mujoco-search":
+        if executor is not None:
+            raise InvalidParameterError(
+                f"invalid parameter `executor` = {_describe(executor)}: validate='mujoco-search' simulates the "
+                "search's episodes in both engines here (give executor=None)"
+            )
+        from .mujoco.validate import worse_of_engines
+
+        executor = worse_of_engines
     search = _episode_options(options, steps, max_time, physics, early_stop)
     # Made whether or not they are used (the core reads them for rescore_top > 0 or reevaluate > 0, and refuses
     # counts that are not ints, naming them).
@@ -289,8 +301,9 @@ def optimize(
         close()
 
 
-#: The engines that can validate an optimization's re-scored candidates (``optimize(validate=...)``).
-VALIDATORS = ("mujoco",)
+#: How an optimization can be validated in a second engine (``optimize(validate=...)``): its re-scored candidates
+#: in MuJoCo, or also every search episode.
+VALIDATORS = ("mujoco", "mujoco-search")
 
 
 def _validator(validate: str | None, rescore_top: int) -> Any:

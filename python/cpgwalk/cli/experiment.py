@@ -177,6 +177,13 @@ def _add_transfer(names: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="S",
         help=f"search seeds (default: {' '.join(map(str, d.seeds))})",
     )
+    q.add_argument(
+        "--modes",
+        nargs="+",
+        choices=transfer.MODES,
+        default=None,
+        help=f"how each search's result is chosen (default: {' '.join(d.modes)})",
+    )
     q.add_argument("--ky", type=float, default=None, help=f"weight ky of eq. (15) (default: {d.ky:g})")
     q.add_argument(
         "--rescore-top",
@@ -208,6 +215,7 @@ def run_transfer(args: argparse.Namespace) -> int:
     config = dataclasses.replace(
         d,
         seeds=d.seeds if args.seeds is None else tuple(args.seeds),
+        modes=d.modes if args.modes is None else tuple(args.modes),
         ky=d.ky if args.ky is None else args.ky,
         rescore_top=d.rescore_top if args.rescore_top is None else args.rescore_top,
         trials=d.trials if args.trials is None else args.trials,

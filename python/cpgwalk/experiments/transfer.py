@@ -1,10 +1,12 @@
 """Gaits that transfer: the Fig. 5 search chosen on rapier alone against the same search with its best candidates
 validated in MuJoCo, each resulting gait then walked in both engines (``cpgwalk sim2sim``'s trials).
 
-For every seed the Fig. 5 search (ky 100 by default, :func:`cpgwalk.experiments.fig5.search_kwargs`) runs twice
-with the same episodes: ``rapier``, whose result is the best of its ``rescore_top`` candidates re-scored on
-rapier's accurate profile; ``mujoco``, the same candidates also simulated in MuJoCo, the result the one whose
-worse engine is best (``cpgwalk.optimize(validate="mujoco")``). The two differ only in that choice. Each gait is
+For every seed the Fig. 5 search (ky 100 by default, :func:`cpgwalk.experiments.fig5.search_kwargs`) runs once
+per mode: ``rapier``, whose result is the best of its ``rescore_top`` candidates re-scored on rapier's accurate
+profile; ``mujoco``, the same search and candidates also simulated in MuJoCo, the result the one whose worse
+engine is best (``cpgwalk.optimize(validate="mujoco")``: the two differ only in that choice);
+``mujoco-search``, every search episode also simulated in MuJoCo and scored by the worse engine
+(``validate="mujoco-search"``: another search). Each gait is
 then compared in both engines on ``trials`` fresh seeds (``EVAL_SEED_OFFSET + i``, never searched on) with the
 trials' perturbations: falls (Wilson 95 % interval), speed in each engine and their ratio. The target of the
 issue: at most 1 fall in 20 MuJoCo trials and speeds within 15 % between the engines.
@@ -31,8 +33,9 @@ from .common import write_csv
 from .optruns import EVAL_SEED_OFFSET
 from .stats import wilson_interval
 
-#: The two ways a search's result is chosen.
-MODES = ("rapier", "mujoco")
+#: The ways a search's result is chosen: rapier alone; its re-scored candidates validated in MuJoCo; and every
+#: search episode scored by the worse of the two engines as well (``cpgwalk.optimize``'s ``validate``).
+MODES = ("rapier", "mujoco", "mujoco-search")
 #: The target: most MuJoCo falls in 20 trials, and the largest relative speed difference between the engines.
 TARGET_FALLS_PER_20, TARGET_SPEED_GAP = 1, 0.15
 
@@ -44,6 +47,7 @@ class Config:
     """The comparison's size: the Fig. 5 search set-up (``search``), ky, seeds, candidates validated, trials."""
 
     seeds: tuple[int, ...] = (0, 1, 2, 3)
+    modes: tuple[str, ...] = MODES
     ky: float = 100.0
     rescore_top: int = 10
     trials: int = 20
@@ -75,14 +79,16 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     c = config or Config()
     if c.trials < 1 or not c.seeds:
         raise InvalidParameterError(f"invalid parameter `trials` = {c.trials} or `seeds` = {c.seeds}: need >= 1")
+    if not c.modes or any(m not in MODES for m in c.modes):
+        raise InvalidParameterError(f"invalid parameter `modes` = {c.modes!r}: a non-empty subset of {MODES}")
     out = Path(c.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     gaits, trials, tables = [], [], {}
     options = EpisodeOptions(perturbations="trials")
     for seed in c.seeds:
-        for mode in MODES:
-            search = replace(c.search, rescore_top=c.rescore_top, validate=None if mode == "rapier" else "mujoco")
+        for mode in c.modes:
+            search = replace(c.search, rescore_top=c.rescore_top, validate=None if mode == "rapier" else mode)
             t1 = time.perf_counter()
             result = optimize(seed=seed, executor=executor, **fig5.search_kwargs(search, c.ky))
             name = f"s{seed}-{mode}"
@@ -116,14 +122,15 @@ def report(c: Config, gaits: Sequence[dict[str, Any]], tables: dict[str, str], w
     lines = [
         "# Gaits that transfer: rapier's choice against MuJoCo-validated choice",
         "",
-        f"`cpgwalk experiment transfer --seeds {' '.join(map(str, c.seeds))} --ky {c.ky:g} "
+        f"`cpgwalk experiment transfer --seeds {' '.join(map(str, c.seeds))} --modes {' '.join(c.modes)} --ky {c.ky:g} "
         f"--rescore-top {c.rescore_top} --trials {c.trials} --out {c.out}`",
         "",
         f"The Fig. 5 search (ky {c.ky:g}, {c.search.generations} generations of {c.search.population}, "
         f"K = {c.search.episodes_per_candidate} `{c.search.search_perturbations}` episodes per candidate, "
         f"{c.search.search_box} search box around `{c.search.base}`, optimizer `{c.search.optimizer}`) per seed, "
         f"its top {c.rescore_top} candidates re-scored on rapier `accurate`; `rapier` takes the best of them, "
-        "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds. Each gait: "
+        "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds, "
+        "`mujoco-search` that and every search episode scored by the worse engine. Each gait: "
         f"{c.trials} trials in both engines (`trials` perturbations, seeds {EVAL_SEED_OFFSET}..). "
         f"Target: at most {TARGET_FALLS_PER_20} MuJoCo fall in 20 and speeds within {TARGET_SPEED_GAP:.0%}.",
         f"Wall time: {wall_s:.0f} s.",
@@ -140,7 +147,7 @@ def report(c: Config, gaits: Sequence[dict[str, Any]], tables: dict[str, str], w
             f"{'met' if g['meets_target'] else 'missed'} |"
         )
     lines += ["", "| choice | MuJoCo falls, all seeds [95 % CI] | gaits meeting the target |", "|---|---|---|"]
-    for mode in MODES:
+    for mode in c.modes:
         mine = [g for g in gaits if g["mode"] == mode]
         falls, n = sum(g["mujoco_falls"] for g in mine), sum(g["mujoco_trials"] for g in mine)
         lo, hi = wilson_interval(falls, n)

@@ -32,6 +32,7 @@ def score_episodes(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[str,
     out: dict[str, list[Any]] = {k: [] for k in ("fitness", "end_reason", "ticks", "metrics", "error")}
     for row, seed in zip(np.asarray(x, dtype=np.float64), seeds, strict=True):
         params, options = _core.setup_candidate(setup, row.tolist(), model)
+        options["early_stop"] = False  # MuJoCo's loop runs every episode to its end
         episode = mujoco_episode(params, seed=int(seed), options=EpisodeOptions(**options), model=model)
         metrics: Metrics = episode.judge_metrics
         out["fitness"].append(_core.setup_fitness(setup, episode.end_reason, metrics, model))
@@ -42,3 +43,20 @@ def score_episodes(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[str,
         out["error"].append(None)
     metrics_array = np.asarray(out["metrics"], dtype=np.float64).reshape(len(seeds), -1)
     return {"seed": list(seeds), **out, "metrics": metrics_array}
+
+
+def worse_of_engines(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[str, Any]:
+    """Row ``i`` of ``x`` on ``seeds[i]`` in rapier and in MuJoCo, each episode answered by the engine that scored it
+    worse (its fitness, end reason and metrics): a search on this evaluator minimises the worse engine's fitness,
+    so it cannot exploit one contact model. Rapier's episodes run on all cores, MuJoCo's one by one."""
+    from ..parallel import worker_model
+
+    model = worker_model(_core.setup_model_source(setup))
+    rapier = _core.score_episodes(setup, x, list(seeds), model, threads=0)
+    mujoco = score_episodes(setup, x, seeds)
+    worse = np.asarray(mujoco["fitness"]) > np.asarray(rapier["fitness"])
+    out: dict[str, Any] = {"seed": list(seeds)}
+    for key in ("fitness", "end_reason", "ticks", "error"):
+        out[key] = [m if w else r for r, m, w in zip(list(rapier[key]), list(mujoco[key]), worse, strict=True)]
+    out["metrics"] = np.where(worse[:, None], mujoco["metrics"], np.asarray(rapier["metrics"]))
+    return out
