@@ -18,8 +18,8 @@ echo "== rust: tests (release profile: the physics tests simulate seconds of wal
 cargo test --release
 cargo bench --no-run
 
-echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench, ray, gym and docs extras"
-python -m pip install --quiet -e ".[dev,viz,bench,ray,gym,docs]"
+echo "== python: build and install cpgwalk (maturin, release) with its dev, viz, bench, ray, gym, docs and optimizers extras"
+python -m pip install --quiet -e ".[dev,viz,bench,ray,gym,docs,optimizers]"
 
 echo "== python: lints and stubs"
 ruff check python tests docs/hooks
