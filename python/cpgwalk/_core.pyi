@@ -1543,6 +1543,12 @@ class RescoredCandidate:
     """Its mean metrics re-scored."""
     episodes: list[EpisodeScore]
     """Its re-scored episodes."""
+    validation_fun: float | None
+    """Its fitness in the validating engine (`None` without validation)."""
+    validation_metrics: Metrics | None
+    """Its mean metrics in the validating engine (`None` without validation)."""
+    validation_episodes: list[EpisodeScore]
+    """Its episodes in the validating engine (empty without validation)."""
 
 @final
 class OptimizeResult:
@@ -1630,10 +1636,12 @@ def optimize_walk(
     reevaluate: int = 0,
     reevaluate_options: dict[str, Any] | None = None,
     seed_schedule: str | None = None,
-    evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
+    evaluator: Callable[[str, NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
     optimizer: Any = None,
     target: float | None = None,
     max_evaluations: int | None = None,
+    validator: Callable[[str, NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
+    validator_name: str | None = None,
 ) -> OptimizeResult:
     """The walking optimization: the QEA (or the ask/tell object `optimizer`) on eq. (15) of simulated episodes;
     the GIL is released except in the per-generation callback and the optimizer's calls. An argument left
@@ -1654,7 +1662,7 @@ def walking_objective(
     seed: int = 0,
     threads: int | None = None,
     model: Model | None = None,
-    evaluator: Callable[[dict[str, Any], NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
+    evaluator: Callable[[str, NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
 ) -> NDArray[np.float64]:
     """Eq. (15) of each row of `x` (n, D; cm for lengths) in parallel, with the same code path as the
     optimization.
@@ -1665,6 +1673,25 @@ def setup_model_source(setup: str) -> str:
 
     Raises:
         InvalidParameterError: `setup` is not a set-up of this cpgwalk.
+    """
+
+def setup_candidate(setup: str, x: list[float], model: Model) -> tuple[WalkParams, dict[str, Any]]:
+    """What another physics engine needs to score candidate `x` (one row, vector units: cm for ax, ay, az, zc) of
+    the driver's `setup` as the driver would: its walking parameters and the episode options (a dict of
+    `EpisodeOptions` fields), on the worker's `model` (checked against the setup's fingerprint).
+
+    Raises:
+        InvalidParameterError: `x` outside the setup's bounds, or not a setup of this cpgwalk.
+        ModelError: the worker's model differs from the driver's.
+    """
+
+def setup_fitness(setup: str, end_reason: str, metrics: Metrics, model: Model) -> float:
+    """Eq. (15) of one episode under the driver's `setup` weights, from its end reason and metrics (an episode
+    simulated elsewhere, e.g. in MuJoCo, judged by `EpisodeJudge`): the same `cpg_core::fitness` as the
+    driver's own episodes (`model`: the worker's, checked against the setup's fingerprint).
+
+    Raises:
+        InvalidParameterError: an unknown end reason, or not a setup of this cpgwalk.
     """
 
 def score_episodes(

@@ -204,3 +204,19 @@ def test_an_edited_checkpoint_is_refused_naming_the_file(tmp_path: Path, capsys:
     assert main([*run, "--generations", "2", "--resume", str(cp)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and str(cp) in err[0] and "modified or damaged" in err[0], err
+
+
+def test_the_progress_line_counts_a_candidate_budget() -> None:
+    """With --max-evaluations the line shows the candidates against the budget, and the ETA is the nearer limit:
+    10 candidates in 10 s with 90 left is 90 s, although 49 generations remain."""
+    import io
+    from types import SimpleNamespace
+
+    from cpgwalk.cli.optimize import ProgressLine
+
+    bar = ProgressLine(50, io.StringIO(), max_evaluations=100)
+    bar.start -= 10.0
+    first = bar.line(SimpleNamespace(generation=0, nfev=10, best=1.0, mean=2.0))
+    assert "gen 1/50 (10/100 candidates)" in first and "ETA 01:30" in first
+    last = bar.line(SimpleNamespace(generation=9, nfev=100, best=1.0, mean=2.0))
+    assert "(100/100 candidates)" in last and "ETA done" in last

@@ -164,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
     names = None if args.names is None else [n.strip() for n in args.names.split(",") if n.strip()]
     out = _common.prepare_out(args.out, RESULTS, force=args.force, resume=args.resume is not None)
     rec = _common.open_recording(args, APP_ID, viz.make_optimization_blueprint)
-    bar = None if args.quiet else ProgressLine(args.generations, sys.stderr)
+    bar = None if args.quiet else ProgressLine(args.generations, sys.stderr, max_evaluations=args.max_evaluations)
 
     def progress(record: Any) -> None:
         if bar is not None:
@@ -325,11 +325,14 @@ def replay_command(best: Path, replay: dict[str, Any]) -> str:
 class ProgressLine:
     """A one-line progress display: generation, best and mean fitness, evaluations/s, elapsed and ETA.
 
+    With a candidate budget (``max_evaluations``) the line also shows the candidates against it, and the ETA is
+    that of whichever limit comes first (an optimizer's population, and so its generations, may vary).
     On a terminal the line is redrawn in place; otherwise (a log file, CI) one line is printed per generation.
     """
 
-    def __init__(self, generations: int, out: TextIO) -> None:
+    def __init__(self, generations: int, out: TextIO, max_evaluations: int | None = None) -> None:
         self.generations = generations
+        self.max_evaluations = max_evaluations
         self.out = out
         self.tty = bool(getattr(out, "isatty", lambda: False)())
         self.start = time.perf_counter()
@@ -346,13 +349,18 @@ class ProgressLine:
             self.base = (self.start, 0, 0) if done == 1 else (now, int(r.nfev), done)
         t0, e0, g0 = self.base
         elapsed, gens = now - t0, done - g0
-        rate = f"{(int(r.nfev) - e0) / elapsed:.2f}" if gens > 0 and elapsed > 0 else "-"
-        if done >= self.generations:
-            eta = "done"
-        else:
-            eta = _clock((self.generations - done) * elapsed / gens) if gens > 0 else "-"
+        evals = int(r.nfev) - e0
+        rate = f"{evals / elapsed:.2f}" if gens > 0 and elapsed > 0 else "-"
+        remaining = [(self.generations - done) * elapsed / gens] if gens > 0 else []
+        budget = ""
+        if self.max_evaluations is not None:
+            budget = f" ({int(r.nfev)}/{self.max_evaluations} candidates)"
+            if evals > 0:
+                remaining.append(max(self.max_evaluations - int(r.nfev), 0) * elapsed / evals)
+        finished = done >= self.generations or (self.max_evaluations is not None and r.nfev >= self.max_evaluations)
+        eta = "done" if finished else (_clock(min(remaining)) if remaining else "-")
         return (
-            f"gen {done}/{self.generations} | best {r.best:.6g} | mean {r.mean:.4g} | "
+            f"gen {done}/{self.generations}{budget} | best {r.best:.6g} | mean {r.mean:.4g} | "
             f"{rate} eval/s | {_clock(now - self.start)} elapsed, ETA {eta}"
         )
 
