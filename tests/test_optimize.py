@@ -289,3 +289,22 @@ def python_ctrl_c():
     old = signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
     signal.signal(signal.SIGINT, old)
+
+
+def test_the_re_scoring_may_take_more_episodes_than_the_search() -> None:
+    r = optimize(**SHORT | {"rescore_top": 2, "episodes_per_candidate": 2}, rescore_episodes=4)
+    assert all([e.seed for e in c.episodes] == [5, 6, 7, 8] for c in r.rescored)
+    assert [e.seed for e in r.episodes] == [5, 6]  # the result's own episodes stay the search's
+    assert r.settings["rescore_episodes"] == 4
+    common = {k: SHORT[k] for k in ("steps", "max_time")}
+    exact = walking_objective(
+        np.array([c.x for c in r.rescored]),
+        physics="accurate",
+        early_stop=False,
+        seed=5,
+        episodes_per_candidate=4,
+        **common,
+    )
+    assert exact.tolist() == [c.fun for c in r.rescored]
+    with pytest.raises(ValueError, match="rescore_episodes"):
+        optimize(**SHORT, rescore_episodes=0)

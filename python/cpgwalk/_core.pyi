@@ -1642,6 +1642,7 @@ def optimize_walk(
     max_evaluations: int | None = None,
     validator: Callable[[str, NDArray[np.float64], list[int]], dict[str, Any]] | None = None,
     validator_name: str | None = None,
+    rescore_episodes: int | None = None,
 ) -> OptimizeResult:
     """The walking optimization: the QEA (or the ask/tell object `optimizer`) on eq. (15) of simulated episodes;
     the GIL is released except in the per-generation callback and the optimizer's calls. An argument left

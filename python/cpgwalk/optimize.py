@@ -167,6 +167,7 @@ def optimize(
     target: float | None = None,
     max_evaluations: int | None = None,
     validate: str | None = None,
+    rescore_episodes: int | None = None,
 ) -> OptimizeResult:
     """Optimizes the CPG's walking parameters with the QEA (or another optimizer) on eq. (15) of simulated
     episodes.
@@ -193,6 +194,9 @@ def optimize(
             episodes they stand for); ``None`` takes ``options.early_stop``, else on.
         rescore_top: Re-score this many of the search's best distinct candidates on ``rescore_physics`` with
             full episodes (same seeds) and return the best of them by that score; 0 turns re-scoring off.
+        rescore_episodes: Episodes per re-scored (and validated) candidate, on seeds ``seed + 0 .. n - 1``; ``None``:
+            the search's ``episodes_per_candidate`` seeds. More episodes make the choice among the top candidates
+            hold on new ones.
         rescore_physics: The re-scoring's physics profile (default ``"accurate"``, what ``cpgwalk walk``
             replays).
         reevaluate: Re-evaluate the result on this many fresh episodes after the run (seeds
@@ -296,6 +300,7 @@ def optimize(
             max_evaluations=max_evaluations,
             validator=validator,
             validator_name=None if validator is None else validate,
+            rescore_episodes=rescore_episodes,
         )
     finally:
         close()

@@ -195,6 +195,7 @@ fn rescoring_takes_the_best_distinct_candidates_evaluated() {
         top_k: 4,
         episode: obj.episode_options().clone(),
         validator: None,
+        episodes: None,
     });
     let r = optimize_on(
         &obj,

@@ -118,7 +118,7 @@ fn only_for_qea(optimizer: &str, given: &[(&str, Option<String>)]) -> PyResult<(
     episodes_per_candidate = None, generations = None, population = None, bits = None, seed = 0, threads = None,
     qea_options = None, checkpoint = None, resume = None, progress = None, model = None, rescore_top = 0,
     rescore_options = None, reevaluate = 0, reevaluate_options = None, seed_schedule = None, evaluator = None,
-    optimizer = None, target = None, max_evaluations = None, validator = None, validator_name = None))]
+    optimizer = None, target = None, max_evaluations = None, validator = None, validator_name = None, rescore_episodes = None))]
 #[allow(clippy::too_many_arguments)]
 fn optimize_walk<'py>(
     py: Python<'py>,
@@ -151,6 +151,7 @@ fn optimize_walk<'py>(
     #[pyo3(from_py_with = arg)] max_evaluations: Option<i128>,
     validator: Option<Py<PyAny>>,
     #[pyo3(from_py_with = arg)] validator_name: Option<String>,
+    #[pyo3(from_py_with = arg)] rescore_episodes: Option<i128>,
 ) -> PyResult<PyOptimizeResult> {
     if let Some(p) = &progress {
         conv::callable("progress", p.bind(py))?;
@@ -212,6 +213,7 @@ fn optimize_walk<'py>(
             top_k,
             episode: options_from(&d)?,
             validator: validator_name.clone(),
+            episodes: rescore_episodes.map(|n| count("rescore_episodes", n).map(|n| n as usize)).transpose()?,
         }),
         (_, None) => {
             return Err(crate::errors::invalid(

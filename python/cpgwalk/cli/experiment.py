@@ -193,6 +193,13 @@ def _add_transfer(names: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help=f"candidates re-scored, and validated in MuJoCo (default: {d.rescore_top})",
     )
     q.add_argument(
+        "--rescore-episodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="episodes per re-scored candidate, in each engine (default: the search's K)",
+    )
+    q.add_argument(
         "--trials", type=int, default=None, metavar="N", help=f"trials per gait and engine (default: {d.trials})"
     )
     q.add_argument(
@@ -218,6 +225,7 @@ def run_transfer(args: argparse.Namespace) -> int:
         modes=d.modes if args.modes is None else tuple(args.modes),
         ky=d.ky if args.ky is None else args.ky,
         rescore_top=d.rescore_top if args.rescore_top is None else args.rescore_top,
+        rescore_episodes=args.rescore_episodes,
         trials=d.trials if args.trials is None else args.trials,
         search=search,
         out=args.out,

@@ -84,6 +84,7 @@ class Config:
         population: Population size.
         optimizer: The optimizer (:data:`cpgwalk.optimizers.NAMES`; the paper's ``"qea"``).
         rescore_top: Best candidates of each search re-scored on the trials' physics (the result is the best).
+        rescore_episodes: Episodes per re-scored candidate (``None``: the search's K).
         validate: ``"mujoco"``: the re-scored candidates are also simulated in MuJoCo and the result is the one
             whose worse engine is best (:func:`cpgwalk.optimize`'s ``validate``); ``None``: rapier only.
         trials: Re-evaluation episodes of each run's best gait, >= 2.
@@ -118,6 +119,7 @@ class Config:
     population: int = 10
     optimizer: str = "qea"
     rescore_top: int = 3
+    rescore_episodes: int | None = None
     validate: str | None = None
     trials: int = 10
     base: str = "walk"
@@ -221,6 +223,7 @@ def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
         "population": c.population,
         "optimizer": c.optimizer,
         "rescore_top": c.rescore_top,
+        "rescore_episodes": c.rescore_episodes,
         "validate": c.validate,
         "threads": c.threads,
         "params": c.base,

@@ -50,6 +50,7 @@ class Config:
     modes: tuple[str, ...] = MODES
     ky: float = 100.0
     rescore_top: int = 10
+    rescore_episodes: int | None = None
     trials: int = 20
     search: fig5.Config = field(default_factory=fig5.Config)
     out: Path = Path("out/experiments/transfer")
@@ -88,7 +89,12 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     options = EpisodeOptions(perturbations="trials")
     for seed in c.seeds:
         for mode in c.modes:
-            search = replace(c.search, rescore_top=c.rescore_top, validate=None if mode == "rapier" else mode)
+            search = replace(
+                c.search,
+                rescore_top=c.rescore_top,
+                rescore_episodes=c.rescore_episodes,
+                validate=None if mode == "rapier" else mode,
+            )
             t1 = time.perf_counter()
             result = optimize(seed=seed, executor=executor, **fig5.search_kwargs(search, c.ky))
             name = f"s{seed}-{mode}"
@@ -123,12 +129,15 @@ def report(c: Config, gaits: Sequence[dict[str, Any]], tables: dict[str, str], w
         "# Gaits that transfer: rapier's choice against MuJoCo-validated choice",
         "",
         f"`cpgwalk experiment transfer --seeds {' '.join(map(str, c.seeds))} --modes {' '.join(c.modes)} --ky {c.ky:g} "
-        f"--rescore-top {c.rescore_top} --trials {c.trials} --out {c.out}`",
+        f"--rescore-top {c.rescore_top}"
+        + ("" if c.rescore_episodes is None else f" --rescore-episodes {c.rescore_episodes}")
+        + f" --trials {c.trials} --out {c.out}`",
         "",
         f"The Fig. 5 search (ky {c.ky:g}, {c.search.generations} generations of {c.search.population}, "
         f"K = {c.search.episodes_per_candidate} `{c.search.search_perturbations}` episodes per candidate, "
         f"{c.search.search_box} search box around `{c.search.base}`, optimizer `{c.search.optimizer}`) per seed, "
-        f"its top {c.rescore_top} candidates re-scored on rapier `accurate`; `rapier` takes the best of them, "
+        f"its top {c.rescore_top} candidates re-scored on rapier `accurate` on "
+        f"{c.rescore_episodes or c.search.episodes_per_candidate} episodes each; `rapier` takes the best of them, "
         "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds, "
         "`mujoco-search` that and every search episode scored by the worse engine. Each gait: "
         f"{c.trials} trials in both engines (`trials` perturbations, seeds {EVAL_SEED_OFFSET}..). "

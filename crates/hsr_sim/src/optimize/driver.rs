@@ -65,6 +65,9 @@ pub struct Rescore {
     /// The name of the engine that validates the re-scored candidates ([`optimize_with`]'s validator,
     /// e.g. "mujoco"), recorded in `best.json`; `None`: no validation.
     pub validator: Option<String>,
+    /// Episodes per re-scored candidate, on seeds `episode_seed(run seed, 0 .. n)` (a larger sample than the
+    /// search's K for a choice that must hold on new episodes); `None`: the search's K seeds.
+    pub episodes: Option<usize>,
 }
 
 /// One re-scored candidate.
@@ -680,7 +683,20 @@ where
     let search_stats = objective.stats().since(&stats_before);
     let mut rescored = Vec::new();
     if let Some(r) = &options.rescore {
-        let exact = objective.with_episode_options(r.episode.clone())?;
+        let exact = match r.episodes {
+            Some(n) if n > super::objective::MAX_EPISODES || n == 0 => {
+                return Err(Error::invalid(
+                    "rescore_episodes",
+                    n,
+                    format!("must be in 1..={}", super::objective::MAX_EPISODES),
+                ));
+            }
+            Some(n) => objective.with_seeds(
+                r.episode.clone(),
+                (0..n).map(|i| super::objective::episode_seed(options.seed, i)).collect(),
+            )?,
+            None => objective.with_episode_options(r.episode.clone())?,
+        };
         let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
         let scores = exact.score_all_on(&xs, exact.seeds(), &mut *evaluator)?;
         let validations: Vec<Option<CandidateScore>> = match validator.as_deref_mut() {

@@ -99,6 +99,7 @@ pub fn settings_json(result: &OptimizeResult, objective: &WalkingObjective, opti
         "termination": options.termination,
         "rescore_top": options.rescore.as_ref().map_or(0, |r| r.top_k),
         "validator": options.rescore.as_ref().and_then(|r| r.validator.clone()),
+        "rescore_episodes": options.rescore.as_ref().and_then(|r| r.episodes),
         "reevaluate": options.reevaluate.as_ref().map_or(0, |r| r.episodes),
         "reevaluate_options": options.reevaluate.as_ref().map(|r| {
             let mut e = r.episode.clone();
