@@ -114,6 +114,21 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="re-score the K best candidates on --rescore-physics with full episodes; 0: off (default: 3)",
     )
     s.add_argument(
+        "--rescore-episodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="episodes per re-scored candidate (default: the search's K)",
+    )
+    s.add_argument(
+        "--validate",
+        choices=("mujoco", "mujoco-search"),
+        default=None,
+        help="a second engine: mujoco also simulates the re-scored candidates in MuJoCo and keeps the one whose "
+        "worse engine is best; mujoco-search also scores every search episode by the worse engine (default: "
+        "rapier only; the mujoco extra)",
+    )
+    s.add_argument(
         "--rescore-physics",
         default="accurate",
         metavar="PROFILE",
@@ -232,6 +247,8 @@ def _optimize(
         early_stop=args.early_stop,
         rescore_top=args.rescore_top,
         rescore_physics=args.rescore_physics,
+        rescore_episodes=args.rescore_episodes,
+        validate=args.validate,
         reevaluate=args.reevaluate,
         checkpoint=out / "checkpoint.json" if args.checkpoint_every_generation else None,
         resume=args.resume,
@@ -469,10 +486,18 @@ def _rescore_lines(result: Any, args: argparse.Namespace) -> list[str]:
     phys = args.rescore_physics
     mine = next(c for c in result.rescored if np.array_equal(c.x, result.x))
     ranked = ", ".join(f"{c.search_fun:.6g} -> {c.fun:.6g}" for c in result.rescored)
-    return [
+    lines = [
         f"re-scored on {phys}: {result.rescore_fun:.6g} ({_episode_text(result.rescore_metrics, mine.episodes)})",
         f"top {len(result.rescored)} re-scored (search -> {phys}): {ranked}",
     ]
+    if mine.validation_fun is not None:
+        worse = ", ".join(f"{max(c.fun, c.validation_fun):.6g}" for c in result.rescored)
+        lines += [
+            f"validated in MuJoCo: {mine.validation_fun:.6g} "
+            f"({_episode_text(mine.validation_metrics, mine.validation_episodes)})",
+            f"worse engine of the top {len(result.rescored)} (the result is the lowest): {worse}",
+        ]
+    return lines
 
 
 def _reevaluation_lines(result: Any, args: argparse.Namespace) -> list[str]:
