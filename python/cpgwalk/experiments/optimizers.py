@@ -720,6 +720,10 @@ def readme_text(
             ]
     total = sum(r.wall_s for r in records)
     lines += [
+        f"![Share of runs at or below the target against search episodes]({TIME_TO_TARGET_PNG})",
+        "",
+        f"![Median best search fitness so far against search episodes, IQR bands]({CONVERGENCE_PNG})",
+        "",
         "## Wall time and commands",
         "",
         f"Wall time of the runs: {total:.0f} s ({total / 3600:.2f} h) summed over the finished runs and every "
