@@ -87,10 +87,10 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         if "validate" in fields:
             q.add_argument(
                 "--validate",
-                choices=("mujoco",),
+                choices=("mujoco", "mujoco-search"),
                 default=None,
                 help="also simulate each search's re-scored candidates in MuJoCo and keep the one whose worse "
-                "engine is best (default: rapier only)",
+                "engine is best; mujoco-search: every search episode too (default: rapier only)",
             )
         if "kys" in fields:
             q.add_argument(

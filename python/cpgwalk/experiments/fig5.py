@@ -308,7 +308,9 @@ def report_from_csv(out: Path) -> Result:
         "whiskers: 95 % t interval over runs; dots: runs"
     )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, TITLE, caption)
-    convergence = optruns.convergence_figure(out / optruns.CONVERGENCE_PNG, history, f"{TITLE}: QEA convergence")
+    convergence = optruns.convergence_figure(
+        out / optruns.CONVERGENCE_PNG, history, f"{TITLE}: {_optimizer_text(runs[0])} convergence"
+    )
     fitness = {g: mean_ci(column(select(runs, group=g), "fitness")) for g in groups}
     ky_table = render.markdown_table(
         ["optimization", "runs", "trials per run", *(h for _, h in TABLE), "fitness found, eq. (15)"],
@@ -334,7 +336,8 @@ def report_from_csv(out: Path) -> Result:
     )
     r0 = runs[0]
     setup = [
-        f"Each optimization: QEA on eq. (15) with kx, ky as labelled, {int(float(r0['generations']))} generations "
+        f"Each optimization: {_optimizer_text(r0)} on eq. (15) with kx, ky as labelled, "
+        f"{int(float(r0['generations']))} generations "
         f"(the initial population included) of population {_population(runs)}, "
         f"{_search_text(r0)}; run seeds {_seeds(runs)} for every ky.",
         f"Optimized: {', '.join(names)} (cm for ax, ay, az, zc) within {r0['bounds']}; every other field from "
@@ -365,6 +368,8 @@ def report_from_csv(out: Path) -> Result:
             + _ky_flag(runs)
             + _box_flag(r0)
             + _search_flags(r0)
+            + ("" if (r0.get("optimizer") or "qea") == "qea" else f" --optimizer {r0['optimizer']}")
+            + (f" --validate {r0['validator']}" if r0.get("validator") else "")
         ),
         files=optruns.OUTPUT_FILES,
     )
@@ -418,6 +423,14 @@ def _run(runs: list, where: Mapping[str, str]) -> Mapping[str, str]:
 
 def _population(runs: list) -> int:
     return int(float(runs[0]["population"]))
+
+
+def _optimizer_text(r0: Mapping[str, str]) -> str:
+    """The runs' optimizer as text (runs.csv written before the choice of optimizer: the QEA)."""
+    name = {"qea": "QEA", "cmaes": "CMA-ES", "ga": "GA", "random": "random search"}
+    o = r0.get("optimizer") or "qea"
+    validated = f", validated in {r0['validator']}" if r0.get("validator") else ""
+    return name.get(o, o) + validated
 
 
 def _ky_flag(runs: list) -> str:

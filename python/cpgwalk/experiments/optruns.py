@@ -1,4 +1,4 @@
-"""Optimization runs for the experiments (Fig. 5, Sec. 3.4): QEA runs of :func:`cpgwalk.optimize` and the
+"""Optimization runs for the experiments (Fig. 5, Sec. 3.4): runs of :func:`cpgwalk.optimize` and the
 records written about them (one row per run, the fitness history per generation)."""
 
 from __future__ import annotations
@@ -89,6 +89,7 @@ def run_row(o: RunOutcome, **extra: Any) -> dict[str, Any]:
     r = o.result
     p: WalkParams = r.params
     row: dict[str, Any] = {"group": o.group, "run": o.run, "opt_seed": o.seed, **extra}
+    row |= {"optimizer": r.settings["optimizer"], "validator": r.settings["validator"] or ""}
     row |= {"fitness": float(r.fun), "stop_reason": r.stop_reason, "optimized": " ".join(r.names)}
     row |= {"bounds": "; ".join(f"{n} {lo:.4g}..{hi:.4g}" for n, (lo, hi) in r.bounds.items())}
     row |= {k: getattr(p, k) for k in PARAM_COLUMNS}
