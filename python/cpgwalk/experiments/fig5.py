@@ -48,7 +48,7 @@ from .common import (
     write_config,
     write_csv,
 )
-from .stats import mean_ci
+from .stats import mean_ci, wilson_interval
 
 NAME = "fig5"
 TITLE = "Fig. 5: optimizations with kx 500, ky 100 vs 200"
@@ -356,9 +356,28 @@ def report_from_csv(out: Path) -> Result:
         tables=[
             ("Results per ky (mean ± 95 % CI over runs)", ky_table),
             ("Results per run (mean ± 95 % CI over its trials)", run_table),
+            (
+                "The trade-off over ky (speed and lateral error: mean ± 95 % CI over runs; falls over distinct gaits)",
+                render.markdown_table(
+                    [
+                        "optimization",
+                        "runs",
+                        "distinct gaits",
+                        "speed (m/s)",
+                        "lateral error sum (m)",
+                        "falls / trials of distinct gaits [Wilson 95 %]",
+                    ],
+                    trade_off_rows(rows, runs, names),
+                ),
+            ),
         ],
         verdicts=verdicts,
-        notes=[*fall_notes(rows, groups), *same_gait_notes(runs, names), *render.marking_time_notes(per_run)],
+        notes=[
+            *fall_notes(rows, groups),
+            distinct_fall_note(rows, runs, names),
+            *same_gait_notes(runs, names),
+            *render.marking_time_notes(per_run),
+        ],
         reproduce=(
             f"cpgwalk experiment fig5 --runs {n_runs} --generations {int(float(r0['generations']))} "
             f"--population {_population(runs)} --trials {trials} --seed {min(int(r['opt_seed']) for r in runs)}"
@@ -374,7 +393,103 @@ def report_from_csv(out: Path) -> Result:
         files=optruns.OUTPUT_FILES,
     )
     files = optruns.write_summary(out, text, figure, convergence)
+    files["front"] = front_figure(out / FRONT_PNG, rows, runs)
     return Result(NAME, out, files, rows, verdicts, text)
+
+
+#: The trade-off figure: speed against lateral error, one point per run and per ky.
+FRONT_PNG = "front.png"
+
+
+def distinct_gaits(runs: list[dict[str, str]], names: list[str]) -> dict[tuple[str, ...], list[dict[str, str]]]:
+    """The runs grouped by the gait they found (equal optimized values), in first-seen order."""
+    out: dict[tuple[str, ...], list[dict[str, str]]] = {}
+    for r in runs:
+        out.setdefault(tuple(r[n] for n in names), []).append(r)
+    return out
+
+
+def trade_off_rows(rows: list[dict[str, str]], runs: list[dict[str, str]], names: list[str]) -> list[list[str]]:
+    """Per ky: runs, distinct gaits among them, mean speed and lateral error sum over runs (95 % t intervals),
+    and the falls of its distinct gaits' trials (each gait's trials counted once) with the Wilson interval."""
+    table = []
+    for g in unique(runs, "group"):
+        mine = select(runs, group=g)
+        gaits = distinct_gaits(mine, names)
+        falls, trials = 0, 0
+        for same in gaits.values():
+            t = select(rows, group=g, condition=f"run {same[0]['run']}")
+            falls += int(column(t, "fell").sum())
+            trials += len(t)
+        lo, hi = wilson_interval(falls, trials)
+        group_rows = select(rows, group=g)
+        speed = mean_ci(_run_means(group_rows, "mean_speed"))
+        perr = mean_ci(_run_means(group_rows, "perr_sum"))
+        table.append(
+            [
+                g,
+                str(len(mine)),
+                str(len(gaits)),
+                fmt_ci(speed),
+                fmt_ci(perr),
+                f"{falls}/{trials} [{lo:.2f}, {hi:.2f}]",
+            ]
+        )
+    return table
+
+
+def distinct_fall_note(rows: list[dict[str, str]], runs: list[dict[str, str]], names: list[str]) -> str:
+    """The fall rate over the distinct gaits of the whole experiment (a gait found under several ky or seeds
+    counted once), with its Wilson 95 % interval."""
+    gaits = distinct_gaits(runs, names)
+    falls, trials = 0, 0
+    for same in gaits.values():
+        t = select(rows, group=same[0]["group"], condition=f"run {same[0]['run']}")
+        falls += int(column(t, "fell").sum())
+        trials += len(t)
+    lo, hi = wilson_interval(falls, trials)
+    return (
+        f"Over the {len(gaits)} distinct gaits of the {len(runs)} runs (a gait found by several runs counted once): "
+        f"{falls} falls in {trials} trials = {falls / max(trials, 1):.1%} [Wilson 95 %: {lo:.1%}, {hi:.1%}]."
+    )
+
+
+def front_figure(path: Path, rows: list[dict[str, str]], runs: list[dict[str, str]]) -> Path:
+    """Mean speed against the lateral error sum: each run's best gait (mean over its trials) and each ky's
+    mean over runs with 95 % t intervals, joined in the order of ky: the trade-off eq. (15)'s ky sets."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.5, 4.6), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    centres = []
+    for i, g in enumerate(unique(runs, "group")):
+        colour = render.COLOURS[i % len(render.COLOURS)]
+        group_rows = select(rows, group=g)
+        x, y = _run_means(group_rows, "perr_sum"), _run_means(group_rows, "mean_speed")
+        ax.scatter(x, y, s=14, alpha=0.45, color=colour)
+        cx, cy = mean_ci(x), mean_ci(y)
+        ax.errorbar(
+            cx.mean,
+            cy.mean,
+            xerr=[[cx.mean - cx.lo], [cx.hi - cx.mean]] if np.isfinite(cx.lo) else None,
+            yerr=[[cy.mean - cy.lo], [cy.hi - cy.mean]] if np.isfinite(cy.lo) else None,
+            fmt="o",
+            color=colour,
+            capsize=3,
+            label=g,
+        )
+        centres.append((cx.mean, cy.mean))
+    if len(centres) > 1:
+        ax.plot(*zip(*centres, strict=True), color="0.5", lw=1, zorder=0)
+    ax.set_xlabel("lateral error sum over the episode (m), eq. (15)'s ky term")
+    ax.set_ylabel("speed (m/s)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(f"{TITLE}: the speed / lateral-error trade-off over ky", fontsize=9)
+    fig.savefig(path, dpi=120)
+    return path
 
 
 #: The fall rate the optimized gaits should stay under in the perturbed re-evaluations.
