@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core
+from .._core import EpisodeJudge, episode_defaults
 from ..controller import Controller
 from ..exceptions import InvalidParameterError
 from ..sim import (
@@ -83,7 +83,7 @@ UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not i
 
 
 #: The core's episode defaults (``hsr_sim::options::EpisodeOptions::default()``), the defaults of :class:`Settings`.
-_DEFAULTS: dict[str, Any] = _core.episode_defaults()
+_DEFAULTS: dict[str, Any] = episode_defaults()
 
 
 @dataclass(frozen=True)
@@ -281,7 +281,7 @@ def mujoco_episode(
     )
     ctl.reset(seed)
     start = robot.torso_pose()
-    judge = _core.EpisodeJudge(p, _options(options, steps, max_time, {}), m, seed, start_pose=start)
+    judge = EpisodeJudge(p, _options(options, steps, max_time, {}), m, seed, start_pose=start)
     rows: dict[str, list[Any]] = {k: [] for k in ("time", "pose", "forces", "targets", "perr")}
     forces = judge.sole_forces
     raw = np.zeros((s.substeps, 2, 4))

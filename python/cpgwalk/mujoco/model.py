@@ -39,7 +39,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core
+from .._core import Model as _CoreModel
+from .._core import builtin_model_urdf
 from ..exceptions import CpgwalkError, InvalidParameterError, ModelError
 from ..sim import Model, Simulation
 
@@ -89,7 +90,7 @@ def urdf_text(model: Model | None = None) -> str:
     """
     source = "builtin:hsr9" if model is None else model.source
     if source.startswith("builtin:"):
-        return _core.builtin_model_urdf(source.removeprefix("builtin:"))
+        return builtin_model_urdf(source.removeprefix("builtin:"))
     if source == "<string>":
         raise InvalidParameterError("the model was made from URDF text: pass that text as `urdf`")
     return Path(source).read_text(encoding="utf-8")
@@ -232,7 +233,7 @@ def build(
     if any(t != "constant" for t in servo["torque_model"]):
         raise ModelError("MuJoCo's actuators have a constant force range: the servo torque_model must be 'constant'")
     joint_names = list(sim.joint_names)
-    sensor_names = _core.Model().sensor_names if model is None else model.sensor_names
+    sensor_names = _CoreModel().sensor_names if model is None else model.sensor_names
     text = urdf if urdf is not None else urdf_text(model)
 
     spec = mj.MjSpec.from_string(text)

@@ -15,7 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .. import _core
+from .._core import score_episodes as rapier_episodes
+from .._core import setup_candidate, setup_fitness, setup_model_source
 from ..rollout import Metrics
 from ..sim import EpisodeOptions
 from .episode import mujoco_episode
@@ -28,14 +29,14 @@ def score_episodes(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[str,
     """Row ``i`` of ``x`` on ``seeds[i]`` in MuJoCo, in the answer format of ``cpgwalk._core.score_episodes``."""
     from ..parallel import worker_model
 
-    model = worker_model(_core.setup_model_source(setup))
+    model = worker_model(setup_model_source(setup))
     out: dict[str, list[Any]] = {k: [] for k in ("fitness", "end_reason", "ticks", "metrics", "error")}
     for row, seed in zip(np.asarray(x, dtype=np.float64), seeds, strict=True):
-        params, options = _core.setup_candidate(setup, row.tolist(), model)
+        params, options = setup_candidate(setup, row.tolist(), model)
         options["early_stop"] = False  # MuJoCo's loop runs every episode to its end
         episode = mujoco_episode(params, seed=int(seed), options=EpisodeOptions(**options), model=model)
         metrics: Metrics = episode.judge_metrics
-        out["fitness"].append(_core.setup_fitness(setup, episode.end_reason, metrics, model))
+        out["fitness"].append(setup_fitness(setup, episode.end_reason, metrics, model))
         out["end_reason"].append(episode.end_reason)
         out["ticks"].append(len(episode.time))
         # NaN marks a metric MuJoCo's loop does not give (e.g. torque-limited steps); the record keeps 0.
@@ -51,8 +52,8 @@ def worse_of_engines(setup: str, x: np.ndarray, seeds: Sequence[int]) -> dict[st
     so it cannot exploit one contact model. Rapier's episodes run on all cores, MuJoCo's one by one."""
     from ..parallel import worker_model
 
-    model = worker_model(_core.setup_model_source(setup))
-    rapier = _core.score_episodes(setup, x, list(seeds), model, threads=0)
+    model = worker_model(setup_model_source(setup))
+    rapier = rapier_episodes(setup, x, list(seeds), model, threads=0)
     mujoco = score_episodes(setup, x, seeds)
     worse = np.asarray(mujoco["fitness"]) > np.asarray(rapier["fitness"])
     out: dict[str, Any] = {"seed": list(seeds)}
