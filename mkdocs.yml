@@ -87,6 +87,9 @@ nav:
       - Sim-to-sim, Fig. 4: results/sim2sim/fig4/summary.md
       - Sim-to-sim, optimized gait: results/sim2sim/optimized/summary.md
       - Random search on CPGWalk-v0: results/random-search/README.md
+      - Optimizers at equal budgets: results/optimizers/README.md
+      - Gaits that transfer: results/transfer/README.md
+      - Gaits that transfer, 10 validation episodes: results/transfer-k10/README.md
   - API reference:
       - cpgwalk: api/index.md
       - cpgwalk.sim: api/sim.md

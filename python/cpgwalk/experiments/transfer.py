@@ -36,6 +36,12 @@ from .stats import wilson_interval
 #: The ways a search's result is chosen: rapier alone; its re-scored candidates validated in MuJoCo; and every
 #: search episode scored by the worse of the two engines as well (``cpgwalk.optimize``'s ``validate``).
 MODES = ("rapier", "mujoco", "mujoco-search")
+#: What each mode chooses, in the report's words.
+MODE_TEXT = {
+    "rapier": "`rapier` takes the best of them",
+    "mujoco": "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds",
+    "mujoco-search": "`mujoco-search` that, after a search whose every episode was scored by the worse engine",
+}
 #: The target: most MuJoCo falls in 20 trials, and the largest relative speed difference between the engines.
 TARGET_FALLS_PER_20, TARGET_SPEED_GAP = 1, 0.15
 
@@ -137,9 +143,9 @@ def report(c: Config, gaits: Sequence[dict[str, Any]], tables: dict[str, str], w
         f"K = {c.search.episodes_per_candidate} `{c.search.search_perturbations}` episodes per candidate, "
         f"{c.search.search_box} search box around `{c.search.base}`, optimizer `{c.search.optimizer}`) per seed, "
         f"its top {c.rescore_top} candidates re-scored on rapier `accurate` on "
-        f"{c.rescore_episodes or c.search.episodes_per_candidate} episodes each; `rapier` takes the best of them, "
-        "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds, "
-        "`mujoco-search` that and every search episode scored by the worse engine. Each gait: "
+        f"{c.rescore_episodes or c.search.episodes_per_candidate} episodes each; "
+        + "; ".join(MODE_TEXT[m] for m in c.modes)
+        + ". Each gait: "
         f"{c.trials} trials in both engines (`trials` perturbations, seeds {EVAL_SEED_OFFSET}..). "
         f"Target: at most {TARGET_FALLS_PER_20} MuJoCo fall in 20 and speeds within {TARGET_SPEED_GAP:.0%}.",
         f"Wall time: {wall_s:.0f} s.",
