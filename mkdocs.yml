@@ -90,6 +90,7 @@ nav:
       - Optimizers at equal budgets: results/optimizers/README.md
       - Gaits that transfer: results/transfer/README.md
       - Gaits that transfer, 10 validation episodes: results/transfer-k10/README.md
+      - Gaits that transfer, both levers: results/transfer-search-k10/README.md
   - API reference:
       - cpgwalk: api/index.md
       - cpgwalk.sim: api/sim.md

@@ -40,7 +40,8 @@ MODES = ("rapier", "mujoco", "mujoco-search")
 MODE_TEXT = {
     "rapier": "`rapier` takes the best of them",
     "mujoco": "`mujoco` the one whose worse engine is best after simulating them in MuJoCo on the same seeds",
-    "mujoco-search": "`mujoco-search` that, after a search whose every episode was scored by the worse engine",
+    "mujoco-search": "`mujoco-search` the one whose worse engine is best (both simulated as for `mujoco`) after a "
+    "search whose every episode was scored by the worse engine",
 }
 #: The target: most MuJoCo falls in 20 trials, and the largest relative speed difference between the engines.
 TARGET_FALLS_PER_20, TARGET_SPEED_GAP = 1, 0.15
