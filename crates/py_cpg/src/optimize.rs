@@ -213,7 +213,9 @@ fn optimize_walk<'py>(
             top_k,
             episode: options_from(&d)?,
             validator: validator_name.clone(),
-            episodes: rescore_episodes.map(|n| count("rescore_episodes", n).map(|n| n as usize)).transpose()?,
+            episodes: rescore_episodes
+                .map(|n| count("rescore_episodes", n).map(|n| n as usize))
+                .transpose()?,
         }),
         (_, None) => {
             return Err(crate::errors::invalid(

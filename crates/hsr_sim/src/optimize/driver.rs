@@ -693,7 +693,9 @@ where
             }
             Some(n) => objective.with_seeds(
                 r.episode.clone(),
-                (0..n).map(|i| super::objective::episode_seed(options.seed, i)).collect(),
+                (0..n)
+                    .map(|i| super::objective::episode_seed(options.seed, i))
+                    .collect(),
             )?,
             None => objective.with_episode_options(r.episode.clone())?,
         };
