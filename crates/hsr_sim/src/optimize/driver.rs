@@ -562,7 +562,7 @@ pub fn optimize_with<G>(
     resume: Option<Checkpoint>,
     stop: Option<&AtomicBool>,
     evaluator: &mut dyn EpisodeEvaluator,
-    mut validator: Option<&mut dyn EpisodeEvaluator>,
+    validator: Option<&mut dyn EpisodeEvaluator>,
     mut on_generation: G,
 ) -> Result<OptimizeResult>
 where
@@ -701,7 +701,7 @@ where
         };
         let xs: Vec<Vec<f64>> = leaders.iter().map(|(x, _)| x.clone()).collect();
         let scores = exact.score_all_on(&xs, exact.seeds(), &mut *evaluator)?;
-        let validations: Vec<Option<CandidateScore>> = match validator.as_deref_mut() {
+        let validations: Vec<Option<CandidateScore>> = match validator {
             Some(v) => exact
                 .score_all_on(&xs, exact.seeds(), v)?
                 .into_iter()
