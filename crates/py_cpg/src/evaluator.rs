@@ -237,7 +237,7 @@ fn setup_candidate<'py>(
 fn setup_fitness(
     #[pyo3(from_py_with = arg)] setup: String,
     #[pyo3(from_py_with = arg)] end_reason: String,
-    metrics: PyRef<'_, crate::records::PyMetrics>,
+    #[pyo3(from_py_with = arg)] metrics: Bound<'_, crate::records::PyMetrics>,
     #[pyo3(from_py_with = arg)] model: Bound<'_, PyModel>,
 ) -> PyResult<f64> {
     let setup = ObjectiveSetup::from_json(&setup).map_err(sim_err)?;
@@ -247,6 +247,7 @@ fn setup_fitness(
             "invalid parameter `end_reason` = {end_reason:?}: not an end reason of an episode"
         ))
     })?;
+    let metrics = metrics.get();
     let m = |k: &str| metrics.value(k).unwrap_or(0.0);
     let outcome = cpg_core::fitness::EpisodeOutcome {
         t1_s: m("T1"),

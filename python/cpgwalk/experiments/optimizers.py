@@ -51,7 +51,7 @@ from ..exceptions import InvalidParameterError, _describe
 from ..optimize import DEFAULT_NAMES, RESCORE_PHYSICS, SEARCH_PHYSICS, optimize, walking_objective
 from ..optimizers import NAMES
 from ..parallel import backend
-from ..sim import PERTURBATIONS, EpisodeOptions, WalkParams
+from ..sim import PERTURBATIONS, EpisodeOptions, _params
 from . import render
 from .common import CONFIG_JSON, Log, check_count, write_csv
 from .stats import PairedTest, holm, quartiles, wilcoxon_paired, wilson_interval
@@ -183,7 +183,7 @@ def runs_of(c: Config) -> list[Run]:
 def walk_vector() -> np.ndarray:
     """The ``walk`` preset as a search vector over :data:`~cpgwalk.optimize.DEFAULT_NAMES` (WalkParams and
     the search space share units: cm for ax, ay, az, zc)."""
-    p = WalkParams.preset("walk")
+    p = _params("walk")
     return np.array([float(getattr(p, n)) for n in DEFAULT_NAMES])
 
 
