@@ -343,16 +343,12 @@ def _optimizer(optimizer: Any, options: Mapping[str, Any] | None, population: in
                 )
             return None
         return _optimizers.make(optimizer, population=population, options=options)
-    if options is not None:
-        raise InvalidParameterError(
-            f"invalid parameter `optimizer_options` = {_describe(options)}: only for an optimizer given by name "
-            f"(configure {_describe(optimizer)} itself)"
-        )
-    if population is not None:
-        raise InvalidParameterError(
-            f"invalid parameter `population` = {_describe(population)}: only for an optimizer given by name "
-            f"(configure {_describe(optimizer)} itself)"
-        )
+    for name, value in (("optimizer_options", options), ("population", population)):
+        if value is not None:
+            raise InvalidParameterError(
+                f"invalid parameter `{name}` = {_describe(value)}: only for an optimizer given by name "
+                f"(configure {_describe(optimizer)} itself)"
+            )
     return _optimizers.check_ask_tell(optimizer)
 
 

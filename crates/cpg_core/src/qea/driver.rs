@@ -78,24 +78,40 @@ pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         .map_err(|e| Error::invalid("threads", format!("{threads:?}"), format!("cannot start the pool: {e}")))
 }
 
-impl Qea {
-    /// The criterion that ends the run now, if any (checked in the order target, generations,
-    /// evaluations).
-    pub fn stop_reason(&self, termination: &Termination) -> Option<StopReason> {
-        let best = self.history.last().map(|h| h.best);
-        if let (Some(target), Some(best)) = (termination.target, best)
+impl Termination {
+    /// The criterion that ends a run before its next generation, if any, checked in the order target,
+    /// generations, evaluations: `best` is the best fitness so far (`None` before the first generation),
+    /// `generations` those evaluated, `next_evaluations` the evaluations once the next generation is done
+    /// (`None`: not known before the optimizer asks, so the caller checks the budget then).
+    pub fn stop_reason(
+        &self,
+        best: Option<f64>,
+        generations: u64,
+        next_evaluations: Option<u64>,
+    ) -> Option<StopReason> {
+        if let (Some(target), Some(best)) = (self.target, best)
             && best <= target
         {
             return Some(StopReason::Target);
         }
-        if termination.generations.is_some_and(|g| self.generation >= g) {
+        if self.generations.is_some_and(|g| generations >= g) {
             return Some(StopReason::Generations);
         }
-        let next = self.evaluations.saturating_add(self.options.population as u64);
-        if termination.max_evaluations.is_some_and(|m| next > m) {
+        if let (Some(m), Some(next)) = (self.max_evaluations, next_evaluations)
+            && next > m
+        {
             return Some(StopReason::Evaluations);
         }
         None
+    }
+}
+
+impl Qea {
+    /// The criterion that ends the run now, if any (checked in the order target, generations,
+    /// evaluations).
+    pub fn stop_reason(&self, termination: &Termination) -> Option<StopReason> {
+        let next = self.evaluations.saturating_add(self.options.population as u64);
+        termination.stop_reason(self.history.last().map(|h| h.best), self.generation, Some(next))
     }
 
     /// Runs generations until `termination` (or `stop`, checked between generations; a fresh optimizer

@@ -208,18 +208,10 @@ impl RunState {
         }
     }
 
-    /// The criterion that ends the run before the next generation, if any (target, then generations).
+    /// The criterion that ends the run before the next generation, if any (target, then generations; the
+    /// budget is checked once the optimizer has asked for its population).
     fn stop_reason(&self, termination: &Termination) -> Option<StopReason> {
-        let best = self.history.last().map(|h| h.best);
-        if let (Some(target), Some(best)) = (termination.target, best)
-            && best <= target
-        {
-            return Some(StopReason::Target);
-        }
-        if termination.generations.is_some_and(|g| self.generation >= g) {
-            return Some(StopReason::Generations);
-        }
-        None
+        termination.stop_reason(self.history.last().map(|h| h.best), self.generation, None)
     }
 
     /// Records one generation: its history row (best so far, the generation's mean and worst) and the
