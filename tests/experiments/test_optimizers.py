@@ -283,3 +283,17 @@ def test_wilcoxon_without_scipy_names_the_extra(monkeypatch: pytest.MonkeyPatch)
     monkeypatch.setitem(sys.modules, "scipy.stats", None)
     with pytest.raises(MissingExtraError, match=r"cpgwalk\[optimizers\]"):
         wilcoxon_paired([1.0, 2.0, 4.0], [0.0, 0.0, 0.0])
+
+
+def test_a_stopped_studys_report_shows_an_optimizer_without_runs_at_a_budget(
+    finished: study.StudyResult, tmp_path: Path
+) -> None:
+    """A study stopped before an optimizer's first run at a budget still reports: that row reads 0 runs and
+    dashes, and its pairs have no test (before, the fall rate divided by zero)."""
+    out = tmp_path / "partial"
+    shutil.copytree(finished.out, out)
+    (out / study.RUNS_DIR / "cmaes-8-s0" / study.BEST_JSON).unlink()
+    text = study.report(out).text
+    assert "Finished runs: 5 of 6" in text
+    assert "| cmaes | 0 | - | - | - | - | - | - | - |" in text
+    assert "| random | cmaes | 0 | n/a | n/a | n/a |" in text

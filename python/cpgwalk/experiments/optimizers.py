@@ -665,6 +665,9 @@ def readme_text(
         rows = []
         for o in optimizers:
             s = summarize(records, o, b)
+            if s.runs == 0:  # a study stopped before this optimizer's first run at this budget
+                rows.append([o, "0", *("-" for _ in range(7))])
+                continue
             q1, q2, q3 = s.fitness
             lo, hi = s.fall_interval
             rows.append(
