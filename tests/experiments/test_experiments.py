@@ -209,6 +209,28 @@ def test_fig5_optimizes_each_ky_and_summarizes_over_runs(tmp_path: Path) -> None
     assert [(v.claim.unit, v.difference.paired) for v in result.verdicts] == [("run", True)] * 3
 
 
+def test_fig5_resumes_from_its_run_checkpoints_to_the_uninterrupted_result(tmp_path: Path) -> None:
+    small = {"runs": 2, "population": 2, "trials": 2, "steps": 2, "max_time": 2.0}
+    fig5.run(fig5.Config(generations=3, out=tmp_path / "whole", **small))
+    # a sweep stopped after 2 generations of every run, then run again at the full size: it resumes each run
+    fig5.run(fig5.Config(generations=2, out=tmp_path / "resumed", **small))
+    assert sorted(p.name for p in (tmp_path / "resumed" / "runs").iterdir()) == [
+        "ky100-r0.json",
+        "ky100-r1.json",
+        "ky200-r0.json",
+        "ky200-r1.json",
+    ]
+    fig5.run(fig5.Config(generations=3, out=tmp_path / "resumed", **small))
+
+    def strip(rows: list[dict[str, str]]) -> list[dict[str, str]]:
+        return [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
+
+    for name in ("runs.csv", "history.csv", "trials.csv"):
+        whole, resumed = _read(tmp_path / "whole" / name), _read(tmp_path / "resumed" / name)
+        assert strip(resumed) == strip(whole), name
+    assert {r["generations"] for r in _read(tmp_path / "resumed" / "runs.csv")} == {"3"}
+
+
 def test_sec34_optimizes_only_the_gains(tmp_path: Path) -> None:
     out = tmp_path / "sec34"
     config = sec34.Config(runs=1, generations=1, population=2, trials=2, steps=1, max_time=1.5, out=out)

@@ -459,7 +459,21 @@ def run(args: argparse.Namespace) -> int:
     config = config_from(args)
     _common.prepare_out(Path(config.out), RESULTS, force=args.force)
     t0 = time.perf_counter()
-    result = get(args.experiment).run(config, log=_log, executor=_common.executor_of(args))
+    try:
+        result = get(args.experiment).run(config, log=_log, executor=_common.executor_of(args))
+    except KeyboardInterrupt as stop:
+        from ..experiments.optruns import RUNS_DIR
+
+        runs = Path(config.out) / RUNS_DIR
+        if not runs.is_dir():
+            raise
+        why = f" ({stop})" if str(stop) else ""
+        print(
+            f"interrupted{why}: the finished optimization runs and the last complete generation of the current "
+            f"one are kept in {runs}; run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 130
     print(result.text())
     print(f"cpgwalk experiment {args.experiment}: done in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0

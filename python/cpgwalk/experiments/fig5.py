@@ -7,7 +7,8 @@ shared by its candidates (common random numbers). Each run's best gait is then r
 perturbed episodes (seeds from 10000 + S). The unit of the comparison is the run: a ky's velocity is the
 mean over its runs of each run's mean over its trials, and the claims are judged on the differences between
 runs of equal seed. The default size (20 runs per ky, 10 trials) takes about 70 min on 2 cores; the
-episodes can run on Ray (``--ray [ADDRESS]``) with the same result.
+episodes can run on Ray (``--ray [ADDRESS]``) with the same result. Every run is checkpointed in ``runs/``
+after each generation: the same command after a stop (Ctrl-C, a lost machine) resumes the sweep.
 """
 
 from __future__ import annotations
@@ -238,16 +239,33 @@ def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
     }
 
 
+def checkpoint_path(c: Config, ky: float, run: int) -> Path:
+    """Where the run ``run`` of weight ``ky`` keeps its checkpoint: ``runs/ky<ky>-r<run>.json`` in ``out``."""
+    return Path(c.out) / optruns.RUNS_DIR / f"ky{ky:g}-r{run}.json"
+
+
 def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
-    """Every optimization run, ky by ky, on the same evaluator."""
+    """Every optimization run, ky by ky, on the same evaluator, each checkpointed (a stopped sweep run again
+    resumes: finished runs cost only their re-scoring, the stopped one continues from its last generation).
+
+    Raises:
+        KeyboardInterrupt: a run was stopped by Ctrl-C (its checkpoint and every finished run are kept).
+    """
     outcomes = []
     for i, ky in enumerate(c.kys):
         for r in range(c.runs):
-            outcomes.append(
-                optruns.optimize_run(
-                    group_label(i, c.kx, ky), r, c.seed + r, log, executor=evaluator, **search_kwargs(c, ky)
-                )
+            o = optruns.optimize_run(
+                group_label(i, c.kx, ky),
+                r,
+                c.seed + r,
+                log,
+                checkpoint=checkpoint_path(c, ky, r),
+                executor=evaluator,
+                **search_kwargs(c, ky),
             )
+            if o.result.stop_reason == "stopped":
+                raise KeyboardInterrupt(f"stopped in ky {ky:g}, run {r}: run the same command again to resume")
+            outcomes.append(o)
     return outcomes
 
 

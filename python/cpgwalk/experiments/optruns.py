@@ -20,6 +20,9 @@ from .common import CONFIG_JSON, FIGURE_PNG, PARAM_COLUMNS, SUMMARY_MD, TRIALS_C
 RUNS_CSV = "runs.csv"
 #: Name of the per-generation fitness history table.
 HISTORY_CSV = "history.csv"
+#: Folder of the optimization runs' checkpoints (``<group key>-r<run>.json``), kept so that a stopped
+#: experiment resumes.
+RUNS_DIR = "runs"
 #: Name of the convergence figure (best fitness per generation of every run).
 CONVERGENCE_PNG = "convergence.png"
 #: Seeds of the re-evaluation trials start here (+ the experiment seed), far from the optimizer's episode
@@ -39,13 +42,33 @@ class RunOutcome:
     wall_s: float
 
 
-def optimize_run(group: str, run: int, seed: int, log: Log | None = None, **kwargs: Any) -> RunOutcome:
-    """One :func:`cpgwalk.optimize` run with ``seed`` and ``kwargs``, timed; ``log`` gets a line when done."""
+def optimize_run(
+    group: str, run: int, seed: int, log: Log | None = None, *, checkpoint: Path | None = None, **kwargs: Any
+) -> RunOutcome:
+    """One :func:`cpgwalk.optimize` run with ``seed`` and ``kwargs``, timed; ``log`` gets a line when done.
+
+    With ``checkpoint`` the run writes it after every generation and resumes from it when it exists: a stopped
+    experiment run again continues where it stopped, and a finished run's checkpoint gives its result back at
+    the cost of its re-scoring only (the driver checks that the set-up is the same; the result equals that of
+    an uninterrupted run). The wall time then counts every session the search ran in. A run stopped by Ctrl-C
+    between generations returns with ``stop_reason == "stopped"``."""
     from ..optimize import optimize
 
     t0 = time.perf_counter()
-    result = optimize(seed=seed, **kwargs)
-    o = RunOutcome(group, run, seed, result, time.perf_counter() - t0)
+    if checkpoint is not None:
+        checkpoint.parent.mkdir(parents=True, exist_ok=True)
+        kwargs |= {"checkpoint": checkpoint, "resume": checkpoint if checkpoint.exists() else None}
+    last = [t0]
+
+    def progress(_record: Any) -> None:
+        last[0] = time.perf_counter()
+
+    result = optimize(seed=seed, progress=progress, **kwargs)
+    wall = time.perf_counter() - t0
+    if checkpoint is not None and len(result.history.wall_time_s):
+        # The history's wall times run on across sessions; the re-scoring and re-evaluation come after them.
+        wall = float(result.history.wall_time_s[-1]) + (time.perf_counter() - last[0])
+    o = RunOutcome(group, run, seed, result, wall)
     if log is not None:
         log(
             f"{group}, run {run} (seed {seed}): best fitness {result.fun:.1f} after {result.nfev} "

@@ -165,13 +165,20 @@ def _baselines_and_trials(
 
 
 def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
-    """Every optimization run, on the same evaluator."""
-    return [
-        optruns.optimize_run(
+    """Every optimization run, on the same evaluator, each checkpointed in ``runs/`` (run again after a stop,
+    the experiment resumes).
+
+    Raises:
+        KeyboardInterrupt: a run was stopped by Ctrl-C (its checkpoint and every finished run are kept).
+    """
+    outcomes = []
+    for r in range(c.runs):
+        o = optruns.optimize_run(
             OPTIMIZED,
             r,
             c.seed + r,
             log,
+            checkpoint=Path(c.out) / optruns.RUNS_DIR / f"r{r}.json",
             kx=c.kx,
             ky=c.ky,
             generations=c.generations,
@@ -186,8 +193,10 @@ def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.Ru
             executor=evaluator,
             **optruns.setup_kwargs(c.model, c.physics),
         )
-        for r in range(c.runs)
-    ]
+        if o.result.stop_reason == "stopped":
+            raise KeyboardInterrupt(f"stopped in run {r}: run the same command again to resume")
+        outcomes.append(o)
+    return outcomes
 
 
 def _baseline_fitness(c: Config, seed: int, gains: dict[str, tuple[float, float, float]]) -> dict[str, float]:
