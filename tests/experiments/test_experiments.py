@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import json
 import math
 import re
 from pathlib import Path
@@ -207,6 +208,8 @@ def test_fig5_optimizes_each_ky_and_summarizes_over_runs(tmp_path: Path) -> None
     want = (np.mean(means), T_TABLE[1] * np.std(means, ddof=1) / math.sqrt(2))
     assert got == pytest.approx(want, abs=0.6 * 10 ** -common.decimals(*want))
     assert [(v.claim.unit, v.difference.paired) for v in result.verdicts] == [("run", True)] * 3
+    record = json.loads((out / "provenance.json").read_text(encoding="utf-8"))
+    assert record["settings"]["runs"] == 2 and record["optimization_wall_s_all_sessions"] > 0
 
 
 def test_fig5_resumes_from_its_run_checkpoints_to_the_uninterrupted_result(tmp_path: Path) -> None:

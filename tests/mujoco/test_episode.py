@@ -285,8 +285,10 @@ def test_cli_runs_both_engines_and_writes_its_files(tmp_path: Path, capsys: pyte
     assert main(["sim2sim", "--trials", "2", "--max-time", "2", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "walk / as is (2 trials per engine" in text and "MuJoCo − rapier" in text
-    for name in ("trials.csv", "figure.png", "summary.md", "sim2sim.json"):
+    for name in ("trials.csv", "figure.png", "summary.md", "sim2sim.json", "provenance.json"):
         assert (out / name).stat().st_size > 0, name
+    record = json.loads((out / "provenance.json").read_text())
+    assert record["command"].startswith("cpgwalk sim2sim --trials 2") and record["settings"]["args"]["trials"] == 2
     rows = (out / "trials.csv").read_text().splitlines()
     assert len(rows) == 1 + 4 and rows[1].startswith("rapier,walk,as is,0,0,")
     assert sum(r.startswith("mujoco,") for r in rows) == 2

@@ -95,7 +95,8 @@ def test_the_transfer_experiment_at_a_tiny_size(tmp_path: Path) -> None:
     for g in gaits:
         assert g["mujoco_trials"] == g["rapier_trials"] == 2
         assert g["speed_ratio"] == pytest.approx(g["mujoco_speed"] / g["rapier_speed"])
-    for f in ("README.md", "gaits.csv", "trials.csv", "transfer.json", "s2-rapier.json", "s2-mujoco.json"):
+    files = ("README.md", "gaits.csv", "trials.csv", "transfer.json", "provenance.json", "s2-rapier.json")
+    for f in (*files, "s2-mujoco.json"):
         assert (tmp_path / f).is_file(), f
     text = (tmp_path / "README.md").read_text()
     assert "| 2 | rapier |" in text and "| 2 | mujoco |" in text

@@ -42,6 +42,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (argument errors raise SystemExit with status 2)."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    from ..provenance import set_command
+
+    set_command(sys.argv[1:] if argv is None else list(argv))
     try:
         return int(args.handler(args) or 0)
     except (CpgwalkError, OSError) as exc:

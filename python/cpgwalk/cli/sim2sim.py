@@ -7,6 +7,7 @@ import dataclasses
 import os
 import shlex
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -117,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
 
     settings = settings_of(options, steps=args.steps, max_time=args.max_time)  # refuses before the run
     _common.prepare_out(args.out, (TRIALS_CSV, RESULT_JSON, SUMMARY_MD), force=args.force)
+    started = time.time()
     log = (lambda line: None) if args.json else (lambda line: print(line, file=sys.stderr))
     comp = rep.run(
         conditions,
@@ -147,6 +149,11 @@ def run(args: argparse.Namespace) -> int:
     }
     (args.out / RESULT_JSON).write_text(_common.dumps(result) + "\n", encoding="utf-8")
     (args.out / SUMMARY_MD).write_text(_summary(title, command, comp, conditions, verdicts, settings), encoding="utf-8")
+    from ..provenance import write as write_provenance
+
+    given = {k: v for k, v in vars(args).items() if not callable(v)}
+    record = {"args": given, "settings": dataclasses.asdict(settings)}
+    write_provenance(args.out, record, started=started, model=args.model)
     if args.json:
         print(_common.dumps(result))
         return 0

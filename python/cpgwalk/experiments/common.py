@@ -308,10 +308,15 @@ def select(rows: Iterable[Mapping[str, str]], **where: str) -> list[Mapping[str,
     return [r for r in rows if all(r[k] == v for k, v in where.items())]
 
 
-def write_config(path: Path, config: Any) -> Path:
-    """Writes a config dataclass as JSON (paths and tuples as strings and lists)."""
+def write_config(path: Path, config: Any, *, started: float, extra: Mapping[str, Any] = ()) -> Path:
+    """Writes a config dataclass as JSON (paths and tuples as strings and lists), and beside it the folder's
+    ``provenance.json`` (:mod:`cpgwalk.provenance`: the code, model, defaults, command, wall time since
+    ``started``, a ``time.time()``, and machine; ``extra`` entries added to it)."""
+    from .. import provenance
+
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(dataclasses.asdict(config), indent=2, default=str) + "\n", encoding="utf-8")
+    provenance.write(path.parent, config, started=started, model=getattr(config, "model", None), extra=extra)
     return path
 
 

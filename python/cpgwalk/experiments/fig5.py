@@ -14,6 +14,7 @@ after each generation: the same command after a stop (Ctrl-C, a lost machine) re
 from __future__ import annotations
 
 import itertools
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -150,6 +151,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
 
     ``executor``: where the optimizations' episodes run (see :mod:`cpgwalk.parallel`; one Ray evaluator
     serves every run); the results do not depend on it."""
+    started = time.time()
     c = config or Config()
     check_count("runs", c.runs, 2)
     check_count("trials", c.trials, 2)
@@ -180,7 +182,8 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         ],
     )
     write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
-    write_config(out / CONFIG_JSON, c)
+    searched = sum(o.wall_s for o in outcomes)
+    write_config(out / CONFIG_JSON, c, started=started, extra={"optimization_wall_s_all_sessions": searched})
     return report_from_csv(out)
 
 

@@ -7,6 +7,7 @@ error, summed over control ticks (m, the quantity of eq. 15) and per tick (m).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -108,6 +109,7 @@ def conditions(spec: OnOffSpec, gaits: tuple[str, ...]) -> list[Condition]:
 def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executor: Any = None) -> Result:
     """Simulates every trial, writes the CSV and config, then the figure and summary from the CSV; ``log``
     receives progress lines."""
+    started = time.time()
     rows = run_trials(
         spec.name,
         conditions(spec, config.gaits),
@@ -125,7 +127,7 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executo
     )
     out = Path(config.out)
     write_csv(out / TRIALS_CSV, rows)
-    write_config(out / CONFIG_JSON, config)
+    write_config(out / CONFIG_JSON, config, started=started)
     return report_from_csv(spec, out)
 
 

@@ -47,6 +47,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import provenance
 from ..exceptions import InvalidParameterError, _describe
 from ..optimize import DEFAULT_NAMES, RESCORE_PHYSICS, SEARCH_PHYSICS, optimize, walking_objective
 from ..optimizers import NAMES
@@ -295,6 +296,7 @@ def run(
     Raises:
         InvalidParameterError: an invalid config, or ``out`` holding a study of another configuration.
     """
+    started = time.time()
     c = config or Config()
     check(c)
     out = Path(c.out)
@@ -325,7 +327,10 @@ def run(
                 )
     if skipped and log is not None:
         log(f"skipped {len(skipped)} runs finished before")
-    return StudyResult(out, finished, skipped, False, report(out))
+    study = report(out)
+    # Runs finished in earlier sessions keep the commit they ran at in their record.json ("code").
+    provenance.write(out, c, started=started, extra={"runs_finished_now": finished, "runs_from_before": skipped})
+    return StudyResult(out, finished, skipped, False, study)
 
 
 def _run_one(
@@ -367,6 +372,7 @@ def _run_one(
         "episodes_per_candidate": c.episodes_per_candidate,
         "target": target,
         "wall_s": wall,
+        "code": provenance.code_state(),
         "history": {k: np.asarray(getattr(h, k)).tolist() for k in ("best", "mean", "worst", "nfev")},
     }
     (folder / RECORD_JSON).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")

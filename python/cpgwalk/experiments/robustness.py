@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -151,6 +152,7 @@ def _check(config: Config) -> None:
 def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
     """Simulates every trial (one batch per axis and level), writes the CSV and config, then the curves, figure
     and summary from the CSV; ``executor``: where the trials run (:mod:`cpgwalk.parallel`)."""
+    started = time.time()
     c = config or Config()
     _check(c)
     conds = conditions(c.gaits)
@@ -189,7 +191,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
                 log(f"{NAME}: {axis} {level:g} {AXES[axis][2]}: {falls} of {len(batch)} episodes fell")
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
-    write_config(out / CONFIG_JSON, c)
+    write_config(out / CONFIG_JSON, c, started=started)
     return report(out)
 
 

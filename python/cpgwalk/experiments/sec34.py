@@ -9,6 +9,7 @@ preset's unoptimized gains (those of the walk gait).
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -114,6 +115,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
 
     ``executor``: where the optimizations' episodes run (:mod:`cpgwalk.parallel`); the results do not
     depend on it."""
+    started = time.time()
     c = config or Config()
     check_count("runs", c.runs, 1)
     check_count("trials", c.trials, 2)
@@ -130,7 +132,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         ],
     )
     write_csv(out / optruns.HISTORY_CSV, [h for o in outcomes for h in optruns.history_rows(o)])
-    write_config(out / CONFIG_JSON, c)
+    write_config(out / CONFIG_JSON, c, started=started)
     return report_from_csv(out)
 
 

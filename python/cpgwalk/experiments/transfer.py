@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import provenance
 from ..exceptions import InvalidParameterError
 from ..optimize import optimize
 from ..sim import EpisodeOptions
@@ -91,7 +92,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         raise InvalidParameterError(f"invalid parameter `modes` = {c.modes!r}: a non-empty subset of {MODES}")
     out = Path(c.out)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
+    started, t0 = time.time(), time.perf_counter()
     gaits, trials, tables = [], [], {}
     options = EpisodeOptions(perturbations="trials")
     for seed in c.seeds:
@@ -123,6 +124,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     record = {"config": _jsonable(asdict(c)), "wall_s": wall, "gaits": gaits}
     (out / "transfer.json").write_text(json.dumps(record, indent=2, default=str) + "\n")
     (out / "README.md").write_text(report(c, gaits, tables, wall))
+    provenance.write(out, c, started=started, model=c.search.model)
     return record
 
 
