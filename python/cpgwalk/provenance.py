@@ -52,10 +52,14 @@ def _git(*args: str) -> str | None:
 
 
 def code_state() -> dict[str, Any]:
-    """The cpgwalk version, and the git commit of the source tree with a dirty flag (tracked files changed);
+    """The cpgwalk version, and the git commit of the source tree with a dirty flag (tracked files changed,
+    outside ``docs/results``);
     ``None`` for both outside a git checkout (an installed wheel)."""
     commit = _git("rev-parse", "HEAD")
-    status = _git("status", "--porcelain", "--untracked-files=no") if commit else None
+    # Results being written into docs/results are not code: only changes elsewhere make the code dirty.
+    status = (
+        _git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)docs/results") if commit else None
+    )
     return {
         "version": _core.__version__,
         "commit": commit.strip() if commit else None,
