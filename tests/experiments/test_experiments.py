@@ -210,6 +210,12 @@ def test_fig5_optimizes_each_ky_and_summarizes_over_runs(tmp_path: Path) -> None
     assert [(v.claim.unit, v.difference.paired) for v in result.verdicts] == [("run", True)] * 3
     record = json.loads((out / "provenance.json").read_text(encoding="utf-8"))
     assert record["settings"]["runs"] == 2 and record["optimization_wall_s_all_sessions"] > 0
+    # the paper's two points, paired by seed, read off the sweep; the convergence over search episodes
+    paper = result.summary.split("## The paper's two points")[1].split("##")[0]
+    assert "| speed (m/s) | 2 |" in paper and "| slower |" in paper
+    convergence = result.summary.split("## Convergence")[1].split("##")[0]
+    assert convergence.count("| A: kx 500, ky 100 | 2 |") == 1 and "runs improved < 1 %" in convergence
+    assert "Wall time here:" in result.summary
 
 
 def test_fig5_resumes_from_its_run_checkpoints_to_the_uninterrupted_result(tmp_path: Path) -> None:

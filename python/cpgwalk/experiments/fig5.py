@@ -1,6 +1,6 @@
 """Fig. 5: optimizations with kx 500 and ky 100 vs 200, and the velocity and lateral error of their results.
 
-Each ky gets R QEA runs (seeds S, S + 1, ...; the same seeds for every ky, so run r of each starts
+Each ky gets R optimization runs (the QEA, or ``optimizer``; seeds S, S + 1, ...; the same seeds for every ky, so run r of each starts
 from the same random population), searching around the walk gait with a robust fitness: each candidate is
 scored on K perturbed episodes (the ``trials`` perturbation set by default), fresh every generation and
 shared by its candidates (common random numbers). Each run's best gait is then re-evaluated on fresh
@@ -14,6 +14,7 @@ after each generation: the same command after a stop (Ctrl-C, a lost machine) re
 from __future__ import annotations
 
 import itertools
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -329,8 +330,8 @@ def report_from_csv(out: Path) -> Result:
         "whiskers: 95 % t interval over runs; dots: runs"
     )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, TITLE, caption)
-    convergence = optruns.convergence_figure(
-        out / optruns.CONVERGENCE_PNG, history, f"{TITLE}: {_optimizer_text(runs[0])} convergence"
+    convergence = convergence_figure(
+        out / optruns.CONVERGENCE_PNG, runs, history, f"{TITLE}: {_optimizer_text(runs[0])} convergence"
     )
     fitness = {g: mean_ci(column(select(runs, group=g), "fitness")) for g in groups}
     ky_table = render.markdown_table(
@@ -377,6 +378,27 @@ def report_from_csv(out: Path) -> Result:
         tables=[
             ("Results per ky (mean ± 95 % CI over runs)", ky_table),
             ("Results per run (mean ± 95 % CI over its trials)", run_table),
+            *(
+                [
+                    (
+                        "The paper's two points: ky 200 against ky 100, paired by run seed (95 % t intervals of the "
+                        "paired differences)",
+                        render.markdown_table(
+                            ["quantity", "pairs", "ky 100", "ky 200", "ky 200 - ky 100", "the paper", "here"],
+                            paper_point_rows(rows, runs),
+                        ),
+                    )
+                ]
+                if _has_paper_points(runs)
+                else []
+            ),
+            (
+                "Convergence: the best search fitness so far against search episodes, median [IQR] over runs",
+                render.markdown_table(
+                    ["optimization", "runs", *(f"at {q:.0%} of the episodes" for q in CONVERGENCE_AT), "last half"],
+                    convergence_rows(runs, history),
+                ),
+            ),
             (
                 "The trade-off over ky (speed and lateral error: mean ± 95 % CI over runs; falls over distinct gaits)",
                 render.markdown_table(
@@ -394,6 +416,7 @@ def report_from_csv(out: Path) -> Result:
         ],
         verdicts=verdicts,
         notes=[
+            *wall_notes(out),
             *fall_notes(rows, groups),
             distinct_fall_note(rows, runs, names),
             *same_gait_notes(runs, names),
@@ -511,6 +534,135 @@ def front_figure(path: Path, rows: list[dict[str, str]], runs: list[dict[str, st
     ax.set_title(f"{TITLE}: the speed / lateral-error trade-off over ky", fontsize=9)
     fig.savefig(path, dpi=120)
     return path
+
+
+#: The fractions of a run's search episodes at which the convergence table reads the best fitness so far.
+CONVERGENCE_AT = (0.25, 0.5, 0.75, 1.0)
+#: The paper's two weights (its A and B).
+PAPER_KYS = (100.0, 200.0)
+
+
+def _episodes_and_best(runs: list[dict[str, str]], history: list[dict[str, str]], group: str, run: str) -> tuple:
+    """A run's search episodes after each generation (candidates x K) and the best fitness so far there."""
+    k = int(float(_run(runs, {"group": group, "condition": f"run {run}"})["episodes_per_candidate"]))
+    h = select(history, group=group, run=run)
+    return column(h, "nfev") * k, np.minimum.accumulate(column(h, "best"))
+
+
+def _best_at(episodes: np.ndarray, best: np.ndarray, at: float) -> float:
+    return float(best[episodes <= at][-1]) if np.any(episodes <= at) else math.nan
+
+
+def convergence_rows(runs: list[dict[str, str]], history: list[dict[str, str]]) -> list[list[str]]:
+    """Per ky: the median [IQR] over runs of the best search fitness so far at each fraction
+    :data:`CONVERGENCE_AT` of the run's episodes, and how many runs improved it by less than 1 % over the last
+    half of their episodes (a search that has levelled off; the search fitness is noisy, K perturbed episodes
+    on fresh seeds each generation, so the best so far also drifts down by luck)."""
+    table = []
+    for g in unique(runs, "group"):
+        ids = unique(select(runs, group=g), "run")
+        at = np.full((len(ids), len(CONVERGENCE_AT)), math.nan)
+        flat = 0
+        for i, r in enumerate(ids):
+            episodes, best = _episodes_and_best(runs, history, g, r)
+            at[i] = [_best_at(episodes, best, q * episodes[-1]) for q in CONVERGENCE_AT]
+            half = _best_at(episodes, best, 0.5 * episodes[-1])
+            flat += bool(best[-1] >= 0.99 * half)
+        cells = []
+        for col in at.T:
+            if np.isnan(col).all():  # before the first generation ended
+                cells.append("-")
+                continue
+            q1, med, q3 = np.nanpercentile(col, [25, 50, 75])
+            cells.append(f"{med:.0f} [{q1:.0f}, {q3:.0f}]")
+        table.append([g, str(len(ids)), *cells, f"{flat}/{len(ids)} runs improved < 1 %"])
+    return table
+
+
+def convergence_figure(path: Path, runs: list[dict[str, str]], history: list[dict[str, str]], title: str) -> Path:
+    """The best search fitness so far against search episodes: every run thin, each ky's median thick."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.5, 4.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    for gi, g in enumerate(unique(runs, "group")):
+        colour = render.COLOURS[gi % len(render.COLOURS)]
+        curves = [_episodes_and_best(runs, history, g, r) for r in unique(select(runs, group=g), "run")]
+        for episodes, best in curves:
+            ax.plot(episodes, best, color=colour, lw=0.6, alpha=0.35)
+        grid = curves[0][0]
+        if all(len(e) == len(grid) and np.array_equal(e, grid) for e, _ in curves):
+            ax.plot(grid, np.median([b for _, b in curves], axis=0), color=colour, lw=2, label=f"{g} (median)")
+    ax.set_yscale("log")
+    ax.set_xlabel("search episodes (candidates x K)")
+    ax.set_ylabel("best search fitness so far, eq. (15) (lower is better)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def _has_paper_points(runs: list[dict[str, str]]) -> bool:
+    kys = {float(k) for k in unique(runs, "ky")}
+    return all(k in kys for k in PAPER_KYS)
+
+
+def _group_of(runs: list[dict[str, str]], ky: float) -> str:
+    return next(r["group"] for r in runs if float(r["ky"]) == ky)
+
+
+def paper_point_rows(rows: list[dict[str, str]], runs: list[dict[str, str]]) -> list[list[str]]:
+    """ky 200 against ky 100 (the paper's B against A): per quantity, the run means of each (mean ± 95 % t
+    interval over runs), their paired difference over runs of equal seed with its 95 % t interval, the paper's
+    direction and whether the interval shows it here."""
+    from .stats import paired_difference
+
+    lo_g, hi_g = (_group_of(runs, k) for k in PAPER_KYS)
+    expected = {"mean_speed": "slower", "perr_sum": "smaller", "perr_mean_m": "smaller"}
+    out = []
+    for metric, heading in (*TABLE[:3], ("fell", "fall rate")):
+        a, b = _run_means(select(rows, group=lo_g), metric), _run_means(select(rows, group=hi_g), metric)
+        d = paired_difference(b, a)
+        if metric in expected:
+            want = expected[metric]
+            # Every expected direction is a negative difference (slower, smaller).
+            seen = "as the paper" if d.hi < 0.0 else "reversed" if d.lo > 0.0 else "not resolved"
+            if d.lo == d.hi == 0.0:
+                seen = "no difference"
+        else:
+            want, seen = "-", "-"
+        out.append([heading, str(d.a.n), fmt_ci(mean_ci(a)), fmt_ci(mean_ci(b)), fmt_ci(_diff_ci(d)), want, seen])
+    return out
+
+
+def _diff_ci(d: Any) -> Any:
+    from .stats import MeanCI
+
+    return MeanCI(d.a.n, d.diff, math.nan, d.lo, d.hi)
+
+
+def wall_notes(out: Path) -> list[str]:
+    """The wall time of the run that wrote ``out`` (its ``provenance.json``) and the command for a cluster."""
+    from .. import provenance
+
+    rec = provenance.read(out)
+    if rec is None:
+        return []
+    searched = rec.get("optimization_wall_s_all_sessions")
+    machine = rec["machine"]
+    text = (
+        f"Wall time here: {rec['wall_s'] / 60:.0f} min for the last session ({rec['started_utc']} to "
+        f"{rec['finished_utc']}) on {machine['cores']} cores ({machine['cpu']})"
+    )
+    if searched is not None:
+        text += f"; the optimizations took {float(searched) / 60:.0f} min over every session they ran in"
+    return [
+        text + ". On a Ray cluster the same command with `--ray ADDRESS` (or `RAY_ADDRESS` set) runs the episodes "
+        "on its workers with the same result; a stopped sweep resumes from `runs/`."
+    ]
 
 
 #: The fall rate the optimized gaits should stay under in the perturbed re-evaluations.
