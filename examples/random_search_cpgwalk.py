@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import sys
 import time
 from pathlib import Path
 
@@ -27,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 import cpgwalk.envs
+from cpgwalk import provenance
 
 gym.register_envs(cpgwalk.envs)  # importing cpgwalk.envs registers cpgwalk/CPGWalk-v0
 
@@ -106,6 +108,7 @@ def main() -> None:
         return
     m = np.zeros((8, 51))
     args.out.mkdir(parents=True, exist_ok=True)
+    started = time.time()
     rows = []
     baseline = float(evaluate(np.zeros((1, 8, 51)), test_seeds, scale, env_kwargs)[0])
     print(f"open-loop walk preset (zero action): return {baseline:.2f} on test seeds {test_seeds}")
@@ -148,6 +151,8 @@ def main() -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(args.out / "reward_curve.png", dpi=120)
+    provenance.set_command(sys.argv[1:], program=("python", "examples/random_search_cpgwalk.py"))
+    provenance.write(args.out, {k: str(v) for k, v in vars(args).items()}, started=started)
     print(f"wrote {args.out / 'reward_curve.png'}, {args.out / 'history.csv'}, {args.out / 'policy.npy'}")
 
 

@@ -34,10 +34,11 @@ ARCHIVED_MD = "ARCHIVED.md"
 _command: list[str] | None = None
 
 
-def set_command(argv: Sequence[str]) -> None:
-    """Records the command line the results are being made by (the CLI calls it with its arguments)."""
+def set_command(argv: Sequence[str], program: Sequence[str] = ("cpgwalk",)) -> None:
+    """Records the command line the results are being made by: ``program`` and its arguments ``argv`` (the CLI
+    calls it with its arguments; a script with ``("python", script)``)."""
     global _command
-    _command = ["cpgwalk", *argv]
+    _command = [*program, *argv]
 
 
 def _git(*args: str) -> str | None:

@@ -1,14 +1,14 @@
 """Fig. 5: optimizations with kx 500 and ky 100 vs 200, and the velocity and lateral error of their results.
 
-Each ky gets R optimization runs (the QEA, or ``optimizer``; seeds S, S + 1, ...; the same seeds for every ky, so run r of each starts
-from the same random population), searching around the walk gait with a robust fitness: each candidate is
-scored on K perturbed episodes (the ``trials`` perturbation set by default), fresh every generation and
-shared by its candidates (common random numbers). Each run's best gait is then re-evaluated on fresh
-perturbed episodes (seeds from 10000 + S). The unit of the comparison is the run: a ky's velocity is the
-mean over its runs of each run's mean over its trials, and the claims are judged on the differences between
-runs of equal seed. The default size (20 runs per ky, 10 trials) takes about 70 min on 2 cores; the
-episodes can run on Ray (``--ray [ADDRESS]``) with the same result. Every run is checkpointed in ``runs/``
-after each generation: the same command after a stop (Ctrl-C, a lost machine) resumes the sweep.
+Each ky gets R optimization runs (the QEA, or ``optimizer``; seeds S, S + 1, ...; the same seeds for every ky,
+so run r of each starts from the same random population), searching around the walk gait with a robust
+fitness: each candidate is scored on K perturbed episodes (the ``trials`` perturbation set by default), fresh
+every generation and shared by its candidates (common random numbers). Each run's best gait is then
+re-evaluated on fresh perturbed episodes (seeds from 10000 + S). The unit of the comparison is the run: a ky's
+velocity is the mean over its runs of each run's mean over its trials, and the claims are judged on the
+differences between runs of equal seed. The default size (20 runs per ky, 10 trials) takes about 70 min on 2
+cores; the episodes can run on Ray (``--ray [ADDRESS]``) with the same result. Every run is checkpointed in
+``runs/`` after each generation: the same command after a stop (Ctrl-C, a lost machine) resumes the sweep.
 """
 
 from __future__ import annotations
