@@ -154,6 +154,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         q.set_defaults(handler=run)
     _add_optimizers(names)
     _add_transfer(names)
+    _add_all(names)
     return p
 
 
@@ -211,6 +212,34 @@ def _add_transfer(names: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     _common.add_ray(q)
     _common.add_out(q, "experiment-transfer", what="folder of the comparison")
     q.set_defaults(handler=run_transfer)
+
+
+def _add_all(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``experiment all``: every committed results folder regenerated (:mod:`cpgwalk.experiments.regenerate`)."""
+    from ..experiments import regenerate
+
+    q = names.add_parser(
+        "all",
+        help="regenerate every results folder of docs/results (prints the plan and its expected wall time first)",
+        description=(regenerate.__doc__ or "").replace("``", ""),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    q.add_argument("--out", type=Path, default=Path("docs/results"), help="the results folder (default: docs/results)")
+    q.add_argument("--dry-run", action="store_true", help="print the plan and its expected wall time, run nothing")
+    _common.add_ray(q)
+    q.set_defaults(handler=run_all)
+
+
+def run_all(args: argparse.Namespace) -> int:
+    """Run ``cpgwalk experiment all`` with parsed arguments; returns the exit status."""
+    from ..experiments import regenerate
+
+    if args.dry_run:
+        print(regenerate.plan_text(regenerate.PLAN, args.out))
+        return 0
+    done = regenerate.run(args.out, ray=args.ray, log=_log)
+    print(f"cpgwalk experiment all: regenerated {len(done)} folders: {', '.join(done) or 'none (all current)'}")
+    return 0
 
 
 def run_transfer(args: argparse.Namespace) -> int:
