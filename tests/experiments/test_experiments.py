@@ -88,8 +88,10 @@ def test_paired_claim_identical_runs_is_no_difference() -> None:
 @pytest.mark.parametrize(
     ("high", "low", "outcome"),
     [
-        ([5.0, 5.2, 5.1], [1.0, 1.1, 0.9], "holds"),
-        ([1.0, 1.1, 0.9], [5.0, 5.2, 5.1], "reversed"),
+        ([5.0, 5.2, 5.1, 4.9, 5.3], [1.0, 1.1, 0.9, 1.2, 0.8], "holds"),
+        ([1.0, 1.1, 0.9, 1.2, 0.8], [5.0, 5.2, 5.1, 4.9, 5.3], "reversed"),
+        # 3 against 3 cannot reach p < 0.05 in a permutation test (the smallest p is 2 / C(6, 3) = 0.1)
+        ([5.0, 5.2, 5.1], [1.0, 1.1, 0.9], "not resolved"),
         ([1.0, 3.0, 2.0], [2.0, 1.0, 3.0], "not resolved"),
         ([15.0, 15.0], [15.0, 15.0], "no difference"),
     ],

@@ -23,7 +23,20 @@ import numpy as np
 from .. import _core
 from ..exceptions import CpgwalkError, FileError, InvalidParameterError, _describe
 from ..sim import END_FALL, PERTURBATIONS, PRESETS, EpisodeOptions, WalkParams, _params, walk_many
-from .stats import LEVEL, Difference, MeanCI, mean_ci, paired_difference, welch_difference
+from .stats import (
+    LEVEL,
+    Difference,
+    MeanCI,
+    bootstrap_ci,
+    bootstrap_difference,
+    effect_size,
+    holm,
+    mean_ci,
+    paired_difference,
+    permutation_p,
+    welch_difference,
+    wilson_ci,
+)
 
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
 Log = Callable[[str], None]
@@ -344,13 +357,27 @@ class Claim:
     paired: bool = False
 
 
+#: Metrics bounded or capped by construction (a fall is 0 or 1, steps are capped at the episode's target): their
+#: intervals are Wilson's (a share of trials) or percentile-bootstrap ones, which stay in the valid range.
+BOUNDED_METRICS = frozenset({"total_steps", "steps", "fell"})
+#: Family-wise error rate of the verdicts of one summary (Holm's correction over its claims).
+ALPHA = 1.0 - LEVEL
+
+
 @dataclass(frozen=True)
 class Verdict:
-    """A claim judged on the measured samples: the Welch interval of mean(high) - mean(low)."""
+    """A claim judged on the measured samples: the difference mean(high) - mean(low) with its 95 % interval (t,
+    or bootstrap for a bounded metric; paired where the claim's units are pairs), the two-sided permutation p
+    value, its Holm adjustment over the claims judged together, and the standardized effect size (d_z paired,
+    Hedges' g otherwise). The outcome is read off the adjusted p and the sign of the difference."""
 
     claim: Claim
     difference: Difference
     outcome: Outcome
+    p: float = math.nan
+    p_adjusted: float = math.nan
+    effect: float = math.nan
+    family: int = 1
 
     def sentence(self) -> str:
         """The claim, the verdict in bold and the numbers, as one markdown sentence."""
@@ -362,13 +389,36 @@ class Verdict:
             "no difference": "**does not hold here: no difference at all**",
             "not measurable": "**cannot be judged** (fewer than two samples per condition)",
         }[self.outcome]
+        if self.outcome == "not resolved":
+            what = f"**is not resolved here** (Holm-adjusted {_p_is(self.p_adjusted)})"
         unit = f"{c.unit}s" if c.unit else "trials"
-        kind = f"paired over the {d.a.n} {unit}" if d.paired else "Welch"
+        method = "bootstrap" if d.method == "bootstrap" else ("t" if d.paired else "Welch")
+        kind = f"{method}, paired over the {d.a.n} {unit}" if d.paired else method
+        family = f" over the {self.family} claims of this summary" if self.family > 1 else ""
         return (
             f"{c.text}: {what}. {c.metric_label}: {_label(c.high)} {fmt_ci(d.a)} vs {_label(c.low)} "
-            f"{fmt_ci(d.b)} (means ± 95 % CI over n = {d.a.n} and {d.b.n} {unit}); difference "
-            f"{fmt_num(d.diff)}, 95 % interval ({kind}) [{fmt_num(d.lo)}, {fmt_num(d.hi)}]."
+            f"{fmt_ci(d.b)} (over n = {d.a.n} and {d.b.n} {unit}); difference "
+            f"{fmt_num(d.diff)}, 95 % interval ({kind}) [{fmt_num(d.lo)}, {fmt_num(d.hi)}]; effect size "
+            f"{'d_z' if d.paired else 'g'} = {fmt_effect(self.effect)}; permutation {_p_is(self.p)}, "
+            f"Holm-adjusted {_p_is(self.p_adjusted)}{family}."
         )
+
+
+def fmt_p(p: float) -> str:
+    """A p value with 2 significant digits (``< 0.0001`` below it, ``n/a`` for NaN)."""
+    if math.isnan(p):
+        return "n/a"
+    return "< 0.0001" if p < 1e-4 else f"{p:.2g}"
+
+
+def _p_is(p: float) -> str:
+    text = fmt_p(p)
+    return f"p {text}" if text.startswith("<") else f"p = {text}"
+
+
+def fmt_effect(e: float) -> str:
+    """An effect size with 2 decimals (``n/a`` for NaN)."""
+    return "n/a" if math.isnan(e) else f"{e:.2f}"
 
 
 def _label(where: Mapping[str, str]) -> str:
@@ -385,9 +435,10 @@ def samples(rows: Sequence[Mapping[str, str]], metric: str, where: Mapping[str, 
 
 
 def judge(rows: Sequence[Mapping[str, str]], claim: Claim, level: float = LEVEL) -> Verdict:
-    """The verdict on ``claim``: holds if the whole interval of mean(high) - mean(low) is above zero,
-    reversed if below, not resolved if it contains zero, no difference if both samples are one constant (or,
-    paired, every difference is zero)."""
+    """The verdict on ``claim`` alone (a family of one; :func:`judge_all` judges a summary's claims together):
+    holds if the two-sided permutation p of mean(high) - mean(low) is below 5 % and the difference is positive,
+    reversed if it is below 5 % and negative, not resolved otherwise; no difference if both samples are one
+    constant (or, paired, every difference is zero)."""
     hi = samples(rows, claim.metric, claim.high, claim.unit)
     lo = samples(rows, claim.metric, claim.low, claim.unit)
     if claim.paired:
@@ -397,21 +448,41 @@ def judge(rows: Sequence[Mapping[str, str]], claim: Claim, level: float = LEVEL)
         units_lo = sorted(unique(select(rows, **claim.low), claim.unit))
         if units_hi != units_lo:
             raise ValueError(f"claim {claim.text!r}: unpaired {claim.unit}s {units_hi} vs {units_lo}")
+    bounded = claim.metric in BOUNDED_METRICS
+    if bounded:
+        d = bootstrap_difference(hi, lo, paired=claim.paired, level=level)
+    elif claim.paired:
         d = paired_difference(hi, lo, level)
     else:
         d = welch_difference(hi, lo, level)
+    p = permutation_p(hi, lo, paired=claim.paired)
+    return _decide(Verdict(claim, d, "not resolved", p, p, effect_size(hi, lo, paired=claim.paired)))
+
+
+def _decide(v: Verdict) -> Verdict:
+    """The outcome of ``v`` from its adjusted p value and the sign of its difference."""
+    d = v.difference
     outcome: Outcome
-    if math.isnan(d.lo):
+    if math.isnan(d.lo) or math.isnan(v.p_adjusted):
         outcome = "not measurable"
     elif d.df == 0 and d.diff == 0.0:
         outcome = "no difference"
-    elif d.lo > 0.0:
-        outcome = "holds"
-    elif d.hi < 0.0:
-        outcome = "reversed"
+    elif v.p_adjusted < ALPHA:
+        outcome = "holds" if d.diff > 0.0 else "reversed"
     else:
         outcome = "not resolved"
-    return Verdict(claim, d, outcome)
+    return dataclasses.replace(v, outcome=outcome)
+
+
+def judge_all(rows: Sequence[Mapping[str, str]], claims: Sequence[Claim], level: float = LEVEL) -> list[Verdict]:
+    """Every claim judged (:func:`judge`), with Holm's correction of the p values over all of them: the family
+    of claims one summary states, so that its verdicts together keep a 5 % family-wise error."""
+    verdicts = [judge(rows, c, level) for c in claims]
+    adjusted = holm([v.p for v in verdicts])
+    return [
+        _decide(dataclasses.replace(v, p_adjusted=a, family=len(verdicts)))
+        for v, a in zip(verdicts, adjusted, strict=True)
+    ]
 
 
 def end_reasons(rows: Sequence[Mapping[str, str]]) -> str:
@@ -488,26 +559,41 @@ def fmt_num(x: float) -> str:
 
 
 def fmt_ci(ci: MeanCI) -> str:
-    """``mean ± half-width`` with the same :func:`decimals` (``± n/a`` for fewer than two samples)."""
+    """``mean ± half-width`` of a t interval, ``mean [lo, hi]`` of a Wilson or bootstrap one, with the same
+    :func:`decimals` (``± n/a`` for fewer than two samples)."""
     if ci.n == 0:
         return "n/a"
-    if ci.n < 2:
+    if ci.n < 2 and ci.method == "t":
         return f"{fmt_num(ci.mean)} ± n/a"
+    if ci.method != "t":
+        if math.isnan(ci.lo):
+            return f"{fmt_num(ci.mean)} [n/a]"
+        d = decimals(ci.mean, ci.hi - ci.lo)
+        return f"{ci.mean:.{d}f} [{ci.lo:.{d}f}, {ci.hi:.{d}f}]"
     d = decimals(ci.mean, ci.half_width)
     return f"{ci.mean:.{d}f} ± {ci.half_width:.{d}f}"
+
+
+def interval_of(values: Sequence[float] | np.ndarray, metric: str, *, per_unit: bool = False) -> MeanCI:
+    """The mean of ``values`` with the interval its metric takes: Wilson for the share of trials that fell,
+    percentile bootstrap for the other bounded metrics (and for fall rates averaged per unit), t otherwise."""
+    if metric in BOUNDED_METRICS:
+        return wilson_ci(values) if metric == "fell" and not per_unit else bootstrap_ci(values)
+    return mean_ci(values)
 
 
 def group_stats(
     rows: Sequence[Mapping[str, str]], keys: Sequence[str], metrics: Sequence[str], unit: str | None = None
 ) -> list[tuple[dict[str, str], int, dict[str, MeanCI]]]:
     """For each distinct combination of ``keys`` (first-seen order): the filter, the trial count, and the
-    mean and 95 % CI of each metric (over ``unit`` means if given)."""
+    mean and 95 % interval of each metric (:func:`interval_of`; over ``unit`` means if given)."""
     combos = list(dict.fromkeys(tuple(r[k] for k in keys) for r in rows))
     out = []
     for combo in combos:
         where = dict(zip(keys, combo, strict=True))
         n = len(select(rows, **where))
-        out.append((where, n, {m: mean_ci(samples(rows, m, where, unit)) for m in metrics}))
+        cis = {m: interval_of(samples(rows, m, where, unit), m, per_unit=unit is not None) for m in metrics}
+        out.append((where, n, cis))
     return out
 
 

@@ -42,7 +42,7 @@ from .common import (
     flag_if,
     fmt_ci,
     group_stats,
-    judge,
+    judge_all,
     read_csv,
     run_trials,
     select,
@@ -313,7 +313,7 @@ def report_from_csv(out: Path) -> Result:
     groups = unique(rows, "group")
     per_ky = group_stats(rows, ("group",), metrics, unit="run")
     per_run = group_stats(rows, ("group", "condition"), metrics)
-    verdicts = [judge(rows, cl) for cl in claims(groups)]
+    verdicts = judge_all(rows, claims(groups))
     n_runs = len(unique(select(rows, group=groups[0]), "run"))
     trials = len(select(rows, group=groups[0], condition=rows[0]["condition"]))
     bars = [
@@ -327,7 +327,7 @@ def report_from_csv(out: Path) -> Result:
     ]
     caption = (
         f"bars: mean over {n_runs} optimization runs of each best gait's mean over {trials} fresh trials; "
-        "whiskers: 95 % t interval over runs; dots: runs"
+        "whiskers: 95 % intervals over runs (t; bootstrap for steps and fall rates); dots: runs"
     )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, TITLE, caption)
     convergence = convergence_figure(

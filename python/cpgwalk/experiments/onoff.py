@@ -28,7 +28,7 @@ from .common import (
     end_reasons,
     flag_if,
     group_stats,
-    judge,
+    judge_all,
     read_csv,
     run_trials,
     select,
@@ -132,12 +132,20 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executo
 
 
 def claims(spec: OnOffSpec, gait: str) -> list[Claim]:
-    """The paper's claims at one gait: with the switch on, more steps and a smaller lateral error."""
+    """The paper's claims at one gait: with the switch on, more steps and a smaller lateral error. Trial i of
+    both conditions has the same seed (the same perturbation draws), so the claims compare the paired
+    differences seed by seed."""
     on = {"group": gait, "condition": spec.on_label}
     off = {"group": gait, "condition": spec.off_label}
+    pair = {"unit": "seed", "paired": True}
     return [
         Claim(
-            f"{gait}: with {spec.subject} the total number of steps increases", "total_steps", "total steps", on, off
+            f"{gait}: with {spec.subject} the total number of steps increases",
+            "total_steps",
+            "total steps",
+            on,
+            off,
+            **pair,
         ),
         Claim(
             f"{gait}: with {spec.subject} the lateral position error decreases (mean per tick)",
@@ -145,6 +153,7 @@ def claims(spec: OnOffSpec, gait: str) -> list[Claim]:
             "lateral error per tick (m)",
             off,
             on,
+            **pair,
         ),
         Claim(
             f"{gait}: with {spec.subject} the lateral position error decreases (sum over the episode, eq. 15)",
@@ -152,6 +161,7 @@ def claims(spec: OnOffSpec, gait: str) -> list[Claim]:
             "lateral error sum (m)",
             off,
             on,
+            **pair,
         ),
     ]
 
@@ -161,7 +171,7 @@ def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
     rows = read_csv(out / TRIALS_CSV)
     metrics = [m for m, _ in TABLE]
     stats = group_stats(rows, ("group", "condition"), metrics)
-    verdicts = [judge(rows, c) for g in unique(rows, "group") for c in claims(spec, g)]
+    verdicts = judge_all(rows, [c for g in unique(rows, "group") for c in claims(spec, g)])
     trials = len(select(rows, group=rows[0]["group"], condition=rows[0]["condition"]))
     seed = int(column(rows, "seed").min())
     bars = [
@@ -173,7 +183,10 @@ def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
         )
         for where, _, ci in stats
     ]
-    caption = f"bars: mean of {trials} trials, whiskers: 95 % t interval, dots: trials"
+    caption = (
+        f"bars: mean of {trials} trials, whiskers: 95 % intervals (t; Wilson for falls, bootstrap for steps), "
+        "dots: trials"
+    )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, spec.title, caption, steps_ylim(rows))
     table = render.markdown_table(
         ["gait", "condition", "n", *(h for _, h in TABLE), "end reasons"],

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .common import Verdict, column, fmt_ci, fmt_num, perturbation_text, select, unique
+from .common import Verdict, column, fmt_ci, fmt_effect, fmt_num, fmt_p, perturbation_text, select, unique
 from .stats import MeanCI
 
 #: Bar colours, one per condition label in first-seen order (colour-blind safe, Okabe-Ito).
@@ -95,6 +95,25 @@ def stats_rows(
     return [[*where.values(), str(n), *(fmt_ci(ci[m]) for m in metrics)] for where, n, ci in stats]
 
 
+def claims_table(verdicts: Sequence[Verdict]) -> str:
+    """The claims of a summary as a table: the difference with its 95 % interval, the effect size, the raw and
+    the Holm-adjusted permutation p, the verdict."""
+    return markdown_table(
+        ["claim", "difference [95 %]", "effect size", "p", "p (Holm)", "verdict"],
+        [
+            [
+                v.claim.text,
+                f"{fmt_num(v.difference.diff)} [{fmt_num(v.difference.lo)}, {fmt_num(v.difference.hi)}]",
+                f"{'d_z' if v.difference.paired else 'g'} {fmt_effect(v.effect)}",
+                fmt_p(v.p),
+                fmt_p(v.p_adjusted),
+                v.outcome,
+            ]
+            for v in verdicts
+        ],
+    )
+
+
 def summary_markdown(
     *,
     title: str,
@@ -114,6 +133,8 @@ def summary_markdown(
     for heading, table in tables:
         out += ["", f"## {heading}", "", table]
     out += ["", "## The paper's claims here", ""]
+    if verdicts:
+        out += [claims_table(verdicts), ""]
     out += [f"- {v.sentence()}" for v in verdicts]
     out += [f"- {s}" for s in extra_claims]
     if notes:
@@ -169,10 +190,14 @@ def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> li
         f"{float(r0['max_time']):g} s; total steps = min(n, {int(float(r0['max_steps']))})."
     )
     lines.append(
-        "Intervals: 95 % Student t intervals of the mean (mean ± t(0.975, n-1) s/√n); claims are judged by the "
-        "95 % interval of the difference of means (Welch, degrees of freedom floored, unless paired): *holds* "
-        "when it lies entirely on the claimed side of zero, *reversed* when it lies entirely on the other "
-        "side, *not resolved* when it contains zero."
+        "Intervals (95 %): Student t of the mean (mean ± t(0.975, n-1) s/√n) for unbounded quantities; Wilson "
+        "for the share of trials that fell; percentile bootstrap (10,000 resamples) for step counts, which are "
+        "capped, and for per-unit fall rates, written mean [lo, hi]. Claims: the difference of means with its "
+        "95 % interval (of the paired differences where conditions share seeds or runs), a two-sided "
+        "permutation test (sign flips of the paired differences, else relabelling), Holm's correction over "
+        "all the claims of this summary, and the effect size (d_z paired, Hedges' g otherwise). A claim *holds* "
+        "when its Holm-adjusted p is below 0.05 with the difference on the claimed side, is *reversed* when it "
+        "is below 0.05 on the other side, and is *not resolved* otherwise."
     )
     lines.append(
         "Lateral position error Perr: the hip centre's lateral offset from the walking line; `perr_sum` sums "

@@ -33,7 +33,7 @@ from .common import (
     fmt_ci,
     fmt_num,
     group_stats,
-    judge,
+    judge_all,
     read_csv,
     run_trials,
     select,
@@ -269,7 +269,7 @@ def report_from_csv(out: Path) -> Result:
     metrics = [m for m, _ in TABLE]
     pooled = group_stats(rows, ("condition",), metrics)
     per_run = group_stats(select(rows, condition=OPTIMIZED), ("condition", "run"), metrics)
-    verdicts = [judge(rows, cl) for cl in claims()]
+    verdicts = judge_all(rows, claims())
     trials = len(select(rows, condition=ZERO))
     bars = [
         render.Bar(PRESET, w["condition"], ci, {m: column(select(rows, **w), m) for m, _ in PANELS})
@@ -277,7 +277,7 @@ def report_from_csv(out: Path) -> Result:
     ]
     caption = (
         f"bars: mean of the trials ({trials} per condition and run, optimized pooled over {len(runs)} runs); "
-        "whiskers: 95 % t interval; dots: trials"
+        "whiskers: 95 % intervals (t; Wilson for falls, bootstrap for steps); dots: trials"
     )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, TITLE, caption, steps_ylim(rows))
     convergence = optruns.convergence_figure(out / optruns.CONVERGENCE_PNG, history, f"{TITLE}: QEA convergence")

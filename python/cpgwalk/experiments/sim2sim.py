@@ -25,7 +25,7 @@ from ..mujoco.episode import Episode, derived, mujoco_episode, settings_of
 from ..mujoco.model import build
 from ..sim import END_FALL, EpisodeOptions, Model, WalkParams, walk_many
 from . import fig3, fig4, onoff
-from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge, select
+from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge_all, select
 from .stats import MeanCI, mean_ci, welch_difference, wilson_interval
 
 ENGINES = ("rapier", "mujoco")
@@ -264,7 +264,7 @@ def judge_claims(rows: Sequence[Mapping[str, Any]], experiment: str) -> dict[str
     out: dict[str, list[Verdict]] = {}
     for e in ENGINES:
         mine = [{k: str(v) for k, v in r.items()} for r in rows if r["engine"] == e]
-        out[e] = [judge(mine, c) for g in EXPERIMENT_GAITS[experiment] for c in onoff.claims(spec, g)]
+        out[e] = judge_all(mine, [c for g in EXPERIMENT_GAITS[experiment] for c in onoff.claims(spec, g)])
     return out
 
 

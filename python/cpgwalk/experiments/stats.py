@@ -1,6 +1,9 @@
-"""Confidence intervals of the experiments: Student t intervals of means and Welch intervals of differences.
+"""Confidence intervals and tests of the experiments: Student t intervals of means and Welch intervals of
+differences, Wilson intervals of proportions, percentile-bootstrap intervals of bounded or capped quantities,
+permutation tests (sign flips of paired differences; label permutations otherwise) and effect sizes.
 
-Paired samples (e.g. optimization runs that share a seed) get the t interval of the paired differences. The
+Paired samples (e.g. optimization runs or trials that share a seed) get the interval of the paired differences.
+The resampling is seeded, so a report computed twice from the same CSV is the same. The
 optimizer study adds rank-based statistics: Wilcoxon's signed-rank test of paired samples (SciPy, from the
 ``optimizers`` extra), Holm's correction of several p values, and quartiles.
 Exact Student t quantiles for integer degrees of freedom from the closed-form CDF (Abramowitz & Stegun
@@ -65,13 +68,15 @@ def t_quantile(level: float, df: int) -> float:
 
 @dataclass(frozen=True)
 class MeanCI:
-    """A sample mean with its t confidence interval (``lo``, ``hi`` NaN when n < 2)."""
+    """A sample mean with its confidence interval (``lo``, ``hi`` NaN when n < 2): Student t unless ``method``
+    says ``"wilson"`` (a proportion) or ``"bootstrap"`` (a bounded or capped quantity)."""
 
     n: int
     mean: float
     sd: float
     lo: float
     hi: float
+    method: str = "t"
 
     @property
     def half_width(self) -> float:
@@ -95,8 +100,9 @@ def mean_ci(values: Sequence[float] | np.ndarray, level: float = LEVEL) -> MeanC
 
 @dataclass(frozen=True)
 class Difference:
-    """mean(a) - mean(b) with its t interval (Welch's, or of the paired differences when ``paired``); ``df``
-    0 when there is no spread at all."""
+    """mean(a) - mean(b) with its interval (Welch's t, or the t interval of the paired differences when
+    ``paired``; ``method`` ``"bootstrap"`` for a percentile bootstrap); ``df`` 0 when there is no spread at
+    all."""
 
     a: MeanCI
     b: MeanCI
@@ -105,6 +111,7 @@ class Difference:
     hi: float
     df: int
     paired: bool = False
+    method: str = "t"
 
 
 def welch_difference(
@@ -236,3 +243,123 @@ def quartiles(values: Sequence[float] | np.ndarray) -> tuple[float, float, float
         return (math.nan, math.nan, math.nan)
     q1, q2, q3 = np.percentile(x, [25.0, 50.0, 75.0])
     return (float(q1), float(q2), float(q3))
+
+
+#: Resamples of the bootstrap intervals and of the Monte Carlo permutation tests.
+RESAMPLES = 10_000
+#: Paired samples up to this size get the exact sign-flip test (all 2**n sign patterns).
+EXACT_SIGN_FLIPS = 16
+
+
+def _rng() -> np.random.Generator:
+    # A fixed seed: a report is a function of its CSV.
+    return np.random.default_rng(20261222)
+
+
+def wilson_ci(values: Sequence[float] | np.ndarray, level: float = LEVEL) -> MeanCI:
+    """The share of ones among 0/1 ``values`` with its Wilson interval (stays inside [0, 1])."""
+    x = np.asarray(values, dtype=float)
+    n = int(x.size)
+    if n == 0:
+        return MeanCI(0, math.nan, math.nan, math.nan, math.nan, "wilson")
+    k = round(float(x.sum()))
+    lo, hi = wilson_interval(k, n, level)
+    sd = float(np.std(x, ddof=1)) if n > 1 else math.nan
+    return MeanCI(n, k / n, sd, lo, hi, "wilson")
+
+
+def bootstrap_ci(values: Sequence[float] | np.ndarray, level: float = LEVEL) -> MeanCI:
+    """The mean with its percentile-bootstrap interval (:data:`RESAMPLES` resamples): it stays inside the range
+    of the data, so a step count capped at 15 or a rate in [0, 1] keeps an interval in its valid range."""
+    x = np.asarray(values, dtype=float)
+    n = int(x.size)
+    if n < 2:
+        return MeanCI(n, float(np.mean(x)) if n else math.nan, math.nan, math.nan, math.nan, "bootstrap")
+    means = x[_rng().integers(0, n, (RESAMPLES, n))].mean(axis=1)
+    q = (1.0 - level) / 2.0
+    lo, hi = np.quantile(means, [q, 1.0 - q])
+    return MeanCI(n, float(x.mean()), float(np.std(x, ddof=1)), float(lo), float(hi), "bootstrap")
+
+
+def bootstrap_difference(
+    a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray, *, paired: bool, level: float = LEVEL
+) -> Difference:
+    """mean(a) - mean(b) with its percentile-bootstrap interval: of the paired differences (pairs resampled)
+    when ``paired``, else each sample resampled on its own."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    ca, cb = bootstrap_ci(x, level), bootstrap_ci(y, level)
+    if paired and x.shape != y.shape:
+        raise ValueError(f"paired samples need equal lengths, got {x.size} and {y.size}")
+    diff = ca.mean - cb.mean
+    if x.size < 2 or y.size < 2:
+        return Difference(ca, cb, diff, math.nan, math.nan, 0, paired, "bootstrap")
+    rng = _rng()
+    if paired:
+        d = x - y
+        if np.all(d == d[0]):
+            return Difference(ca, cb, diff, diff, diff, 0, True, "bootstrap")
+        means = d[rng.integers(0, d.size, (RESAMPLES, d.size))].mean(axis=1)
+    else:
+        if np.all(x == x[0]) and np.all(y == y[0]):
+            return Difference(ca, cb, diff, diff, diff, 0, False, "bootstrap")
+        means = x[rng.integers(0, x.size, (RESAMPLES, x.size))].mean(axis=1) - y[
+            rng.integers(0, y.size, (RESAMPLES, y.size))
+        ].mean(axis=1)
+    q = (1.0 - level) / 2.0
+    lo, hi = np.quantile(means, [q, 1.0 - q])
+    df = d.size - 1 if paired else x.size + y.size - 2
+    return Difference(ca, cb, diff, float(lo), float(hi), df, paired, "bootstrap")
+
+
+def permutation_p(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray, *, paired: bool) -> float:
+    """The two-sided permutation p value of mean(a) - mean(b): for ``paired`` samples the signs of the paired
+    differences are flipped (every one of the 2**n patterns up to :data:`EXACT_SIGN_FLIPS` pairs, else
+    :data:`RESAMPLES` random ones), otherwise the pooled values are relabelled at random. Monte Carlo p values
+    are (1 + hits) / (1 + resamples), never 0. NaN with fewer than two values per sample; 1 when nothing
+    differs."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.size < 2 or y.size < 2:
+        return math.nan
+    if paired:
+        if x.shape != y.shape:
+            raise ValueError(f"paired samples need equal lengths, got {x.size} and {y.size}")
+        d = x - y
+        observed = abs(d.mean())
+        if observed == 0.0:
+            return 1.0
+        tol = 1e-12 * max(1.0, observed)
+        if d.size <= EXACT_SIGN_FLIPS:
+            signs = 1.0 - 2.0 * ((np.arange(2**d.size)[:, None] >> np.arange(d.size)) & 1)
+            return float(np.mean(np.abs(signs @ d) / d.size >= observed - tol))
+        signs = _rng().choice([-1.0, 1.0], (RESAMPLES, d.size))
+        hits = int(np.sum(np.abs(signs @ d) / d.size >= observed - tol))
+        return (1 + hits) / (1 + RESAMPLES)
+    pooled = np.concatenate([x, y])
+    observed = abs(x.mean() - y.mean())
+    if observed == 0.0:
+        return 1.0
+    tol = 1e-12 * max(1.0, observed)
+    rng = _rng()
+    perms = np.argsort(rng.random((RESAMPLES, pooled.size)), axis=1)
+    shuffled = pooled[perms]
+    stat = np.abs(shuffled[:, : x.size].mean(axis=1) - shuffled[:, x.size :].mean(axis=1))
+    return (1 + int(np.sum(stat >= observed - tol))) / (1 + RESAMPLES)
+
+
+def effect_size(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray, *, paired: bool) -> float:
+    """The standardized effect of mean(a) - mean(b): Cohen's d_z (mean over sd of the paired differences) when
+    ``paired``, else Hedges' g (over the pooled sd, small-sample corrected). NaN with no spread or fewer than
+    two values."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.size < 2 or y.size < 2:
+        return math.nan
+    if paired:
+        d = x - y
+        sd = float(np.std(d, ddof=1))
+        return float(d.mean()) / sd if sd > 0 else math.nan
+    na, nb = x.size, y.size
+    pooled = math.sqrt(((na - 1) * np.var(x, ddof=1) + (nb - 1) * np.var(y, ddof=1)) / (na + nb - 2))
+    if pooled == 0:
+        return math.nan
+    correction = 1.0 - 3.0 / (4.0 * (na + nb) - 9.0)
+    return float(x.mean() - y.mean()) / pooled * correction

@@ -1,0 +1,80 @@
+"""The statistics of the summaries: permutation tests, bootstrap and Wilson intervals, effect sizes, Holm."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cpgwalk.experiments import common
+from cpgwalk.experiments.stats import (
+    bootstrap_ci,
+    bootstrap_difference,
+    effect_size,
+    holm,
+    permutation_p,
+    wilson_ci,
+)
+
+
+def test_the_exact_sign_flip_test_counts_every_sign_pattern() -> None:
+    # five positive differences: only all-plus and all-minus are as extreme, 2 of 32 patterns
+    assert permutation_p([2, 3, 4, 5, 6], [1, 1, 1, 1, 1], paired=True) == pytest.approx(2 / 32)
+    assert permutation_p([1, 2, 3], [1, 2, 3], paired=True) == 1.0
+    assert math.isnan(permutation_p([1.0], [2.0], paired=True))
+
+
+def test_the_label_permutation_test_matches_the_exact_count() -> None:
+    # 5 against 5, completely separated: 2 of the C(10, 5) = 252 labellings are as extreme
+    p = permutation_p([10, 11, 12, 13, 14], [0, 1, 2, 3, 4], paired=False)
+    assert p == pytest.approx(2 / 252, abs=0.004)
+    assert p == permutation_p([10, 11, 12, 13, 14], [0, 1, 2, 3, 4], paired=False)  # seeded: the same twice
+
+
+def test_bootstrap_intervals_stay_in_the_range_of_a_capped_count() -> None:
+    steps = np.array([15.0] * 18 + [3.0, 7.0])
+    ci = bootstrap_ci(steps)
+    assert ci.method == "bootstrap" and ci.lo < ci.mean < ci.hi <= 15.0
+    d = bootstrap_difference(steps, np.full(20, 15.0), paired=True)
+    assert d.hi <= 0.0 and d.lo >= -12.0 and d.method == "bootstrap"
+    assert common.fmt_ci(ci).startswith("14.")  # mean [lo, hi]
+    assert "[" in common.fmt_ci(ci) and "±" not in common.fmt_ci(ci)
+
+
+def test_a_fall_rate_has_its_wilson_interval() -> None:
+    ci = wilson_ci([1.0] + [0.0] * 19)
+    assert (ci.mean, round(ci.lo, 4), round(ci.hi, 4)) == (0.05, 0.0089, 0.2361)
+    assert common.interval_of([0.0] * 20, "fell").lo == 0.0  # never below 0, unlike 0.05 +- 0.105
+
+
+def test_effect_sizes() -> None:
+    d = np.array([1.0, 2.0, 3.0])
+    assert effect_size(d + 1.0, np.ones(3), paired=True) == pytest.approx(d.mean() / d.std(ddof=1))
+    g = effect_size([2.0, 3.0, 4.0], [1.0, 2.0, 3.0], paired=False)
+    assert g == pytest.approx(1.0 * (1 - 3 / (4 * 6 - 9)))
+
+
+def test_holm_over_a_summary_changes_the_verdicts_a_single_test_would_give() -> None:
+    # six positive paired differences: exact sign-flip p = 2 / 64 = 0.031 for each claim
+    rows = [{"c": c, "seed": str(s), "m": str(v)} for s in range(6) for c, v in (("a", s + 2.0), ("b", 1.0))]
+    rows += [{"c": c, "seed": str(s), "n": str(v)} for s in range(6) for c, v in (("a", s + 3.0), ("b", 2.0))]
+    claims = [
+        common.Claim("a beats b on m", "m", "m", {"c": "a"}, {"c": "b"}, "seed", True),
+        common.Claim("a beats b on n", "n", "n", {"c": "a"}, {"c": "b"}, "seed", True),
+    ]
+    rows_m = [r for r in rows if "m" in r]
+    rows_n = [r for r in rows if "n" in r]
+    alone = common.judge(rows_m, claims[0])
+    assert alone.p == pytest.approx(2 / 64) and alone.outcome == "holds"
+    both = [common.judge(rows_m, claims[0]), common.judge(rows_n, claims[1])]
+    adjusted = holm([v.p for v in both])
+    assert adjusted == pytest.approx([4 / 64, 4 / 64])
+    family = common.judge_all(rows_m, claims[:1])
+    assert family[0].outcome == "holds" and family[0].family == 1
+    # judged together (same rows holding both metrics), each is adjusted to 0.0625 > 0.05: not resolved
+    merged = [{**a, **b} for a, b in zip(rows_m, rows_n, strict=True)]
+    together = common.judge_all(merged, claims)
+    assert [v.p_adjusted for v in together] == pytest.approx([4 / 64, 4 / 64])
+    assert [v.outcome for v in together] == ["not resolved", "not resolved"]
+    assert "Holm-adjusted p = 0.062 over the 2 claims" in together[0].sentence()
