@@ -71,6 +71,7 @@ def test_robustness_writes_curves_and_the_half_survival_levels(tmp_path: Path) -
     out = tmp_path / "rob"
     argv = ["experiment", "robustness", "--trials", "2", "--max-time", "3", "--out", str(out), "--gaits", "walk"]
     argv += ["--push-levels", "0", "4", "--slope-levels", "0", "-2", "--roughness-levels", "40"]
+    argv += ["--push-window", "2", "2.5"]  # the push lands within the 3 s episodes whatever the seed
     assert main(argv) == 0
     assert {"trials.csv", "curves.csv", "figure.png", "summary.md", "config.json"} <= _outputs(out)
     curves = read_csv(out / "curves.csv")

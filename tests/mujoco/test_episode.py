@@ -290,7 +290,7 @@ def test_cli_runs_both_engines_and_writes_its_files(tmp_path: Path, capsys: pyte
     record = json.loads((out / "provenance.json").read_text())
     assert record["command"].startswith("cpgwalk sim2sim --trials 2") and record["settings"]["args"]["trials"] == 2
     rows = (out / "trials.csv").read_text().splitlines()
-    assert len(rows) == 1 + 4 and rows[1].startswith("rapier,walk,as is,0,0,")
+    assert len(rows) == 1 + 4 and rows[1].startswith("rapier,walk,as is,0,1000,")  # seeds from TRIAL_SEED
     assert sum(r.startswith("mujoco,") for r in rows) == 2
     # `walk` takes its first steps within 2 s in both engines.
     result = json.loads((out / "sim2sim.json").read_text())

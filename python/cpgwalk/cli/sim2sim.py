@@ -58,7 +58,14 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
         help="the conditions of Fig. 3 (lateral on/off) or Fig. 4 (feedback on/off); judges the paper's claims",
     )
     p.add_argument("--trials", type=int, default=10, help="seeds per condition and engine (default: 10)")
-    p.add_argument("--seed", type=int, default=0, help="first seed; trial i has seed + i (default: 0)")
+    from ..experiments.common import TRIAL_SEED
+
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=TRIAL_SEED,
+        help=f"first seed; trial i has seed + i (default: {TRIAL_SEED}, apart from the presets' selection seeds)",
+    )
     p.add_argument("--steps", type=int, default=15, help="end an episode after this many steps (default: 15)")
     p.add_argument("--max-time", type=float, default=None, metavar="S", help="simulated time limit, s (default: 20)")
     _common.add_model(p)

@@ -38,6 +38,13 @@ from .stats import (
     wilson_ci,
 )
 
+#: First trial seed of the experiments that evaluate presets: the `walk` preset was chosen on seeds 0-7
+#: (docs/model/robot.md, Presets), so its evaluations start far from them.
+TRIAL_SEED = 1000
+#: The seeds the `walk` preset was chosen on.
+PRESET_SELECTION_SEEDS = range(0, 8)
+
+
 #: A progress sink: receives one line of text (the CLI prints it to stderr).
 Log = Callable[[str], None]
 #: Name of the trial table every experiment writes.

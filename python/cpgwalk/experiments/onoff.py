@@ -18,6 +18,7 @@ from .common import (
     CONFIG_JSON,
     FIGURE_PNG,
     SUMMARY_MD,
+    TRIAL_SEED,
     TRIALS_CSV,
     Claim,
     Condition,
@@ -71,7 +72,7 @@ class OnOffConfig:
     """
 
     trials: int = 20
-    seed: int = 0
+    seed: int = TRIAL_SEED
     threads: int | None = None
     gaits: tuple[str, ...] = ()
     steps: int = 15

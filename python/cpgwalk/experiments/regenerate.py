@@ -69,14 +69,14 @@ FIG5_SWEEP = (
 
 #: Every committed results folder, in an order where a step's inputs exist before it runs.
 PLAN: tuple[Step, ...] = (
-    Step("fig3", ("experiment", "fig3", "--trials", "20", "--seed", "0"), None),
-    Step("fig3-push", ("experiment", "fig3", "--trials", "20", "--seed", "0", "--push-impulse", "1"), None),
-    Step("fig4", ("experiment", "fig4", "--trials", "20", "--seed", "0"), None),
-    Step("fig4-push", ("experiment", "fig4", "--trials", "20", "--seed", "0", "--push-impulse", "1"), None),
+    Step("fig3", ("experiment", "fig3", "--trials", "20"), None),
+    Step("fig3-push", ("experiment", "fig3", "--trials", "20", "--push-impulse", "1"), None),
+    Step("fig4", ("experiment", "fig4", "--trials", "20"), None),
+    Step("fig4-push", ("experiment", "fig4", "--trials", "20", "--push-impulse", "1"), None),
     Step(
         "robustness",
         (
-            *("experiment", "robustness", "--trials", "10", "--seed", "0", "--gaits", "walk"),
+            *("experiment", "robustness", "--trials", "10", "--gaits", "walk"),
             *("--push-levels", "0", "0.5", "1", "1.5", "2", "--slope-levels", "-4", "0", "1", "2"),
             *("--roughness-levels", "0", "10", "20", "30"),
         ),

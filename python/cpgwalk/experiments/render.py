@@ -161,6 +161,23 @@ def marking_time_notes(
     return notes
 
 
+def seed_disjointness(seeds: np.ndarray) -> str:
+    """Whether the trial seeds avoid the seeds the `walk` preset was chosen on (an independent test of it)."""
+    from .common import PRESET_SELECTION_SEEDS
+
+    chosen = PRESET_SELECTION_SEEDS
+    overlap = sorted({int(s) for s in seeds} & set(chosen))
+    if not overlap:
+        return (
+            f"The trial seeds are disjoint from seeds {chosen.start}-{chosen.stop - 1}, on which the `walk` preset "
+            "was chosen: its trials here are episodes it was not selected on."
+        )
+    return (
+        f"The trial seeds include {len(overlap)} of seeds {chosen.start}-{chosen.stop - 1}, on which the `walk` "
+        "preset was chosen: on those its trials are not an independent test of it."
+    )
+
+
 def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> list[str]:
     """The set-up as read from the CSV: the gaits' parameters (if ``gaits``), the trials and their
     perturbations, the statistics.
@@ -185,6 +202,7 @@ def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> li
         f"sole-sensor reading; ground friction x U({1 - float(r0['friction_jitter']):g}, "
         f"{1 + float(r0['friction_jitter']):g})." + (f" Also: {extra}." if (extra := perturbation_text(r0)) else "")
     )
+    lines.append(seed_disjointness(seeds))
     lines.append(
         f"An episode ends after {int(float(r0['max_steps']))} steps (touchdowns), a fall, or "
         f"{float(r0['max_time']):g} s; total steps = min(n, {int(float(r0['max_steps']))})."

@@ -34,6 +34,7 @@ from .common import (
     CONFIG_JSON,
     FIGURE_PNG,
     SUMMARY_MD,
+    TRIAL_SEED,
     TRIALS_CSV,
     Condition,
     Log,
@@ -95,7 +96,7 @@ class Config:
     slope_levels: tuple[float, ...] = (-4.0, 0.0, 1.0, 2.0, 3.0)
     roughness_levels: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0)
     trials: int = 20
-    seed: int = 0
+    seed: int = TRIAL_SEED
     threads: int | None = None
     steps: int = 15
     max_time: float = 20.0
@@ -164,7 +165,8 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         for level in levels:
             changes: dict[str, Any] = {name: float(level) / unit}
             if axis == "push":
-                changes |= {"push_count": 1 if level > 0 else 0, "push_duration": 0.1, "push_window": (2.0, 6.0)}
+                # One push per trial, when and how long the perturbations say (--push-window; 2-6 s, 0.1 s).
+                changes |= {"push_count": 1 if level > 0 else 0}
             perturbations = dataclasses.replace(c.perturbations, **changes)
             if perturbations.push_count == 0:
                 perturbations = dataclasses.replace(perturbations, push_impulse=c.perturbations.push_impulse)
