@@ -69,6 +69,7 @@ def test_staleness_names_each_changed_default(tmp_path: Path) -> None:
     rec = json.loads(path.read_text(encoding="utf-8"))
     rec["defaults"]["episode_defaults"]["fsr_time_constant"] = 0.02
     rec["defaults"]["model_fingerprint"] = "0" * 64
+    assert rec["defaults"]["results_revision"] == provenance.RESULTS_REVISION
     path.write_text(json.dumps(rec), encoding="utf-8")
     why = provenance.staleness(tmp_path)
     assert len(why) == 2

@@ -30,6 +30,9 @@ FORMAT = "cpgwalk.provenance/1"
 PROVENANCE_JSON = "provenance.json"
 #: A stale folder kept on purpose says why in this file.
 ARCHIVED_MD = "ARCHIVED.md"
+#: Raised by one in any change that moves results without changing a recorded default (how a step is counted,
+#: a contact model, a statistic of the summaries): every folder made before it then reads as stale.
+RESULTS_REVISION = 1
 
 _command: list[str] | None = None
 
@@ -84,6 +87,7 @@ def result_defaults() -> dict[str, Any]:
             "presets": {n: _core.WalkParams.preset(n).to_dict() for n in _core.WalkParams.preset_names()},
             "optimize_defaults": _core.optimize_defaults(),
             "control_period_s": _core.CONTROL_PERIOD,
+            "results_revision": RESULTS_REVISION,
         }
     )
 
