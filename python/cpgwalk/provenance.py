@@ -197,6 +197,7 @@ def staleness(folder: str | os.PathLike[str]) -> list[str]:
         return [f"{PROVENANCE_JSON}: format {rec.get('format')!r}, expected {FORMAT!r}"]
     now = result_defaults()
     then = dict(rec["defaults"])
+    then.setdefault("results_revision", 1)  # records of before the revision existed are revision 1
     if rec["model"]["source"] != "builtin:hsr9":
         # A results folder of another URDF: the built-in model's changes do not move it.
         then.pop("model_fingerprint", None)
