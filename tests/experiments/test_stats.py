@@ -78,3 +78,20 @@ def test_holm_over_a_summary_changes_the_verdicts_a_single_test_would_give() -> 
     assert [v.p_adjusted for v in together] == pytest.approx([4 / 64, 4 / 64])
     assert [v.outcome for v in together] == ["not resolved", "not resolved"]
     assert "Holm-adjusted p = 0.062 over the 2 claims" in together[0].sentence()
+
+
+def test_the_froude_number_of_a_walk() -> None:
+    # 0.07 m/s at a 0.198 m hip height: v^2 / (g L) = 0.0049 / 1.942
+    assert common.froude(0.07, 0.198) == pytest.approx(0.07**2 / (9.81 * 0.198))
+    assert common.froude(-0.01, 0.2) < 0.0
+
+
+def test_clearance_notes_count_trials_closer_than_the_contact_distance() -> None:
+    from cpgwalk.experiments import render
+
+    rows = [{"foot_clearance_min": str(c), "dt": "", "physics": ""} for c in (0.017, 0.0019, -0.0001, 0.006)]
+    (note,) = render.clearance_notes(rows)
+    assert note.startswith("In 2 of 4 trials the feet came closer than the contact distance")
+    assert "1 of them overlapping; closest -0.10 mm" in note
+    (apart,) = render.clearance_notes(rows[:1])
+    assert apart.startswith("The feet stayed apart") and "17.0 mm" in apart

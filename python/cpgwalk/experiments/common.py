@@ -60,7 +60,7 @@ CONFIG_JSON = "config.json"
 PARAM_COLUMNS = _core.WALK_PARAM_NAMES[: _core.WALK_PARAM_NAMES.index("feedback") + 1]
 #: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
 #: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
-DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg")
+DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg", "froude")
 
 
 _TRIALS = PERTURBATIONS["trials"]
@@ -176,7 +176,8 @@ def run_trials(
     Rows hold the experiment, group, condition, trial, seed, end reason, every metric of the rollout (SI
     units, as :attr:`~cpgwalk.rollout.Rollout.metrics`), the derived columns (``total_steps`` = the
     paper's min(n, 15), ``fell``, ``perr_mean_m`` = mean |Perr| per control tick after the standing
-    phase, m, ``heading_drift_deg`` = |heading change| over the episode, degrees), the walking
+    phase, m, ``heading_drift_deg`` = |heading change| over the episode, degrees, ``froude`` = the Froude
+    number of the speed, :func:`froude`), the walking
     parameters, the perturbations and the simulation set-up (``model``, ``physics``, ``dt``; empty for the
     core's defaults). ``log`` receives one line when the batch is done.
     """
@@ -209,6 +210,7 @@ def run_trials(
             "fell": int(r.end_reason == END_FALL),
             "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
+            "froude": froude(float(m["mean_speed"]), c.params.zc_m),
         }
         row |= m
         row |= {k: getattr(c.params, k) for k in PARAM_COLUMNS}
@@ -216,6 +218,13 @@ def run_trials(
         row |= {"model": model or "", "physics": physics or "", "dt": "" if dt is None else dt}
         rows.append(row)
     return rows
+
+
+def froude(speed_m_s: float, leg_length_m: float, gravity: float = 9.81) -> float:
+    """The Froude number v |v| / (g L) of a walking speed, with the hip height Zc as the leg length L: the
+    dimensionless speed that compares gaits across body sizes (humans walk at about 0.25, switch to running
+    near 0.5); signed, so backward drift stays negative."""
+    return speed_m_s * abs(speed_m_s) / (gravity * leg_length_m)
 
 
 def perr_mean(time: np.ndarray, perr: np.ndarray | None, metrics: Mapping[str, float]) -> float:

@@ -421,6 +421,7 @@ def report_from_csv(out: Path) -> Result:
             distinct_fall_note(rows, runs, names),
             *same_gait_notes(runs, names),
             *render.marking_time_notes(per_run),
+            *render.clearance_notes(rows),
         ],
         reproduce=(
             f"cpgwalk experiment fig5 --runs {n_runs} --generations {int(float(r0['generations']))} "

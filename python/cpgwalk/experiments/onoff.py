@@ -44,6 +44,7 @@ from .common import (
 TABLE = (
     ("total_steps", "total steps"),
     ("mean_speed", "speed (m/s)"),
+    ("froude", "Froude number v²/(g Zc)"),
     ("perr_mean_m", "lateral error per tick (m)"),
     ("perr_sum", "lateral error sum (m)"),
     ("heading_drift_deg", "heading drift (deg)"),
@@ -170,7 +171,8 @@ def claims(spec: OnOffSpec, gait: str) -> list[Claim]:
 def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
     """Reads ``out/trials.csv`` and writes the figure and ``summary.md`` computed from it alone."""
     rows = read_csv(out / TRIALS_CSV)
-    metrics = [m for m, _ in TABLE]
+    table = [(m, h) for m, h in TABLE if m in rows[0]]  # trials.csv of before the Froude number lack it
+    metrics = [m for m, _ in table]
     stats = group_stats(rows, ("group", "condition"), metrics)
     verdicts = judge_all(rows, [c for g in unique(rows, "group") for c in claims(spec, g)])
     trials = len(select(rows, group=rows[0]["group"], condition=rows[0]["condition"]))
@@ -190,7 +192,7 @@ def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
     )
     figure = render.bar_figure(out / FIGURE_PNG, bars, PANELS, spec.title, caption, steps_ylim(rows))
     table = render.markdown_table(
-        ["gait", "condition", "n", *(h for _, h in TABLE), "end reasons"],
+        ["gait", "condition", "n", *(h for _, h in table), "end reasons"],
         [
             [*r, end_reasons(select(rows, **w))]
             for r, (w, _, _) in zip(render.stats_rows(stats, metrics), stats, strict=True)
@@ -202,7 +204,7 @@ def report_from_csv(spec: OnOffSpec, out: Path) -> Result:
         setup=render.setup_lines(rows, spec.switch),
         tables=[("Results (mean ± 95 % CI over trials)", table)],
         verdicts=verdicts,
-        notes=render.marking_time_notes(stats),
+        notes=[*render.marking_time_notes(stats), *render.clearance_notes(rows)],
         reproduce=f"cpgwalk experiment {spec.name} --trials {trials} --seed {seed}"
         + flag_if("--max-time", float(rows[0]["max_time"]), OnOffConfig.max_time)
         + setup_flags(rows[0]),

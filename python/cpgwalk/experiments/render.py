@@ -145,6 +145,34 @@ def summary_markdown(
     return "\n".join(out)
 
 
+def clearance_notes(rows: Sequence[Mapping[str, str]]) -> list[str]:
+    """How many trials brought the feet closer than the distance at which the engine starts contact
+    constraints between them (rapier's prediction distance: 2 mm + 0.5 m/s x dt, 2.5 mm at the `accurate`
+    profile's 1 ms), and how many made them overlap, from each trial's ``foot_clearance_min``."""
+    from ..sim import PHYSICS_PROFILES
+
+    close, overlap, least = 0, 0, float("inf")
+    for r in rows:
+        c = float(r["foot_clearance_min"])
+        if not np.isfinite(c):
+            continue
+        dt = float(r["dt"]) if r.get("dt") else float(PHYSICS_PROFILES[r.get("physics") or "accurate"]["dt"])
+        close += c < 0.002 + 0.5 * dt
+        overlap += c < 0.0
+        least = min(least, c)
+    if not np.isfinite(least):
+        return []
+    if close == 0:
+        return [
+            f"The feet stayed apart by more than the contact distance in every trial (closest {least * 1e3:.1f} mm)."
+        ]
+    return [
+        f"In {close} of {len(rows)} trials the feet came closer than the contact distance (2 mm + 0.5 m/s x dt, "
+        f"where the engine starts building contact constraints between the feet), {overlap} of them overlapping; "
+        f"closest {least * 1e3:.2f} mm: those trials may include foot-on-foot contact."
+    ]
+
+
 def marking_time_notes(
     stats: Sequence[tuple[Mapping[str, str], int, Mapping[str, MeanCI]]], threshold_m_s: float = 0.01
 ) -> list[str]:

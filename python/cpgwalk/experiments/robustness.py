@@ -404,7 +404,7 @@ def report(out: Path) -> Result:
         ],
         verdicts=[],
         extra_claims=claim_sentences(halves),
-        notes=[],
+        notes=render.clearance_notes(rows),
         reproduce=reproduce,
         files=[TRIALS_CSV, CURVES_CSV, FIGURE_PNG, SUMMARY_MD, CONFIG_JSON],
     )

@@ -319,7 +319,7 @@ def report_from_csv(out: Path) -> Result:
         tables=[("Gains", gains), ("Results (mean ± 95 % CI over trials)", table)],
         verdicts=verdicts,
         extra_claims=[stable_walk_sentence(rows)],
-        notes=render.marking_time_notes(pooled),
+        notes=[*render.marking_time_notes(pooled), *render.clearance_notes(rows)],
         reproduce=(
             f"cpgwalk experiment sec34 --runs {len(runs)} --generations {int(float(r0['generations']))} "
             f"--population {int(float(r0['population']))} --trials {trials} "
