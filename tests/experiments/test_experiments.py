@@ -112,10 +112,10 @@ def test_numbers_keep_four_significant_digits() -> None:
 
 
 def test_registry_lists_the_papers_experiments_and_the_survival_curves() -> None:
-    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness"]
+    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness", "survival"]
     for name, e in experiments.EXPERIMENTS.items():
         assert e.name == name and e.summary and callable(e.run)
-    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness"):
+    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival"):
         experiments.get("fig6")
 
 
@@ -278,3 +278,21 @@ def test_the_half_survival_level_is_interpolated_between_levels() -> None:
     assert half_survival([pt(0, 6), pt(1, 9)]) == "<= 0"
     assert half_survival([pt(-2, 9), pt(0, 0), pt(1, 0)], -1) == "-1.11"
     assert half_survival([pt(0, 0), pt(1, 0)], -1) == "n/a"
+
+
+def test_survival_curves_from_uncut_episodes(tmp_path: Path) -> None:
+    from cpgwalk.experiments import survival
+
+    pushed = common.Perturbations.named("trials", push_count=1, push_impulse=4.0, push_window=(1.0, 1.2))
+    c = survival.Config(gaits=("walk",), trials=3, max_time=2.5, perturbations=pushed, out=tmp_path)
+    result = survival.run(c)
+    rows = result.rows
+    assert {r["condition"] for r in rows} == {"as is", "lateral off", "feedback off"}
+    # the 4 N s push at 1.0-1.2 s knocks every trial over before the limit: events at their end times
+    fell = [r for r in rows if r["fell"] == "1"]
+    assert fell and all(float(r["duration"]) < 2.5 for r in fell)
+    assert all(r["end_reason"] in ("fall", "time_limit") for r in rows)  # no step limit cut them
+    text = result.summary
+    assert "## Time to fall" in text and "| walk | as is | 3 |" in text and "log-rank p" in text
+    assert (tmp_path / "figure.png").stat().st_size > 0 and (tmp_path / "provenance.json").exists()
+    assert survival.report(tmp_path).summary == text  # a function of the CSV alone

@@ -95,3 +95,29 @@ def test_clearance_notes_count_trials_closer_than_the_contact_distance() -> None
     assert "1 of them overlapping; closest -0.10 mm" in note
     (apart,) = render.clearance_notes(rows[:1])
     assert apart.startswith("The feet stayed apart") and "17.0 mm" in apart
+
+
+def test_kaplan_meier_against_the_hand_computed_curve() -> None:
+    from cpgwalk.experiments.stats import kaplan_meier
+
+    # falls at 1, 2 and 3 s, one episode censored at 2 s: S = 3/4, then 3/4 x 2/3, then 0
+    km = kaplan_meier([1.0, 2.0, 2.0, 3.0], [True, False, True, True])
+    assert km.times.tolist() == [1.0, 2.0, 3.0]
+    assert km.survival == pytest.approx([0.75, 0.5, 0.0])
+    assert km.median() == 2.0 and (km.n, km.events) == (4, 3)
+    s, lo, hi = km.at(1.5)
+    assert s == 0.75 and 0.0 <= lo < s < hi <= 1.0
+    assert km.at(0.5) == (1.0, 1.0, 1.0)
+    assert math.isnan(kaplan_meier([20.0, 20.0], [False, False]).median())  # nobody fell
+
+
+def test_the_log_rank_test_against_the_hand_computed_statistic() -> None:
+    from cpgwalk.experiments.stats import logrank_p
+
+    # A falls at 1 and 2 s, B survives to 10 s: O - E = 0.5 + 2/3, V = 0.25 + 2/9, chi2 = (7/6)^2 / (17/36)
+    chi2 = (7 / 6) ** 2 / (17 / 36)
+    assert logrank_p([1.0, 2.0], [True, True], [10.0, 10.0], [False, False]) == pytest.approx(
+        math.erfc(math.sqrt(chi2 / 2))
+    )
+    assert logrank_p([1.0, 2.0], [True, True], [1.0, 2.0], [True, True]) == pytest.approx(1.0)
+    assert logrank_p([5.0], [False], [5.0], [False]) == 1.0

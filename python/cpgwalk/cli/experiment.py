@@ -131,7 +131,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                 default=None,
                 help=f"episode seeds of the search (see cpgwalk optimize; default: {defaults.seed_schedule})",
             )
-        if "push_levels" in fields:
+        if "gaits" in fields and defaults.gaits:
             q.add_argument(
                 "--gaits",
                 nargs="+",
@@ -139,6 +139,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                 metavar="GAIT",
                 help=f"presets or parameter files (best.json) (default: {' '.join(defaults.gaits)})",
             )
+        if "push_levels" in fields:
             for axis, unit in (("push", "N s"), ("slope", "degrees, > 0 uphill"), ("roughness", "mm")):
                 levels = " ".join(f"{v:g}" for v in getattr(defaults, f"{axis}_levels"))
                 q.add_argument(
@@ -465,7 +466,11 @@ def config_from(args: argparse.Namespace) -> Any:
     if named is not None or overrides:
         from ..experiments.common import Perturbations
 
-        changes["perturbations"] = Perturbations.named(named or "trials", **overrides)
+        if named is None:  # the flags change the experiment's own default set (trials, or survival's field)
+            base = get(args.experiment).config_type().perturbations
+            changes["perturbations"] = dataclasses.replace(base, **overrides)
+        else:
+            changes["perturbations"] = Perturbations.named(named, **overrides)
     box = getattr(args, "search_box", None)
     if box is not None:
         changes["search_box"] = box or None

@@ -363,3 +363,89 @@ def effect_size(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray
         return math.nan
     correction = 1.0 - 3.0 / (4.0 * (na + nb) - 9.0)
     return float(x.mean() - y.mean()) / pooled * correction
+
+
+@dataclass(frozen=True)
+class Survival:
+    """A Kaplan-Meier survival curve: at each distinct event time ``times[i]`` the probability ``survival[i]`` of
+    not having fallen yet, with its pointwise ``level`` interval (Greenwood's variance on the log(-log S) scale,
+    which stays in [0, 1]); ``n`` episodes, ``events`` falls, the rest censored (ended otherwise)."""
+
+    n: int
+    events: int
+    times: np.ndarray
+    survival: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+
+    def at(self, t: float) -> tuple[float, float, float]:
+        """S(t) and its interval (1 before the first fall)."""
+        i = int(np.searchsorted(self.times, t, side="right")) - 1
+        if i < 0:
+            return (1.0, 1.0, 1.0)
+        return (float(self.survival[i]), float(self.lo[i]), float(self.hi[i]))
+
+    def median(self) -> float:
+        """The first time at which S falls to 0.5 or below (NaN if it never does: more than half survive)."""
+        below = np.nonzero(self.survival <= 0.5)[0]
+        return float(self.times[below[0]]) if below.size else math.nan
+
+
+def kaplan_meier(
+    times: Sequence[float] | np.ndarray, events: Sequence[bool] | np.ndarray, level: float = LEVEL
+) -> Survival:
+    """The Kaplan-Meier estimate of the time to fall from episodes ending at ``times`` (s), ``events[i]`` true
+    for a fall and false for an episode that ended without one (censored at its end).
+
+    Raises:
+        ValueError: ``times`` and ``events`` differ in length.
+    """
+    t = np.asarray(times, dtype=float)
+    e = np.asarray(events, dtype=bool)
+    if t.shape != e.shape:
+        raise ValueError(f"times and events need equal lengths, got {t.size} and {e.size}")
+    z = _normal_quantile(0.5 + level / 2.0)
+    out_t, out_s, out_lo, out_hi = [], [], [], []
+    s, greenwood = 1.0, 0.0
+    for u in np.unique(t[e]):
+        at_risk = int(np.sum(t >= u))
+        d = int(np.sum((t == u) & e))
+        s *= 1.0 - d / at_risk
+        if at_risk > d:
+            greenwood += d / (at_risk * (at_risk - d))
+        out_t.append(float(u))
+        out_s.append(s)
+        if 0.0 < s < 1.0 and greenwood > 0.0:
+            # log(-log S) interval (Kalbfleisch & Prentice)
+            se = math.sqrt(greenwood) / abs(math.log(s))
+            out_lo.append(s ** math.exp(z * se))
+            out_hi.append(s ** math.exp(-z * se))
+        else:
+            out_lo.append(0.0 if s == 0.0 else s)
+            out_hi.append(1.0 if s == 1.0 else s)
+    return Survival(int(t.size), int(e.sum()), np.array(out_t), np.array(out_s), np.array(out_lo), np.array(out_hi))
+
+
+def logrank_p(
+    times_a: Sequence[float], events_a: Sequence[bool], times_b: Sequence[float], events_b: Sequence[bool]
+) -> float:
+    """The two-sided log-rank test of equal time-to-fall distributions (chi-square, 1 degree of freedom); 1 when
+    neither sample has a fall."""
+    ta, tb = np.asarray(times_a, dtype=float), np.asarray(times_b, dtype=float)
+    ea, eb = np.asarray(events_a, dtype=bool), np.asarray(events_b, dtype=bool)
+    all_t = np.unique(np.concatenate([ta[ea], tb[eb]]))
+    if all_t.size == 0:
+        return 1.0
+    observed_minus_expected, variance = 0.0, 0.0
+    for u in all_t:
+        na, nb = int(np.sum(ta >= u)), int(np.sum(tb >= u))
+        da, db = int(np.sum((ta == u) & ea)), int(np.sum((tb == u) & eb))
+        n, d = na + nb, da + db
+        if n < 2:
+            continue
+        observed_minus_expected += da - d * na / n
+        variance += d * (na / n) * (nb / n) * (n - d) / (n - 1)
+    if variance <= 0.0:
+        return 1.0
+    chi2 = observed_minus_expected**2 / variance
+    return math.erfc(math.sqrt(chi2 / 2.0))
