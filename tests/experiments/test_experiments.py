@@ -112,10 +112,10 @@ def test_numbers_keep_four_significant_digits() -> None:
 
 
 def test_registry_lists_the_papers_experiments_and_the_survival_curves() -> None:
-    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness", "survival"]
+    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes"]
     for name, e in experiments.EXPERIMENTS.items():
         assert e.name == name and e.summary and callable(e.run)
-    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival"):
+    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival, pushes"):
         experiments.get("fig6")
 
 
@@ -296,3 +296,27 @@ def test_survival_curves_from_uncut_episodes(tmp_path: Path) -> None:
     assert "## Time to fall" in text and "| walk | as is | 3 |" in text and "log-rank p" in text
     assert (tmp_path / "figure.png").stat().st_size > 0 and (tmp_path / "provenance.json").exists()
     assert survival.report(tmp_path).summary == text  # a function of the CSV alone
+
+
+def test_pushes_by_direction_impulse_and_phase(tmp_path: Path) -> None:
+    from cpgwalk.experiments import pushes
+
+    c = pushes.Config(
+        directions=("forward", "left"), impulses=(0.3, 4.0), phases=2, trials=2, push_at=2.0, max_time=3.5, out=tmp_path
+    )
+    result = pushes.run(c)
+    rows = result.rows
+    assert len(rows) == 2 * 2 * 2 * 2
+    big = [r for r in rows if r["impulse"] == "4.0"]
+    small = [r for r in rows if r["impulse"] == "0.3"]
+    # a 4 N s push (40 N for 0.1 s on a 37.8 N robot) knocks it over every time; a 0.3 N s one never
+    assert all(r["fell"] == "1" for r in big) and all(r["fell"] == "0" for r in small)
+    # the velocity change is measured against the unpushed run of the same seed wherever the window fits
+    assert all(math.isfinite(float(r["delta_v_along"])) for r in small)
+    phases = [float(r["phase"]) for r in rows if r["phase"] not in ("", "nan")]
+    assert phases and all(0.0 <= p < 1.0 for p in phases)
+    assert float(rows[0]["kick_m_s"]) == pytest.approx(float(rows[0]["impulse"]) / 3.85)
+    assert "## The impulse at which half the trials fall" in result.summary and "Playground" in result.summary
+    assert pushes.report(tmp_path).summary == result.summary
+    assert pushes.half_fall_impulse([(1.0, 0.0), (2.0, 1.0)]) == "1.50"
+    assert pushes.half_fall_impulse([(1.0, 0.0), (2.0, 0.2)]) == "> 2"
