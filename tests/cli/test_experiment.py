@@ -26,7 +26,8 @@ def _outputs(out: Path) -> set[str]:
 def test_list(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["experiment", "--list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in lines] == ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes"]
+    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases"]
+    assert [line.split()[0] for line in lines] == names
 
 
 @pytest.mark.parametrize("name", ["fig3", "fig4"])

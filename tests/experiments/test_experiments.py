@@ -112,10 +112,11 @@ def test_numbers_keep_four_significant_digits() -> None:
 
 
 def test_registry_lists_the_papers_experiments_and_the_survival_curves() -> None:
-    assert list(experiments.EXPERIMENTS) == ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes"]
+    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases"]
+    assert list(experiments.EXPERIMENTS) == names
     for name, e in experiments.EXPERIMENTS.items():
         assert e.name == name and e.summary and callable(e.run)
-    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival, pushes"):
+    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival, pushes, phases"):
         experiments.get("fig6")
 
 
@@ -320,3 +321,22 @@ def test_pushes_by_direction_impulse_and_phase(tmp_path: Path) -> None:
     assert pushes.report(tmp_path).summary == result.summary
     assert pushes.half_fall_impulse([(1.0, 0.0), (2.0, 1.0)]) == "1.50"
     assert pushes.half_fall_impulse([(1.0, 0.0), (2.0, 0.2)]) == "> 2"
+
+
+def test_phase_lags_open_and_closed_loop(tmp_path: Path) -> None:
+    from cpgwalk import WalkParams
+    from cpgwalk.experiments import phases
+
+    result = phases.run(phases.Config(gaits=("walk", "sec3.1"), trials=2, max_time=7.0, out=tmp_path))
+    rows = result.rows
+    walk_open = next(r for r in rows if r["group"] == "walk" and r["loop"] == "open")
+    # the network alone: the period of the preset's commanded gait, and Z-COHY in phase by the weights
+    assert float(walk_open["period"]) == pytest.approx(WalkParams.preset("walk").commanded_gait()["period"], rel=0.01)
+    assert abs(float(walk_open["z_cohy_lag_deg"])) < 1.0
+    closed = [r for r in rows if r["group"] == "walk" and r["loop"] == "closed"]
+    assert len(closed) == 2 and all(math.isfinite(float(r["xz_lag_deg"])) for r in closed)
+    # the commanded ankle follows the network: PLX-PLZ lags the oscillator's X-Z lag within a degree
+    for r in closed:
+        assert float(r["commanded_xz_lag_deg"]) == pytest.approx(float(r["xz_lag_deg"]), abs=1.0)
+    assert "| walk | 0.760 |" in result.summary
+    assert phases.report(tmp_path).summary == result.summary
