@@ -78,13 +78,15 @@ def _plain(value: Any) -> Any:
 
 def result_defaults() -> dict[str, Any]:
     """Every default of the current code that changes a result when it changes."""
+    from .sim import PRESETS, _params
+
     return _plain(
         {
             "model_fingerprint": _core.Model().fingerprint,
             "episode_defaults": _core.episode_defaults(),
             "physics_profiles": _core.physics_profiles(),
             "perturbation_sets": _core.perturbation_sets(),
-            "presets": {n: _core.WalkParams.preset(n).to_dict() for n in _core.WalkParams.preset_names()},
+            "presets": {n: _params(n).to_dict() for n in PRESETS},
             "optimize_defaults": _core.optimize_defaults(),
             "control_period_s": _core.CONTROL_PERIOD,
             "results_revision": RESULTS_REVISION,

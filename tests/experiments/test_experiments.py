@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import cpgwalk
 from cpgwalk import experiments
 from cpgwalk.experiments import common, fig3, fig4, fig5, sec34
 from cpgwalk.experiments.stats import mean_ci, paired_difference, t_quantile, welch_difference
@@ -340,3 +341,28 @@ def test_phase_lags_open_and_closed_loop(tmp_path: Path) -> None:
         assert float(r["commanded_xz_lag_deg"]) == pytest.approx(float(r["xz_lag_deg"]), abs=1.0)
     assert "| walk | 0.760 |" in result.summary
     assert phases.report(tmp_path).summary == result.summary
+
+
+def test_the_stability_grid_varies_one_assumption_per_cell_and_resumes(tmp_path: Path) -> None:
+    from cpgwalk.experiments import stability
+
+    picked = tuple(v for v in stability.ASSUMPTIONS if v.key in ("servo_kp-x1.3", "friction-0.6", "beta-3.0"))
+    assert len(picked) == 3
+    c = stability.Config(trials=2, variations=picked, experiments=("fig3",), max_time=2.0, out=tmp_path)
+    path = stability.run(c)
+    cells = sorted(p.name for p in (tmp_path / "cells").iterdir())
+    assert cells == ["fig3-baseline-as_assumed", "fig3-beta-3.0", "fig3-friction-0.6", "fig3-servo_kp-x1.3"]
+    # each cell changed what it names, and only that
+    beta = common.read_csv(tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv")
+    assert {r["beta"] for r in beta} == {"3.0"}
+    friction = common.read_csv(tmp_path / "cells" / "fig3-friction-0.6" / "trials.csv")
+    assert {r["friction"] for r in friction} == {"0.6"}
+    kp = stability.cell_config(c, "fig3", picked[[v.key for v in picked].index("servo_kp-x1.3")])
+    assert cpgwalk.Simulation(cpgwalk.Model(kp.model)).servo_params["kp"][0] == pytest.approx(21.1 * 1.3)
+    text = path.read_text()
+    assert "Cells finished: 4 of 4" in text and text.count("| fig3 |") == 6
+    # finished cells are not run again: the report is rebuilt from them alone
+    before = (tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv").stat().st_mtime_ns
+    stability.run(c)
+    assert (tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv").stat().st_mtime_ns == before
+    assert stability.stability_of(["holds", "holds"]) == "all" and stability.stability_of(["holds", "-"]) == "some"

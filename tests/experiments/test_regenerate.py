@@ -45,14 +45,16 @@ def test_steps_run_once_then_are_current_and_an_archived_folder_is_replaced(tmp_
     (old / provenance.ARCHIVED_MD).write_text("# Archived\n\nold code\n")
     (old / "input.json").write_text("{}\n")
     lines: list[str] = []
-    done = regenerate.run(tmp_path, plan=[Step(**{**step.__dict__, "keep": ("input.json",)})], log=lines.append)
+    done = regenerate.run(  # each step in its own `python -m cpgwalk` process
+        tmp_path, plan=[Step(**{**step.__dict__, "keep": ("input.json",)})], log=lines.append
+    )
     assert done == ["fig3"] and lines[0].startswith("cpgwalk experiment all: 1 of 1 steps to run")
     assert not (old / provenance.ARCHIVED_MD).exists() and (old / "input.json").exists()
     assert (old / "trials.csv").read_text() != "stale\n"
     rec = provenance.read(old)
     assert rec is not None and rec["command"].startswith("cpgwalk experiment fig3 --trials 2 --max-time 1.5")
     assert regenerate.is_current(step, tmp_path)
-    assert regenerate.run(tmp_path, plan=[step], log=lines.append) == []
+    assert regenerate.run(tmp_path, runner=main, plan=[step], log=lines.append) == []
     assert "current, skipped" in regenerate.plan_text([step], tmp_path)
     # another command for the same folder is not current
     other = Step("fig3", ("experiment", "fig3", "--trials", "3", "--max-time", "1.5"), None)

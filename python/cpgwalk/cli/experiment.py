@@ -156,6 +156,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
     _add_optimizers(names)
     _add_transfer(names)
     _add_all(names)
+    _add_stability(names)
     return p
 
 
@@ -229,6 +230,48 @@ def _add_all(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     q.add_argument("--dry-run", action="store_true", help="print the plan and its expected wall time, run nothing")
     _common.add_ray(q)
     q.set_defaults(handler=run_all)
+
+
+def _add_stability(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``experiment stability``: Figs. 3 and 4 with one assumption varied at a time
+    (:mod:`cpgwalk.experiments.stability`)."""
+    from ..experiments import stability
+
+    d = stability.Config()
+    q = names.add_parser(
+        "stability",
+        help="the verdicts of Figs. 3 and 4 with each assumed number varied (resumable)",
+        description=(stability.__doc__ or "").replace("``", ""),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    q.add_argument("--trials", type=int, default=None, metavar="N", help=f"seeds per condition (default: {d.trials})")
+    q.add_argument(
+        "--experiments", nargs="+", choices=tuple(stability.EXPERIMENTS), default=None, help="default: fig3 fig4"
+    )
+    q.add_argument("--report", action="store_true", help="only rewrite README.md from the finished cells")
+    _common.add_threads(q, what="simulation threads (the results do not depend on it)")
+    _common.add_ray(q)
+    _common.add_out(q, "experiment-stability", what="folder of the grid")
+    q.set_defaults(handler=run_stability)
+
+
+def run_stability(args: argparse.Namespace) -> int:
+    """Run ``cpgwalk experiment stability`` with parsed arguments; returns the exit status."""
+    from ..experiments import stability
+
+    d = stability.Config()
+    config = dataclasses.replace(
+        d,
+        trials=d.trials if args.trials is None else args.trials,
+        experiments=d.experiments if args.experiments is None else tuple(args.experiments),
+        threads=args.threads,
+        out=args.out,
+    )
+    if args.report:
+        print(stability.report(config.out, config))
+        return 0
+    print(stability.run(config, log=_log, executor=_common.executor_of(args)))
+    return 0
 
 
 def run_all(args: argparse.Namespace) -> int:

@@ -58,6 +58,8 @@ CONFIG_JSON = "config.json"
 #: Walking-parameter fields written with each trial: the core's :class:`WalkParams` fields up to ``feedback``
 #: (the paper's eight, ``lateral`` and ``feedback``; ``variant``, ``beta`` and ``u0`` are not varied).
 PARAM_COLUMNS = _core.WALK_PARAM_NAMES[: _core.WALK_PARAM_NAMES.index("feedback") + 1]
+#: The network's constants of a trial's gait beside its parameters: the weight reading and Matsuoka's beta, u0.
+NETWORK_COLUMNS = ("variant", "beta", "u0")
 #: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
 #: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
 DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg", "froude")
@@ -169,6 +171,7 @@ def run_trials(
     physics: str | None = None,
     dt: float | None = None,
     executor: Any = None,
+    option_changes: Mapping[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
     """Simulates ``trials`` episodes of every condition in one parallel batch (on ``executor``, see
     :mod:`cpgwalk.parallel`; the rows do not depend on it); one row per episode.
@@ -179,7 +182,8 @@ def run_trials(
     phase, m, ``heading_drift_deg`` = |heading change| over the episode, degrees, ``froude`` = the Froude
     number of the speed, :func:`froude`), the walking
     parameters, the perturbations and the simulation set-up (``model``, ``physics``, ``dt``; empty for the
-    core's defaults). ``log`` receives one line when the batch is done.
+    core's defaults), and any ``option_changes`` (further :class:`~cpgwalk.sim.EpisodeOptions` fields of every
+    trial, e.g. ``fsr_time_constant``). ``log`` receives one line when the batch is done.
     """
     check_count("trials", trials, 2)
     seeds = trial_seeds(seed, trials)
@@ -192,7 +196,7 @@ def run_trials(
         max_time=max_time,
         threads=threads or 0,
         model=model,
-        options=dataclasses.replace(perturbations.options(), physics=physics, dt=dt),
+        options=dataclasses.replace(perturbations.options(), physics=physics, dt=dt, **(option_changes or {})),
         executor=executor,
     )
     if log is not None:
@@ -213,9 +217,10 @@ def run_trials(
             "froude": froude(float(m["mean_speed"]), c.params.zc_m),
         }
         row |= m
-        row |= {k: getattr(c.params, k) for k in PARAM_COLUMNS}
+        row |= {k: getattr(c.params, k) for k in (*PARAM_COLUMNS, *NETWORK_COLUMNS)}
         row |= perturbations.columns() | {"max_steps": steps, "max_time": max_time}
         row |= {"model": model or "", "physics": physics or "", "dt": "" if dt is None else dt}
+        row |= dict(option_changes or {})
         rows.append(row)
     return rows
 

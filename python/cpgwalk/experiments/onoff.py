@@ -8,6 +8,7 @@ error, summed over control ticks (m, the quantity of eq. 15) and per tick (m).
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -69,6 +70,9 @@ class OnOffConfig:
         model: URDF of the robot (``None``: the built-in one).
         physics: Physics profile of the trials (``None``: the core's default, ``accurate``).
         dt: Physics time step of the trials, s (``None``: the profile's).
+        gait_changes: ``(field, value)`` pairs set on every gait (e.g. ``("beta", 3.0)``): an assumption varied.
+        gait_scales: ``(field, factor)`` pairs multiplying a field of every gait (e.g. ``("ay", 1.33)``).
+        option_changes: ``(EpisodeOptions field, value)`` pairs of every trial (e.g. ``("friction", 0.6)``).
         out: Output directory.
     """
 
@@ -82,6 +86,9 @@ class OnOffConfig:
     model: str | None = None
     physics: str | None = None
     dt: float | None = None
+    gait_changes: tuple[tuple[str, Any], ...] = ()
+    gait_scales: tuple[tuple[str, float], ...] = ()
+    option_changes: tuple[tuple[str, Any], ...] = ()
     out: Path = Path("out/experiments")
 
 
@@ -98,11 +105,17 @@ class OnOffSpec:
     off_label: str
 
 
-def conditions(spec: OnOffSpec, gaits: tuple[str, ...]) -> list[Condition]:
-    """Each gait with the switch on, then off."""
+def conditions(
+    spec: OnOffSpec,
+    gaits: tuple[str, ...],
+    changes: Sequence[tuple[str, Any]] = (),
+    scales: Sequence[tuple[str, float]] = (),
+) -> list[Condition]:
+    """Each gait with the switch on, then off (with ``changes`` set and ``scales`` applied to every gait)."""
     out = []
     for i, g in enumerate(gaits):
         p = _params(g, f"gaits[{i}]")  # a preset, or an error naming the config's field
+        p = p.replace(**dict(changes), **{k: getattr(p, k) * f for k, f in scales})
         out.append(Condition(g, spec.on_label, p.replace(**{spec.switch: True})))
         out.append(Condition(g, spec.off_label, p.replace(**{spec.switch: False})))
     return out
@@ -114,7 +127,7 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executo
     started = time.time()
     rows = run_trials(
         spec.name,
-        conditions(spec, config.gaits),
+        conditions(spec, config.gaits, config.gait_changes, config.gait_scales),
         trials=config.trials,
         seed=config.seed,
         threads=config.threads,
@@ -126,6 +139,7 @@ def run(spec: OnOffSpec, config: OnOffConfig, log: Log | None = None, *, executo
         physics=config.physics,
         dt=config.dt,
         executor=executor,
+        option_changes=dict(config.option_changes),
     )
     out = Path(config.out)
     write_csv(out / TRIALS_CSV, rows)

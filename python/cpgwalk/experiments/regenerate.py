@@ -228,24 +228,28 @@ def missing_extras(plan: Sequence[Step]) -> list[str]:
     return [e for e in need if importlib.util.find_spec(_EXTRA_MODULES[e]) is None]
 
 
+def _subprocess(argv: list[str]) -> int:
+    return subprocess.run([sys.executable, "-m", "cpgwalk", *argv], check=False).returncode
+
+
 def run(
     out: Path,
     *,
+    runner: Callable[[list[str]], int] | None = None,
     plan: Sequence[Step] = PLAN,
     ray: str | None = None,
     log: Callable[[str], None] = print,
 ) -> list[str]:
     """Runs every step of ``plan`` that is not current into ``out``; returns the folders it regenerated.
 
-    ``ray``: the Ray address (``"auto"``, ``ray://...``; ``""`` for a local Ray) passed as ``--ray`` to the steps
-    that take it; ``None``: threads.
+    ``runner``: runs one ``cpgwalk`` command line (its arguments) and returns its exit status; ``None``: each
+    step in its own ``python -m cpgwalk`` process, as a user would type it. ``ray``: the Ray address (``"auto"``,
+    ``ray://...``; ``""`` for a local Ray) passed as ``--ray`` to the steps that take it; ``None``: threads.
 
     Raises:
         InvalidParameterError: a needed optional install is missing, a script step outside a source checkout,
             or a step that failed (its exit status).
     """
-    from ..cli import main
-
     missing = missing_extras(plan)
     if missing:
         hint = ",".join(missing)
@@ -264,7 +268,7 @@ def run(
         log(f"== {s.folder}: {shlex.join(s.command(out))}")
         t0 = time.perf_counter()
         if s.script is None:
-            status = main(cmd)
+            status = _subprocess(cmd) if runner is None else runner(cmd)
         else:
             script = _ROOT / s.script
             if not script.exists():

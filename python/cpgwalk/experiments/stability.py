@@ -1,0 +1,248 @@
+"""Verdict stability: which of Figs. 3 and 4's verdicts belong to the paper's method and which to this
+robot's assumed numbers.
+
+Every claim of Figs. 3 and 4 is judged again with one assumption varied at a time over a stated plausible
+range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
+weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction), each
+cell a full Fig. 3 or Fig. 4 run of ``trials`` seeds per condition (the same seeds in every cell). The table
+says, claim by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or
+none of them.
+
+Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finished cell (its ``summary.md``)
+is not run again, so the command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
+cell's trials on its workers.
+
+Not varied here: the stance width and the contact model (they need model variants), and the engine, which
+``cpgwalk sim2sim`` compares (docs/results/sim2sim).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .. import _core
+from ..exceptions import InvalidParameterError
+from . import fig3, fig4, render
+from .common import SUMMARY_MD, TRIAL_SEED, Log, Verdict, check_count, write_config
+
+NAME = "stability"
+TITLE = "Verdict stability: Figs. 3 and 4 with one assumption varied at a time"
+SUMMARY = "the verdicts of Figs. 3 and 4 again with each assumed number varied over a plausible range"
+#: Folder of the cells in ``out``.
+CELLS_DIR = "cells"
+
+
+@dataclass(frozen=True)
+class Variation:
+    """One cell's change from the baseline: a label, and what it sets.
+
+    Attributes:
+        assumption: The assumption varied (a row group of the table).
+        label: The value, as the table shows it.
+        gait_changes: ``(field, value)`` set on every gait.
+        gait_scales: ``(field, factor)`` multiplying a field of every gait.
+        option_changes: ``(EpisodeOptions field, value)`` of every trial.
+        kp_scale: Servo gain factor (a model variant written into the cell), 1 for the built-in servos.
+    """
+
+    assumption: str
+    label: str
+    gait_changes: tuple[tuple[str, Any], ...] = ()
+    gait_scales: tuple[tuple[str, float], ...] = ()
+    option_changes: tuple[tuple[str, Any], ...] = ()
+    kp_scale: float = 1.0
+
+    @property
+    def key(self) -> str:
+        """The cell's folder name part: ``assumption-label`` in file-name characters."""
+        raw = f"{self.assumption}-{self.label}"
+        return "".join(ch if ch.isalnum() or ch in "-._" else "_" for ch in raw)
+
+
+#: The assumptions and their ranges. beta 2.5 and u0 1 are Matsuoka's usual values, not the paper's; AY 3 cm
+#: and Zc 20 cm are assumed where the paper gives none; the printed w1,5 reading against the other one; kp from
+#: OP3's servo model (MuJoCo Menagerie), +-30 %; the FSR's 10 ms response against an ideal and a slower sensor;
+#: friction 1.0 against 0.6 and 1.4 (the trials jitter it by x U(0.8, 1.2) on top).
+ASSUMPTIONS: tuple[Variation, ...] = (
+    Variation("beta", "2.0", gait_changes=(("beta", 2.0),)),
+    Variation("beta", "3.0", gait_changes=(("beta", 3.0),)),
+    Variation("u0", "0.8", gait_changes=(("u0", 0.8),)),
+    Variation("u0", "1.2", gait_changes=(("u0", 1.2),)),
+    Variation("AY", "x0.67", gait_scales=(("ay", 2.0 / 3.0),)),
+    Variation("AY", "x1.33", gait_scales=(("ay", 4.0 / 3.0),)),
+    Variation("Zc", "-1 cm", gait_scales=(("zc", 0.95),)),
+    Variation("Zc", "+1 cm", gait_scales=(("zc", 1.05),)),
+    Variation("w1,5 reading", "w15", gait_changes=(("variant", "w15"),)),
+    Variation("servo kp", "x0.7", kp_scale=0.7),
+    Variation("servo kp", "x1.3", kp_scale=1.3),
+    Variation("FSR time constant", "0 ms", option_changes=(("fsr_time_constant", 0.0),)),
+    Variation("FSR time constant", "20 ms", option_changes=(("fsr_time_constant", 0.02),)),
+    Variation("friction", "0.6", option_changes=(("friction", 0.6),)),
+    Variation("friction", "1.4", option_changes=(("friction", 1.4),)),
+)
+BASELINE = Variation("baseline", "as assumed")
+EXPERIMENTS = {"fig3": fig3, "fig4": fig4}
+
+
+@dataclass(frozen=True)
+class Config:
+    """The stability grid's size.
+
+    Attributes:
+        trials: Seeds per condition in every cell, >= 2 (the issue asks >= 20).
+        seed: First trial seed.
+        variations: The cells besides the baseline.
+        experiments: Which of ``fig3``, ``fig4``.
+        threads: Simulation threads (``None``: all cores).
+        max_time: Episode time limit of every cell, s.
+        out: Output directory.
+    """
+
+    trials: int = 20
+    seed: int = TRIAL_SEED
+    variations: tuple[Variation, ...] = ASSUMPTIONS
+    experiments: tuple[str, ...] = ("fig3", "fig4")
+    threads: int | None = None
+    max_time: float = 20.0
+    out: Path = Path("out/experiments/stability")
+
+
+def _servo_model(folder: Path, kp_scale: float) -> str:
+    """A copy of the built-in robot with every servo's kp scaled, written into ``folder``; its URDF path."""
+    folder.mkdir(parents=True, exist_ok=True)
+    urdf = folder / "hsr9.urdf"
+    urdf.write_text(_core.builtin_model_urdf("hsr9"), encoding="utf-8")
+    servo = _core.Simulation().servo_params
+    kinds = set(servo["torque_model"])
+    if kinds != {"constant"} or len({float(k) for k in servo["kp"]}) != 1:
+        raise InvalidParameterError("servo kp: the built-in servos are no longer one constant-torque model")
+    config = {k: float(servo[k][0]) for k in ("kp", "kd", "armature", "damping", "friction")}
+    config["kp"] *= kp_scale
+    config |= {"torque_model": {"type": "constant"}, "joints": {}}
+    (folder / "servo.json").write_text(json.dumps(config, indent=2) + "\n", encoding="utf-8")
+    return str(urdf)
+
+
+def cell_config(c: Config, experiment: str, v: Variation) -> Any:
+    """The Fig. 3 / Fig. 4 config of one cell."""
+    module = EXPERIMENTS[experiment]
+    folder = Path(c.out) / CELLS_DIR / f"{experiment}-{v.key}"
+    model = None if v.kp_scale == 1.0 else _servo_model(folder / "model", v.kp_scale)
+    return dataclasses.replace(
+        module.Config(),
+        trials=c.trials,
+        seed=c.seed,
+        threads=c.threads,
+        max_time=c.max_time,
+        model=model,
+        gait_changes=v.gait_changes,
+        gait_scales=v.gait_scales,
+        option_changes=v.option_changes,
+        out=folder,
+    )
+
+
+def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Path:
+    """Runs every unfinished cell, then writes the report; returns its path."""
+    started = time.time()
+    c = config or Config()
+    check_count("trials", c.trials, 2)
+    unknown = [e for e in c.experiments if e not in EXPERIMENTS]
+    if unknown or not c.experiments:
+        raise InvalidParameterError(f"experiments: {unknown or 'none'}; a subset of {', '.join(EXPERIMENTS)}")
+    cells = [(e, v) for e in c.experiments for v in (BASELINE, *c.variations)]
+    for i, (e, v) in enumerate(cells):
+        cc = cell_config(c, e, v)
+        if (Path(cc.out) / SUMMARY_MD).exists():
+            continue
+        if log is not None:
+            log(f"[{i + 1}/{len(cells)}] {e}: {v.assumption} {v.label}")
+        EXPERIMENTS[e].run(cc, executor=executor)
+    path = report(Path(c.out), c)
+    write_config(Path(c.out) / "config.json", c, started=started)
+    return path
+
+
+_MARK = {"holds": "holds", "reversed": "reversed", "not resolved": "-", "no difference": "none", "not measurable": "?"}
+
+
+def _verdicts(folder: Path, experiment: str) -> list[Verdict]:
+    return list(EXPERIMENTS[experiment].report(folder).verdicts)
+
+
+def stability_of(outcomes: Sequence[str]) -> str:
+    """``all`` when the claim holds in every cell, ``none`` when in none, else ``some``."""
+    held = sum(o == "holds" for o in outcomes)
+    return "all" if held == len(outcomes) else "none" if held == 0 else "some"
+
+
+def report(out: Path, c: Config | None = None) -> Path:
+    """Writes ``README.md``: claim by claim, the verdict in the baseline and in every finished cell."""
+    c = c or Config()
+    head = ["experiment", "claim", "baseline", *(f"{v.assumption} {v.label}" for v in c.variations), "holds under"]
+    rows = []
+    done = 0
+    for e in c.experiments:
+        base_dir = Path(out) / CELLS_DIR / f"{e}-{BASELINE.key}"
+        if not (base_dir / SUMMARY_MD).exists():
+            continue
+        base = _verdicts(base_dir, e)
+        cells = []
+        for v in c.variations:
+            folder = Path(out) / CELLS_DIR / f"{e}-{v.key}"
+            cells.append(_verdicts(folder, e) if (folder / SUMMARY_MD).exists() else None)
+        done += 1 + sum(x is not None for x in cells)
+        for k, b in enumerate(base):
+            outcomes = [b.outcome] + [x[k].outcome for x in cells if x is not None]
+            rows.append(
+                [
+                    e,
+                    b.claim.text,
+                    _MARK[b.outcome],
+                    *("" if x is None else _MARK[x[k].outcome] for x in cells),
+                    stability_of(outcomes),
+                ]
+            )
+    total = len(c.experiments) * (1 + len(c.variations))
+    ranges = "; ".join(
+        f"{a}: " + ", ".join(v.label for v in c.variations if v.assumption == a)
+        for a in dict.fromkeys(v.assumption for v in c.variations)
+    )
+    text = "\n".join(
+        [
+            f"# {TITLE}",
+            "",
+            f"Cells finished: {done} of {total}"
+            + ("" if done == total else " (the table covers the finished ones)")
+            + f". Each cell: a full run of its figure, {c.trials} seeds per condition from seed {c.seed}, the same "
+            "seeds in every cell; verdicts by the figure's own rule (permutation tests, Holm over its claims).",
+            "",
+            f"Varied, one at a time, against the baseline: {ranges}.",
+            "",
+            "`holds` / `reversed`: the claim holds / the opposite is resolved; `-`: not resolved; `none`: no "
+            "difference at all; empty: the cell has not run. *Holds under*: `all` cells (the baseline included), "
+            "`some` or `none`.",
+            "",
+            render.markdown_table(head, rows) if rows else "(no baseline cell has finished yet)",
+            "",
+            "## Reproduce",
+            "",
+            "```bash",
+            f"cpgwalk experiment stability --trials {c.trials} --out {out}",
+            "```",
+            "",
+            "Stopped at any point, the same command resumes it (finished cells are kept); `--ray` runs the "
+            "trials on a Ray cluster.",
+            "",
+        ]
+    )
+    path = Path(out) / "README.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    return path
