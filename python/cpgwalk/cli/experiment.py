@@ -25,6 +25,11 @@ EPILOG = f"""examples:
   cpgwalk experiment fig5 --optimizer cmaes --validate mujoco
   cpgwalk experiment optimizers --budgets 1000 --seeds 3 --ray   # the optimizer study (resumes when rerun)
   cpgwalk experiment transfer --seeds 0 1 2 3     # rapier's choice against the MuJoCo-validated one
+  cpgwalk experiment survival                     # time to fall, Kaplan-Meier, from uncut episodes
+  cpgwalk experiment pushes                       # pushes by direction, impulse and gait phase
+  cpgwalk experiment phases                       # the Sec. 2.2 phase lags, open and closed loop
+  cpgwalk experiment stability --ray              # Figs. 3, 4 with each assumption varied (resumes)
+  cpgwalk experiment all --dry-run                # every committed result: the plan and its wall time
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
 _OPTIMIZATION_FLAGS = (
