@@ -85,6 +85,7 @@ PLAN: tuple[Step, ...] = (
     Step("fig5", FIG5_SWEEP, 70.0),
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
+    Step("pushes", ("experiment", "pushes"), 40.2),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False),
     Step(
         "transfer",
