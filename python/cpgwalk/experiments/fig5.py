@@ -16,7 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -381,11 +381,20 @@ def report_from_csv(out: Path) -> Result:
             *(
                 [
                     (
-                        "The paper's two points: ky 200 against ky 100, paired by run seed (95 % t intervals of the "
-                        "paired differences)",
+                        "The paper's two points: ky 200 against ky 100, paired by run seed (95 % intervals of the "
+                        "paired differences: t, bootstrap for the fall rate)",
                         render.markdown_table(
-                            ["quantity", "pairs", "ky 100", "ky 200", "ky 200 - ky 100", "the paper", "here"],
-                            paper_point_rows(rows, runs),
+                            [
+                                "quantity",
+                                "pairs",
+                                "ky 100",
+                                "ky 200",
+                                "ky 200 - ky 100",
+                                "the paper",
+                                "here (95 % interval)",
+                                "p, Holm over this summary's claims",
+                            ],
+                            paper_point_rows(rows, runs, verdicts),
                         ),
                     )
                 ]
@@ -615,18 +624,23 @@ def _group_of(runs: list[dict[str, str]], ky: float) -> str:
     return next(r["group"] for r in runs if float(r["ky"]) == ky)
 
 
-def paper_point_rows(rows: list[dict[str, str]], runs: list[dict[str, str]]) -> list[list[str]]:
+def paper_point_rows(
+    rows: list[dict[str, str]], runs: list[dict[str, str]], verdicts: Sequence[Any] = ()
+) -> list[list[str]]:
     """ky 200 against ky 100 (the paper's B against A): per quantity, the run means of each (mean ± 95 % t
     interval over runs), their paired difference over runs of equal seed with its 95 % t interval, the paper's
-    direction and whether the interval shows it here."""
-    from .stats import paired_difference
+    direction, whether the interval shows it here, and the claim's permutation p with its Holm adjustment over
+    every claim of the summary (from ``verdicts``, when the two weights are consecutive in the sweep)."""
+    from .common import fmt_p, interval_of
+    from .stats import bootstrap_difference, paired_difference
 
     lo_g, hi_g = (_group_of(runs, k) for k in PAPER_KYS)
     expected = {"mean_speed": "slower", "perr_sum": "smaller", "perr_mean_m": "smaller"}
     out = []
     for metric, heading in (*TABLE[:3], ("fell", "fall rate")):
         a, b = _run_means(select(rows, group=lo_g), metric), _run_means(select(rows, group=hi_g), metric)
-        d = paired_difference(b, a)
+        # A run's fall rate is bounded: its intervals are bootstrap ones, the rest t.
+        d = bootstrap_difference(b, a, paired=True) if metric == "fell" else paired_difference(b, a)
         if metric in expected:
             want = expected[metric]
             # Every expected direction is a negative difference (slower, smaller).
@@ -635,14 +649,22 @@ def paper_point_rows(rows: list[dict[str, str]], runs: list[dict[str, str]]) -> 
                 seen = "no difference"
         else:
             want, seen = "-", "-"
-        out.append([heading, str(d.a.n), fmt_ci(mean_ci(a)), fmt_ci(mean_ci(b)), fmt_ci(_diff_ci(d)), want, seen])
+        ca, cb = (interval_of(x, metric, per_unit=True) for x in (a, b))
+        pair = {lo_g, hi_g}
+        v = next((v for v in verdicts if v.claim.metric == metric and _groups_of(v) == pair), None)
+        ps = "-" if v is None else f"{fmt_p(v.p)}, Holm {fmt_p(v.p_adjusted)}: {v.outcome}"
+        out.append([heading, str(d.a.n), fmt_ci(ca), fmt_ci(cb), fmt_ci(_diff_ci(d)), want, seen, ps])
     return out
+
+
+def _groups_of(v: Any) -> set[str]:
+    return {v.claim.high["group"], v.claim.low["group"]}
 
 
 def _diff_ci(d: Any) -> Any:
     from .stats import MeanCI
 
-    return MeanCI(d.a.n, d.diff, math.nan, d.lo, d.hi)
+    return MeanCI(d.a.n, d.diff, math.nan, d.lo, d.hi, d.method)
 
 
 def wall_notes(out: Path) -> list[str]:
