@@ -69,3 +69,8 @@ def test_the_dry_run_prints_the_plan_and_its_expected_wall_time(
     assert text.startswith(f"cpgwalk experiment all: {len(regenerate.PLAN)} of {len(regenerate.PLAN)} steps to run")
     assert "expected wall time ~" in text and "cpgwalk experiment fig5 --ky 0 50 100 200 300 400" in text
     assert not any(tmp_path.iterdir())  # nothing run
+
+
+def test_a_resumable_step_keeps_its_records() -> None:
+    resumable = {s.folder for s in regenerate.PLAN if s.resumable}
+    assert resumable == {"fig5", "optimizers"}  # their runs/ checkpoints resume; the others start clean

@@ -39,6 +39,8 @@ class Step:
         force: The command takes ``--force`` (to write over its earlier results).
         script: A script of the source checkout run with this Python instead of ``cpgwalk``.
         keep: Files of the folder that are the step's input, kept when a stale folder is cleared.
+        resumable: The command resumes from its own records in the folder (checked against its set-up), so a
+            stale folder is not cleared: its finished work is reused (clear it by hand to start over).
     """
 
     folder: str
@@ -49,6 +51,7 @@ class Step:
     force: bool = True
     script: str | None = None
     keep: tuple[str, ...] = ()
+    resumable: bool = False
 
     def command(self, out: Path) -> list[str]:
         """The command line of this step writing into ``out / folder`` (``{out}`` in an argument is ``out``)."""
@@ -82,11 +85,11 @@ PLAN: tuple[Step, ...] = (
         ),
         10.0,
     ),
-    Step("fig5", FIG5_SWEEP, 70.0),
+    Step("fig5", FIG5_SWEEP, 70.0, resumable=True),
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
-    Step("optimizers", ("experiment", "optimizers"), 156.0, force=False),
+    Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
         "transfer",
         (
@@ -262,7 +265,7 @@ def run(
         if is_current(s, out):
             continue
         folder = out / s.folder
-        if _stale(folder):
+        if _stale(folder) and not s.resumable:
             _clear(folder, s.keep)
         cmd = s.command(out)[1:] + ["--force"] * s.force
         if ray is not None and s.ray:
