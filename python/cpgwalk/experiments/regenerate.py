@@ -89,6 +89,7 @@ PLAN: tuple[Step, ...] = (
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
+    Step("survival", ("experiment", "survival"), 50.2),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
         "transfer",

@@ -232,8 +232,9 @@ def report_from_csv(out: Path) -> Result:
     sentences = [
         f"`{x.group}`, {x.condition}: "
         + (
-            f"the time to fall differs from `as is` (log-rank p = {x.p:.2g}, Holm {x.p_adjusted:.2g}); `as is` "
-            f"stays up {x.rmst_difference_s:+.1f} s longer on average up to the limit."
+            f"the time to fall differs from `as is` (log-rank p = {x.p:.2g}, Holm {x.p_adjusted:.2g}): up to the "
+            f"limit, `as is` stays up {abs(x.rmst_difference_s):.1f} s "
+            f"{'longer' if x.rmst_difference_s > 0 else 'shorter'} on average (restricted mean survival time)."
             if x.p_adjusted < 0.05
             else f"no difference in the time to fall from `as is` is resolved (log-rank p = {x.p:.2g}, Holm "
             f"{x.p_adjusted:.2g}; RMST difference {x.rmst_difference_s:+.1f} s)."
