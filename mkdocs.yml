@@ -78,9 +78,12 @@ nav:
       - Fig. 3, pushed: results/fig3-push/summary.md
       - Fig. 4 (feedback): results/fig4/summary.md
       - Fig. 4, pushed: results/fig4-push/summary.md
-      - Fig. 5 (ky 100 vs 200): results/fig5/summary.md
+      - Fig. 5 (ky 0 to 400): results/fig5/summary.md
       - Sec. 3.4 (hardware set-up): results/sec34/summary.md
       - Survival curves: results/robustness/summary.md
+      - Time to fall (Kaplan-Meier): results/survival/summary.md
+      - Pushes by direction and phase: results/pushes/summary.md
+      - Phase conditions: results/phases/summary.md
       - Sim-to-sim (MuJoCo): results/sim2sim/summary.md
       - Sim-to-sim, presets: results/sim2sim/presets/summary.md
       - Sim-to-sim, Fig. 3: results/sim2sim/fig3/summary.md
