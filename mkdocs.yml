@@ -84,6 +84,7 @@ nav:
       - Time to fall (Kaplan-Meier): results/survival/summary.md
       - Pushes by direction and phase: results/pushes/summary.md
       - Phase conditions: results/phases/summary.md
+      - Cost of transport: results/transport/summary.md
       - Sim-to-sim (MuJoCo): results/sim2sim/summary.md
       - Sim-to-sim, presets: results/sim2sim/presets/summary.md
       - Sim-to-sim, Fig. 3: results/sim2sim/fig3/summary.md

@@ -26,7 +26,7 @@ def _outputs(out: Path) -> set[str]:
 def test_list(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["experiment", "--list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases"]
+    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases", "transport"]
     assert [line.split()[0] for line in lines] == names
 
 

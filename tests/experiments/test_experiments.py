@@ -113,11 +113,11 @@ def test_numbers_keep_four_significant_digits() -> None:
 
 
 def test_registry_lists_the_papers_experiments_and_the_survival_curves() -> None:
-    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases"]
+    names = ["fig3", "fig4", "fig5", "sec34", "robustness", "survival", "pushes", "phases", "transport"]
     assert list(experiments.EXPERIMENTS) == names
     for name, e in experiments.EXPERIMENTS.items():
         assert e.name == name and e.summary and callable(e.run)
-    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival, pushes, phases"):
+    with pytest.raises(ValueError, match="fig3, fig4, fig5, sec34, robustness, survival, pushes, phases, transport"):
         experiments.get("fig6")
 
 
@@ -366,3 +366,20 @@ def test_the_stability_grid_varies_one_assumption_per_cell_and_resumes(tmp_path:
     stability.run(c)
     assert (tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv").stat().st_mtime_ns == before
     assert stability.stability_of(["holds", "holds"]) == "all" and stability.stability_of(["holds", "-"]) == "some"
+
+
+def test_cost_of_transport_from_the_servo_work(tmp_path: Path) -> None:
+    from cpgwalk.experiments import transport
+
+    result = transport.run(transport.Config(gaits=("walk",), trials=2, max_time=6.0, out=tmp_path))
+    for r in result.rows:
+        w_pos, w_abs, cot = float(r["w_pos"]), float(r["w_abs"]), float(r["cot"])
+        assert r["fell"] == "0" and 0.0 < w_pos <= w_abs
+        # W+ / (m g d) with the robot's 3.85 kg and the distance walked
+        assert cot == pytest.approx(w_pos / (3.85 * 9.81 * float(r["distance"])))
+    # the loop walks as cpgwalk.walk does: the torso's travel over the same window
+    walked = cpgwalk.walk("walk", seed=int(result.rows[0]["seed"]), max_time=6.0, steps=100_000)
+    t, x = walked.time, walked.torso_pose[:, 0]
+    start = int(np.searchsorted(t, transport.WALK_FROM_S - 1e-9))
+    assert float(result.rows[0]["distance"]) == pytest.approx(x[-1] - x[start], rel=0.02)
+    assert "| walk | 2/2 |" in result.summary and transport.report(tmp_path).summary == result.summary

@@ -28,6 +28,7 @@ EPILOG = f"""examples:
   cpgwalk experiment survival                     # time to fall, Kaplan-Meier, from uncut episodes
   cpgwalk experiment pushes                       # pushes by direction, impulse and gait phase
   cpgwalk experiment phases                       # the Sec. 2.2 phase lags, open and closed loop
+  cpgwalk experiment transport                    # mechanical cost of transport from the servo work
   cpgwalk experiment stability --ray              # Figs. 3, 4 with each assumption varied (resumes)
   cpgwalk experiment all --dry-run                # every committed result: the plan and its wall time
 """

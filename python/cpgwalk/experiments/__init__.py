@@ -21,7 +21,7 @@ from types import ModuleType
 from typing import Any
 
 from ..exceptions import InvalidParameterError, ParameterTypeError, _describe
-from . import fig3, fig4, fig5, phases, pushes, robustness, sec34, survival
+from . import fig3, fig4, fig5, phases, pushes, robustness, sec34, survival, transport
 from .common import Log, Perturbations, Result
 
 __all__ = ["EXPERIMENTS", "Experiment", "Perturbations", "Result", "get"]
@@ -49,7 +49,8 @@ class Experiment:
 
 #: The experiments, by name, in the paper's order.
 EXPERIMENTS: dict[str, Experiment] = {
-    m.NAME: Experiment(m.NAME, m.SUMMARY, m) for m in (fig3, fig4, fig5, sec34, robustness, survival, pushes, phases)
+    m.NAME: Experiment(m.NAME, m.SUMMARY, m)
+    for m in (fig3, fig4, fig5, sec34, robustness, survival, pushes, phases, transport)
 }
 
 
