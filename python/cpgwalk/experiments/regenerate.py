@@ -90,6 +90,7 @@ PLAN: tuple[Step, ...] = (
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
     Step("survival", ("experiment", "survival"), 50.2),
+    Step("transport", ("experiment", "transport"), 0.1),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
         "transfer",
