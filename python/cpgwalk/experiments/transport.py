@@ -197,7 +197,14 @@ def report_from_csv(out: Path) -> Result:
             "## Cost of transport",
             "",
             render.markdown_table(
-                ["gait", "episodes counted", "speed (m/s)", "positive work (J)", "CoT, positive work", "CoT, absolute work"],
+                [
+                    "gait",
+                    "episodes counted",
+                    "speed (m/s)",
+                    "positive work (J)",
+                    "CoT, positive work",
+                    "CoT, absolute work",
+                ],
                 table,
             ),
             "",
