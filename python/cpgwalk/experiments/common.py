@@ -618,6 +618,24 @@ def group_stats(
     return out
 
 
+def tail_lines(command: str, *, figure: bool) -> list[str]:
+    """The end of a summary: the command that reproduces it, and its files."""
+    files = [TRIALS_CSV, *([FIGURE_PNG] if figure else []), SUMMARY_MD, CONFIG_JSON]
+    return ["## Reproduce", "", "```bash", command, "```", "", "Files: " + ", ".join(f"`{f}`" for f in files) + ".", ""]
+
+
+def save_summary(
+    name: str, out: Path, text: str, rows: Sequence[Mapping[str, str]], figure: Path | None = None
+) -> Result:
+    """Writes ``summary.md`` into ``out`` and returns the experiment's :class:`Result` (its files: the trials,
+    the figure if there is one, the summary and the config; no claims)."""
+    summary = out / SUMMARY_MD
+    summary.write_text(text, encoding="utf-8")
+    files = {"trials": out / TRIALS_CSV, **({"figure": figure} if figure is not None else {})}
+    files |= {"summary": summary, "config": out / CONFIG_JSON}
+    return Result(name, out, files, rows, [], text)
+
+
 # --- result ------------------------------------------------------------------------------------------------
 
 

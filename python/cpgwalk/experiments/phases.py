@@ -27,7 +27,6 @@ from ..sim import walk_many
 from . import render
 from .common import (
     CONFIG_JSON,
-    SUMMARY_MD,
     TRIAL_SEED,
     TRIALS_CSV,
     Log,
@@ -37,7 +36,9 @@ from .common import (
     column,
     fmt_ci,
     read_csv,
+    save_summary,
     select,
+    tail_lines,
     trial_seeds,
     unique,
     write_config,
@@ -250,20 +251,13 @@ def report_from_csv(out: Path) -> Result:
             "",
             f"The paper's targets: X-Z {PAPER_XZ_DEG:g} deg, Z-COHY {PAPER_Z_COHY_DEG:g} deg.",
             "",
-            "## Reproduce",
-            "",
-            "```bash",
-            f"cpgwalk experiment phases --trials {n} --max-time {float(r0['max_time']):g}",
-            "```",
-            "",
-            f"Files: `{TRIALS_CSV}`, `{SUMMARY_MD}`, `{CONFIG_JSON}`.",
-            "",
+            *tail_lines(
+                f"cpgwalk experiment phases --trials {n} --max-time {float(r0['max_time']):g}",
+                figure=False,
+            ),
         ]
     )
-    summary = out / SUMMARY_MD
-    summary.write_text(text, encoding="utf-8")
-    files = {"trials": out / TRIALS_CSV, "summary": summary, "config": out / CONFIG_JSON}
-    return Result(NAME, out, files, rows, [], text)
+    return save_summary(NAME, out, text, rows)
 
 
 def report(out: Path) -> Result:

@@ -35,7 +35,6 @@ from . import render
 from .common import (
     CONFIG_JSON,
     FIGURE_PNG,
-    SUMMARY_MD,
     TRIAL_SEED,
     TRIALS_CSV,
     Log,
@@ -45,7 +44,9 @@ from .common import (
     column,
     fmt_ci,
     read_csv,
+    save_summary,
     select,
+    tail_lines,
     trial_seeds,
     unique,
     write_config,
@@ -333,20 +334,13 @@ def report_from_csv(out: Path) -> Result:
             f"{lo_kick * mass:.2f} N s and {hi_kick:g} m/s is {hi_kick * mass:.1f} N s. The kicks here span "
             f"{min(float(r['kick_m_s']) for r in rows):.2f}-{max(float(r['kick_m_s']) for r in rows):.2f} m/s.",
             "",
-            "## Reproduce",
-            "",
-            "```bash",
-            f"cpgwalk experiment pushes --trials {len(first_cell)}",
-            "```",
-            "",
-            f"Files: `{TRIALS_CSV}`, `{FIGURE_PNG}`, `{SUMMARY_MD}`, `{CONFIG_JSON}`.",
-            "",
+            *tail_lines(
+                f"cpgwalk experiment pushes --trials {len(first_cell)}",
+                figure=True,
+            ),
         ]
     )
-    summary = out / SUMMARY_MD
-    summary.write_text(text, encoding="utf-8")
-    files = {"trials": out / TRIALS_CSV, "figure": fig, "summary": summary, "config": out / CONFIG_JSON}
-    return Result(NAME, out, files, rows, [], text)
+    return save_summary(NAME, out, text, rows, fig)
 
 
 def report(out: Path) -> Result:

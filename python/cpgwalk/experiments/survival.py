@@ -26,7 +26,6 @@ from . import render
 from .common import (
     CONFIG_JSON,
     FIGURE_PNG,
-    SUMMARY_MD,
     TRIAL_SEED,
     TRIALS_CSV,
     Log,
@@ -37,8 +36,10 @@ from .common import (
     flag_if,
     read_csv,
     run_trials,
+    save_summary,
     select,
     setup_flags,
+    tail_lines,
     unique,
     write_config,
     write_csv,
@@ -268,23 +269,16 @@ def report_from_csv(out: Path) -> Result:
             "",
             *(f"- {n}" for n in render.clearance_notes(rows)),
             "",
-            "## Reproduce",
-            "",
-            "```bash",
-            f"cpgwalk experiment survival --trials {trials} --max-time {float(r0['max_time']):g}"
-            + flag_if("--seed", int(column(rows, "seed").min()), Config.seed)
-            + ("" if gaits == Config.gaits else " --gaits " + " ".join(gaits))
-            + setup_flags(r0),
-            "```",
-            "",
-            f"Files: `{TRIALS_CSV}`, `{FIGURE_PNG}`, `{SUMMARY_MD}`, `{CONFIG_JSON}`.",
-            "",
+            *tail_lines(
+                f"cpgwalk experiment survival --trials {trials} --max-time {float(r0['max_time']):g}"
+                + flag_if("--seed", int(column(rows, "seed").min()), Config.seed)
+                + ("" if gaits == Config.gaits else " --gaits " + " ".join(gaits))
+                + setup_flags(r0),
+                figure=True,
+            ),
         ]
     )
-    summary = out / SUMMARY_MD
-    summary.write_text(text, encoding="utf-8")
-    files = {"trials": out / TRIALS_CSV, "figure": fig, "summary": summary, "config": out / CONFIG_JSON}
-    return Result(NAME, out, files, rows, [], text)
+    return save_summary(NAME, out, text, rows, fig)
 
 
 def report(out: Path) -> Result:

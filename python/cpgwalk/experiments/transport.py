@@ -30,7 +30,6 @@ from ..sim import Model, Simulation
 from . import render
 from .common import (
     CONFIG_JSON,
-    SUMMARY_MD,
     TRIAL_SEED,
     TRIALS_CSV,
     Log,
@@ -39,7 +38,9 @@ from .common import (
     column,
     fmt_ci,
     read_csv,
+    save_summary,
     select,
+    tail_lines,
     trial_seeds,
     unique,
     write_config,
@@ -208,20 +209,13 @@ def report_from_csv(out: Path) -> Result:
                 table,
             ),
             "",
-            "## Reproduce",
-            "",
-            "```bash",
-            f"cpgwalk experiment transport --trials {n}",
-            "```",
-            "",
-            f"Files: `{TRIALS_CSV}`, `{SUMMARY_MD}`, `{CONFIG_JSON}`.",
-            "",
+            *tail_lines(
+                f"cpgwalk experiment transport --trials {n}",
+                figure=False,
+            ),
         ]
     )
-    summary = out / SUMMARY_MD
-    summary.write_text(text, encoding="utf-8")
-    files = {"trials": out / TRIALS_CSV, "summary": summary, "config": out / CONFIG_JSON}
-    return Result(NAME, out, files, rows, [], text)
+    return save_summary(NAME, out, text, rows)
 
 
 def report(out: Path) -> Result:
