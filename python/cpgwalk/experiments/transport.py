@@ -102,8 +102,8 @@ def episode(params: Any, seed: int, duration: float, c: Config | None = None) ->
     w_pos = w_abs = 0.0
     x0 = t0 = None
     fell = False
-    last = obs
     while sim.time < duration - 1e-9:
+        before = obs.time
         obs = sim.step(ctl.step(forces, time=sim.time))
         forces = obs.sole_forces
         if obs.torso_pose[2] < FALL_SHARE * z0:
@@ -111,13 +111,14 @@ def episode(params: Any, seed: int, duration: float, c: Config | None = None) ->
             break
         if obs.time < WALK_FROM_S:
             continue
-        if x0 is None:
+        if x0 is None:  # the window starts here: work and distance count from this tick on
             x0, t0 = float(obs.torso_pose[0]), float(obs.time)
+            continue
+        # The power at the end of the control period, held over it.
         power = sim.servo_torques() * obs.joint_velocities  # per joint, W
-        dt = float(obs.time - last.time)
+        dt = float(obs.time - before)
         w_pos += float(np.clip(power, 0.0, None).sum()) * dt
         w_abs += float(np.abs(power).sum()) * dt
-        last = obs
     last = obs
     if x0 is None:
         nan = dict.fromkeys(("w_pos", "w_abs", "distance", "speed", "cot", "cot_abs"), math.nan)
