@@ -83,10 +83,6 @@ class Config:
     out: Path = Path("out/experiments/phases")
 
 
-def _deg(x: float) -> float:
-    return math.degrees(x)
-
-
 def open_loop(params: Any, duration: float) -> dict[str, float]:
     """The network alone with the gait's parameters for ``duration`` (at least :data:`OPEN_LOOP_S`) s: period
     (s) and lags (degrees) after :data:`SETTLE_S`."""
@@ -104,7 +100,7 @@ def open_loop(params: Any, duration: float) -> dict[str, float]:
     traj = g.run(max(duration, OPEN_LOOP_S))  # slow gaits (A_tau 4: 2.2 s periods) need whole periods
     start = int(SETTLE_S / traj.dt)
     p = gait_phases(traj.oscillator[start:], traj.dt)
-    return {"period": p.period, "xz_lag_deg": _deg(p.xz_lag), "z_cohy_lag_deg": _deg(p.z_cohy_lag)}
+    return {"period": p.period, "xz_lag_deg": math.degrees(p.xz_lag), "z_cohy_lag_deg": math.degrees(p.z_cohy_lag)}
 
 
 def closed_loop(r: Any) -> dict[str, float]:
@@ -128,10 +124,10 @@ def closed_loop(r: Any) -> dict[str, float]:
         return nan
     return {
         "period": p.period,
-        "xz_lag_deg": _deg(p.xz_lag),
-        "z_cohy_lag_deg": _deg(p.z_cohy_lag),
-        "commanded_xz_lag_deg": _deg(commanded_lag),
-        "ankle_xz_lag_deg": _deg(ankle_lag),
+        "xz_lag_deg": math.degrees(p.xz_lag),
+        "z_cohy_lag_deg": math.degrees(p.z_cohy_lag),
+        "commanded_xz_lag_deg": math.degrees(commanded_lag),
+        "ankle_xz_lag_deg": math.degrees(ankle_lag),
     }
 
 
