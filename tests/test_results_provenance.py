@@ -15,11 +15,11 @@ DATA_SUFFIXES = {".csv", ".json", ".npy", ".png"}
 
 
 def results_folders() -> list[Path]:
-    """Every folder under docs/results that holds results itself (a study's per-run records in ``runs/`` belong
-    to the study)."""
+    """Every folder under docs/results that holds results itself (a study's per-run records in ``runs/`` and
+    per-cell runs in ``cells/`` belong to the study)."""
     out = []
     for d in sorted(p for p in RESULTS.rglob("*") if p.is_dir()):
-        if "runs" in d.relative_to(RESULTS).parts:
+        if {"runs", "cells"} & set(d.relative_to(RESULTS).parts):
             continue
         if any(f.suffix in DATA_SUFFIXES for f in d.iterdir() if f.is_file()):
             out.append(d)

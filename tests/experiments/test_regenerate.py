@@ -73,4 +73,4 @@ def test_the_dry_run_prints_the_plan_and_its_expected_wall_time(
 
 def test_a_resumable_step_keeps_its_records() -> None:
     resumable = {s.folder for s in regenerate.PLAN if s.resumable}
-    assert resumable == {"fig5", "optimizers"}  # their runs/ checkpoints resume; the others start clean
+    assert resumable == {"fig5", "optimizers", "stability"}  # their runs/ and cells/ resume; the others start clean

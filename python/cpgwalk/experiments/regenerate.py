@@ -76,6 +76,7 @@ PLAN: tuple[Step, ...] = (
     Step("fig3-push", ("experiment", "fig3", "--trials", "20", "--push-impulse", "1"), None),
     Step("fig4", ("experiment", "fig4", "--trials", "20"), None),
     Step("fig4-push", ("experiment", "fig4", "--trials", "20", "--push-impulse", "1"), None),
+    Step("stability", ("experiment", "stability", "--trials", "20"), 30.0, force=False, resumable=True),
     Step(
         "robustness",
         (
@@ -92,6 +93,23 @@ PLAN: tuple[Step, ...] = (
     Step("survival", ("experiment", "survival"), 50.2),
     Step("transport", ("experiment", "transport"), 0.1),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
+    Step(
+        "sim2sim/presets",
+        ("sim2sim", "--preset", "walk", "sec3.1", "sec3.2", "sec3.4", "--trials", "10"),
+        4.6,
+        extra="mujoco",
+        ray=False,
+    ),
+    Step("sim2sim/fig3", ("sim2sim", "--experiment", "fig3", "--trials", "20"), 5.6, extra="mujoco", ray=False),
+    Step("sim2sim/fig4", ("sim2sim", "--experiment", "fig4", "--trials", "20"), 5.8, extra="mujoco", ray=False),
+    Step(
+        "sim2sim/optimized",
+        ("sim2sim", "--params", "{out}/sim2sim/optimized/fig5_best.json", "--trials", "20"),
+        0.6,
+        extra="mujoco",
+        ray=False,
+        keep=("fig5_best.json",),
+    ),
     Step(
         "transfer",
         (
@@ -121,23 +139,6 @@ PLAN: tuple[Step, ...] = (
         21.2,
         extra="mujoco",
         force=False,
-    ),
-    Step(
-        "sim2sim/presets",
-        ("sim2sim", "--preset", "walk", "sec3.1", "sec3.2", "sec3.4", "--trials", "10"),
-        4.6,
-        extra="mujoco",
-        ray=False,
-    ),
-    Step("sim2sim/fig3", ("sim2sim", "--experiment", "fig3", "--trials", "20"), 5.6, extra="mujoco", ray=False),
-    Step("sim2sim/fig4", ("sim2sim", "--experiment", "fig4", "--trials", "20"), 5.8, extra="mujoco", ray=False),
-    Step(
-        "sim2sim/optimized",
-        ("sim2sim", "--params", "{out}/sim2sim/optimized/fig5_best.json", "--trials", "20"),
-        0.6,
-        extra="mujoco",
-        ray=False,
-        keep=("fig5_best.json",),
     ),
     Step(
         "random-search",
