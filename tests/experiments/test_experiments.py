@@ -346,12 +346,19 @@ def test_phase_lags_open_and_closed_loop(tmp_path: Path) -> None:
 def test_the_stability_grid_varies_one_assumption_per_cell_and_resumes(tmp_path: Path) -> None:
     from cpgwalk.experiments import stability
 
-    picked = tuple(v for v in stability.ASSUMPTIONS if v.key in ("servo_kp-x1.3", "friction-0.6", "beta-3.0"))
-    assert len(picked) == 3
+    keys = ("servo_kp-x1.3", "friction-0.6", "beta-3.0", "stance_width-20_mm")
+    picked = tuple(v for v in stability.ASSUMPTIONS if v.key in keys)
+    assert len(picked) == 4
     c = stability.Config(trials=2, variations=picked, experiments=("fig3",), max_time=2.0, out=tmp_path)
     path = stability.run(c)
     cells = sorted(p.name for p in (tmp_path / "cells").iterdir())
-    assert cells == ["fig3-baseline-as_assumed", "fig3-beta-3.0", "fig3-friction-0.6", "fig3-servo_kp-x1.3"]
+    assert cells == [
+        "fig3-baseline-as_assumed",
+        "fig3-beta-3.0",
+        "fig3-friction-0.6",
+        "fig3-servo_kp-x1.3",
+        "fig3-stance_width-20_mm",
+    ]
     # each cell changed what it names, and only that
     beta = common.read_csv(tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv")
     assert {r["beta"] for r in beta} == {"3.0"}
@@ -359,8 +366,14 @@ def test_the_stability_grid_varies_one_assumption_per_cell_and_resumes(tmp_path:
     assert {r["friction"] for r in friction} == {"0.6"}
     kp = stability.cell_config(c, "fig3", picked[[v.key for v in picked].index("servo_kp-x1.3")])
     assert cpgwalk.Simulation(cpgwalk.Model(kp.model)).servo_params["kp"][0] == pytest.approx(21.1 * 1.3)
+    assert cpgwalk.Model(kp.model).legs["hip_offset_y"] == pytest.approx(0.035)
+    # the stance width moves both legs: 5 mm less hip offset, 10 mm less between the standing soles
+    narrow = stability.cell_config(c, "fig3", picked[[v.key for v in picked].index("stance_width-20_mm")])
+    assert cpgwalk.Model(narrow.model).legs["hip_offset_y"] == pytest.approx(0.030)
+    assert cpgwalk.Simulation(cpgwalk.Model(narrow.model)).servo_params["kp"][0] == pytest.approx(21.1)
     text = path.read_text()
-    assert "Cells finished: 4 of 4" in text and text.count("| fig3 |") == 6
+    assert "Cells finished: 5 of 5" in text and text.count("| fig3 |") == 6
+    assert "fig3: no engine comparison in" in text  # the engine column is empty without a sim2sim run
     # finished cells are not run again: the report is rebuilt from them alone
     before = (tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv").stat().st_mtime_ns
     stability.run(c)

@@ -348,3 +348,34 @@ def test_cli_bad_input_is_one_line_and_status_2(
     err = capsys.readouterr().err.strip()
     assert err.startswith("cpgwalk sim2sim: error:") and message in err and "\n" not in err
     assert not (tmp_path / "x" / "trials.csv").exists()
+
+
+def test_the_stability_table_reads_the_engine_column_from_a_comparison_on_its_seeds(tmp_path: Path) -> None:
+    from cpgwalk.experiments import stability
+
+    assert (
+        main(
+            [
+                "sim2sim",
+                "--experiment",
+                "fig3",
+                "--trials",
+                "2",
+                "--max-time",
+                "0.6",
+                "--out",
+                str(tmp_path / "e" / "fig3"),
+            ]
+        )
+        == 0
+    )
+    c = stability.Config(
+        trials=2, variations=(), experiments=("fig3",), max_time=0.6, out=tmp_path / "s", engines=tmp_path / "e"
+    )
+    text = stability.run(c).read_text()
+    assert "fig3: MuJoCo verdicts from" in text
+    rows = [line for line in text.splitlines() if line.startswith("| fig3 |")]
+    assert len(rows) == 6 and all(line.split("|")[-3].strip() for line in rows)  # every claim has a MuJoCo mark
+    # a comparison on other seeds is not this grid's: left out, and said so
+    other = dataclasses.replace(c, seed=c.seed + 1, out=tmp_path / "s2")
+    assert "ran other seeds, left out" in stability.run(other).read_text()

@@ -67,7 +67,7 @@ FIG5_SWEEP = (
     "fig5",
     "--ky",
     *("0", "50", "100", "200", "300", "400"),
-    *("--runs", "10", "--population", "10", "--generations", "45", "--optimizer", "cmaes"),
+    *("--runs", "10", "--population", "10", "--generations", "90", "--optimizer", "cmaes"),
 )
 
 #: Every committed results folder, in an order where a step's inputs exist before it runs.
@@ -76,7 +76,6 @@ PLAN: tuple[Step, ...] = (
     Step("fig3-push", ("experiment", "fig3", "--trials", "20", "--push-impulse", "1"), None),
     Step("fig4", ("experiment", "fig4", "--trials", "20"), None),
     Step("fig4-push", ("experiment", "fig4", "--trials", "20", "--push-impulse", "1"), None),
-    Step("stability", ("experiment", "stability", "--trials", "20"), 30.0, force=False, resumable=True),
     Step(
         "robustness",
         (
@@ -110,6 +109,8 @@ PLAN: tuple[Step, ...] = (
         ray=False,
         keep=("fig5_best.json",),
     ),
+    # After the engine comparisons: its table reads their MuJoCo verdicts.
+    Step("stability", ("experiment", "stability", "--trials", "20"), 12.0, force=False, resumable=True),
     Step(
         "transfer",
         (

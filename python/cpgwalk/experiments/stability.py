@@ -3,7 +3,8 @@ robot's assumed numbers.
 
 Every claim of Figs. 3 and 4 is judged again with one assumption varied at a time over a stated plausible
 range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
-weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction), each
+weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the stance
+width), each
 cell a full Fig. 3 or Fig. 4 run of ``trials`` seeds per condition (the same seeds in every cell). The table
 says, claim by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or
 none of them.
@@ -12,14 +13,16 @@ Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finis
 is not run again, so the command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
 cell's trials on its workers.
 
-Not varied here: the stance width and the contact model (they need model variants), and the engine, which
-``cpgwalk sim2sim`` compares (docs/results/sim2sim).
+The engine (MuJoCo instead of rapier) is a column of the table read from ``cpgwalk sim2sim --experiment`` runs
+on the same seeds (docs/results/sim2sim). Not varied here: the contact model's softness (rapier's contact
+stiffness is not an option of the simulation yet).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -49,6 +52,9 @@ class Variation:
         gait_scales: ``(field, factor)`` multiplying a field of every gait.
         option_changes: ``(EpisodeOptions field, value)`` of every trial.
         kp_scale: Servo gain factor (a model variant written into the cell), 1 for the built-in servos.
+        hip_offset_y: Lateral distance of each hip joint from the hip centre, m (a model variant written into
+            the cell; it moves the whole leg, so the gap between the standing soles changes by twice the
+            change); ``None``: the built-in 35 mm (a 30 mm gap).
     """
 
     assumption: str
@@ -57,6 +63,7 @@ class Variation:
     gait_scales: tuple[tuple[str, float], ...] = ()
     option_changes: tuple[tuple[str, Any], ...] = ()
     kp_scale: float = 1.0
+    hip_offset_y: float | None = None
 
     @property
     def key(self) -> str:
@@ -68,7 +75,8 @@ class Variation:
 #: The assumptions and their ranges. beta 2.5 and u0 1 are Matsuoka's usual values, not the paper's; AY 3 cm
 #: and Zc 20 cm are assumed where the paper gives none; the printed w1,5 reading against the other one; kp from
 #: OP3's servo model (MuJoCo Menagerie), +-30 %; the FSR's 10 ms response against an ideal and a slower sensor;
-#: friction 1.0 against 0.6 and 1.4 (the trials jitter it by x U(0.8, 1.2) on top).
+#: friction 1.0 against 0.6 and 1.4 (the trials jitter it by x U(0.8, 1.2) on top); the 30 mm gap between the
+#: standing soles (which the paper does not give) against 20 and 40 mm.
 ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("beta", "2.0", gait_changes=(("beta", 2.0),)),
     Variation("beta", "3.0", gait_changes=(("beta", 3.0),)),
@@ -85,6 +93,8 @@ ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("FSR time constant", "20 ms", option_changes=(("fsr_time_constant", 0.02),)),
     Variation("friction", "0.6", option_changes=(("friction", 0.6),)),
     Variation("friction", "1.4", option_changes=(("friction", 1.4),)),
+    Variation("stance width", "20 mm", hip_offset_y=0.030),
+    Variation("stance width", "40 mm", hip_offset_y=0.040),
 )
 BASELINE = Variation("baseline", "as assumed")
 EXPERIMENTS = {"fig3": fig3, "fig4": fig4}
@@ -102,6 +112,9 @@ class Config:
         threads: Simulation threads (``None``: all cores).
         max_time: Episode time limit of every cell, s.
         out: Output directory.
+        engines: The folder of the engine comparisons (``sim2sim/<experiment>``, from ``cpgwalk sim2sim
+            --experiment``) whose MuJoCo verdicts are the table's engine column; ``None``: ``out``'s sibling
+            ``sim2sim``. A comparison that is stale or ran other seeds is left out, and the report says so.
     """
 
     trials: int = 20
@@ -111,21 +124,47 @@ class Config:
     threads: int | None = None
     max_time: float = 20.0
     out: Path = Path("out/experiments/stability")
+    engines: Path | None = None
 
 
-def _servo_model(folder: Path, kp_scale: float) -> str:
-    """A copy of the built-in robot with every servo's kp scaled, written into ``folder``; its URDF path."""
+#: The built-in model's hip yaw joints, whose origins set the hip offset.
+_HIP_JOINTS = ("l_hip_yaw", "r_hip_yaw")
+
+
+def _with_hip_offset(urdf: str, hip_offset_y: float) -> str:
+    """``urdf`` with both hip yaw joints at +-``hip_offset_y`` (m) from the hip centre: the legs move as a whole."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(urdf)
+    for name in _HIP_JOINTS:
+        origin = root.find(f"joint[@name='{name}']/origin")
+        if origin is None:
+            raise InvalidParameterError(f"stance width: the built-in model has no joint {name!r} with an origin")
+        x, y, z = (float(t) for t in origin.get("xyz", "0 0 0").split())
+        origin.set("xyz", f"{x:g} {math.copysign(hip_offset_y, y):g} {z:g}")
+    return ET.tostring(root, encoding="unicode")
+
+
+def _model_variant(folder: Path, v: Variation) -> str | None:
+    """The built-in robot with the variation's servo gain and hip offset, written into ``folder``; its URDF path
+    (``None``: the variation keeps the built-in model)."""
+    if v.kp_scale == 1.0 and v.hip_offset_y is None:
+        return None
     folder.mkdir(parents=True, exist_ok=True)
+    text = _core.builtin_model_urdf("hsr9")
+    if v.hip_offset_y is not None:
+        text = _with_hip_offset(text, v.hip_offset_y)
     urdf = folder / "hsr9.urdf"
-    urdf.write_text(_core.builtin_model_urdf("hsr9"), encoding="utf-8")
-    servo = _core.Simulation().servo_params
-    kinds = set(servo["torque_model"])
-    if kinds != {"constant"} or len({float(k) for k in servo["kp"]}) != 1:
-        raise InvalidParameterError("servo kp: the built-in servos are no longer one constant-torque model")
-    config = {k: float(servo[k][0]) for k in ("kp", "kd", "armature", "damping", "friction")}
-    config["kp"] *= kp_scale
-    config |= {"torque_model": {"type": "constant"}, "joints": {}}
-    (folder / "servo.json").write_text(json.dumps(config, indent=2) + "\n", encoding="utf-8")
+    urdf.write_text(text, encoding="utf-8")
+    if v.kp_scale != 1.0:
+        servo = _core.Simulation().servo_params
+        kinds = set(servo["torque_model"])
+        if kinds != {"constant"} or len({float(k) for k in servo["kp"]}) != 1:
+            raise InvalidParameterError("servo kp: the built-in servos are no longer one constant-torque model")
+        config = {k: float(servo[k][0]) for k in ("kp", "kd", "armature", "damping", "friction")}
+        config["kp"] *= v.kp_scale
+        config |= {"torque_model": {"type": "constant"}, "joints": {}}
+        (folder / "servo.json").write_text(json.dumps(config, indent=2) + "\n", encoding="utf-8")
     return str(urdf)
 
 
@@ -133,7 +172,7 @@ def cell_config(c: Config, experiment: str, v: Variation) -> Any:
     """The Fig. 3 / Fig. 4 config of one cell."""
     module = EXPERIMENTS[experiment]
     folder = Path(c.out) / CELLS_DIR / f"{experiment}-{v.key}"
-    model = None if v.kp_scale == 1.0 else _servo_model(folder / "model", v.kp_scale)
+    model = _model_variant(folder / "model", v)
     return dataclasses.replace(
         module.Config(),
         trials=c.trials,
@@ -176,6 +215,29 @@ def _verdicts(folder: Path, experiment: str) -> list[Verdict]:
     return list(EXPERIMENTS[experiment].report(folder).verdicts)
 
 
+def _engine_verdicts(c: Config, out: Path, experiment: str) -> tuple[list[Verdict] | None, str]:
+    """The MuJoCo verdicts of ``experiment``'s claims from its engine comparison, if it is current and ran this
+    grid's seeds; and a sentence on where they come from or why they are left out."""
+    from .. import provenance
+    from .common import read_csv
+    from .sim2sim import judge_claims
+
+    folder = Path(c.engines) if c.engines is not None else Path(out).parent / "sim2sim"
+    folder = folder / experiment
+    csv = folder / "trials.csv"
+    if not csv.exists():
+        return None, f"{experiment}: no engine comparison in {folder}"
+    stale = provenance.staleness(folder)
+    if stale:
+        return None, f"{experiment}: the engine comparison in {folder} is stale ({stale[0]}), left out"
+    rows = read_csv(csv)
+    seeds = {int(r["seed"]) for r in rows if r["engine"] == "mujoco"}
+    want = set(range(c.seed, c.seed + c.trials))
+    if seeds != want:
+        return None, f"{experiment}: the engine comparison in {folder} ran other seeds, left out"
+    return judge_claims(rows, experiment)["mujoco"], f"{experiment}: MuJoCo verdicts from {folder}, the same seeds"
+
+
 def stability_of(outcomes: Sequence[str]) -> str:
     """``all`` when the claim holds in every cell, ``none`` when in none, else ``some``."""
     held = sum(o == "holds" for o in outcomes)
@@ -185,9 +247,17 @@ def stability_of(outcomes: Sequence[str]) -> str:
 def report(out: Path, c: Config | None = None) -> Path:
     """Writes ``README.md``: claim by claim, the verdict in the baseline and in every finished cell."""
     c = c or Config()
-    head = ["experiment", "claim", "baseline", *(f"{v.assumption} {v.label}" for v in c.variations), "holds under"]
+    head = [
+        "experiment",
+        "claim",
+        "baseline",
+        *(f"{v.assumption} {v.label}" for v in c.variations),
+        "engine MuJoCo",
+        "holds under",
+    ]
     rows = []
     done = 0
+    engine_notes = []
     for e in c.experiments:
         base_dir = Path(out) / CELLS_DIR / f"{e}-{BASELINE.key}"
         if not (base_dir / SUMMARY_MD).exists():
@@ -198,14 +268,21 @@ def report(out: Path, c: Config | None = None) -> Path:
             folder = Path(out) / CELLS_DIR / f"{e}-{v.key}"
             cells.append(_verdicts(folder, e) if (folder / SUMMARY_MD).exists() else None)
         done += 1 + sum(x is not None for x in cells)
+        engine, note = _engine_verdicts(c, Path(out), e)
+        engine_notes.append(note)
+        by_claim = {v.claim.text: v for v in engine or ()}
         for k, b in enumerate(base):
             outcomes = [b.outcome] + [x[k].outcome for x in cells if x is not None]
+            m = by_claim.get(b.claim.text)
+            if m is not None:
+                outcomes.append(m.outcome)
             rows.append(
                 [
                     e,
                     b.claim.text,
                     _MARK[b.outcome],
                     *("" if x is None else _MARK[x[k].outcome] for x in cells),
+                    "" if m is None else _MARK[m.outcome],
                     stability_of(outcomes),
                 ]
             )
@@ -223,7 +300,10 @@ def report(out: Path, c: Config | None = None) -> Path:
             + f". Each cell: a full run of its figure, {c.trials} seeds per condition from seed {c.seed}, the same "
             "seeds in every cell; verdicts by the figure's own rule (permutation tests, Holm over its claims).",
             "",
-            f"Varied, one at a time, against the baseline: {ranges}.",
+            f"Varied, one at a time, against the baseline: {ranges}; and the engine (MuJoCo instead of rapier, "
+            "the same controller, judge and seeds: `cpgwalk sim2sim --experiment`).",
+            "",
+            *(f"- {n}" for n in engine_notes),
             "",
             "`holds` / `reversed`: the claim holds / the opposite is resolved; `-`: not resolved; `none`: no "
             "difference at all; empty: the cell has not run. *Holds under*: `all` cells (the baseline included), "
