@@ -219,7 +219,25 @@ def test_fig5_optimizes_each_ky_and_summarizes_over_runs(tmp_path: Path) -> None
     assert "| speed (m/s) | 2 |" in paper and "| slower |" in paper
     convergence = result.summary.split("## Convergence")[1].split("##")[0]
     assert convergence.count("| A: kx 500, ky 100 | 2 |") == 1 and "runs improved < 1 %" in convergence
+    assert "runs improved < 1 % | - |" in convergence  # the QEA has no search distribution to measure
     assert "Wall time here:" in result.summary
+
+
+def test_fig5_reads_the_cmaes_search_spread_from_its_checkpoints(tmp_path: Path) -> None:
+    from cpgwalk.experiments import optruns
+
+    c = fig5.Config(
+        optimizer="cmaes", runs=2, generations=3, population=4, trials=2, steps=2, max_time=2.0, out=tmp_path
+    )
+    result = fig5.run(c)
+    spreads = [optruns.final_spread(fig5.checkpoint_path(c, 100.0, r)) for r in (0, 1)]
+    assert all(s is not None and s.shape == (8,) and 0 < s.max() < 1 for s in spreads)
+    largest = sorted(float(s.max()) for s in spreads)
+    row = next(line for line in result.summary.split("## Convergence")[1].splitlines() if "ky 100 |" in line)
+    # the median [IQR] of two runs: their mean, between the two
+    cell = row.rstrip(" |").rsplit("|", 1)[1].strip()
+    assert cell.startswith(f"{np.mean(largest):.3f} [") and cell.endswith("]")
+    assert optruns.final_spread(tmp_path / "nowhere.json") is None
 
 
 def test_fig5_resumes_from_its_run_checkpoints_to_the_uninterrupted_result(tmp_path: Path) -> None:

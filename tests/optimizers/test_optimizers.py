@@ -271,6 +271,20 @@ def test_a_start_point_is_where_cmaes_starts() -> None:
     np.testing.assert_allclose(opt.ask(), np.tile(start, (opt.settings()["popsize"] or 10, 1)), atol=1e-4)
 
 
+def test_the_cmaes_spread_starts_at_sigma0_and_shrinks_on_a_sphere() -> None:
+    opt = make("cmaes", options={"sigma0": 0.25})
+    assert opt.spread() is None  # no run yet
+    opt.setup(SPHERE_BOX, 0)
+    np.testing.assert_allclose(opt.spread(), 0.25)  # C starts as the identity, in the unit box
+    generations(opt, sphere, 60)
+    spread = opt.spread()
+    assert spread.shape == (8,) and spread.max() < 0.05  # converging onto the minimum
+    # the spread is the distribution's: the asked points lie within a few spreads of the mean, per coordinate
+    x = np.asarray(opt.ask(), dtype=np.float64)
+    u = (x - SPHERE_BOX[:, 0]) / (SPHERE_BOX[:, 1] - SPHERE_BOX[:, 0])
+    assert np.all(np.abs(u - u.mean(axis=0)) < 6 * spread)
+
+
 def test_an_object_without_ask_and_tell_is_refused() -> None:
     with pytest.raises(ParameterTypeError, match=r"optimizer: expected .* got <object object at .*> \(object\)"):
         check_ask_tell(object())

@@ -245,7 +245,11 @@ def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
 
 def checkpoint_path(c: Config, ky: float, run: int) -> Path:
     """Where the run ``run`` of weight ``ky`` keeps its checkpoint: ``runs/ky<ky>-r<run>.json`` in ``out``."""
-    return Path(c.out) / optruns.RUNS_DIR / f"ky{ky:g}-r{run}.json"
+    return _checkpoint_in(Path(c.out), ky, run)
+
+
+def _checkpoint_in(out: Path, ky: float, run: int) -> Path:
+    return out / optruns.RUNS_DIR / f"ky{ky:g}-r{run}.json"
 
 
 def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.RunOutcome]:
@@ -404,9 +408,17 @@ def report_from_csv(out: Path) -> Result:
             (
                 "Convergence: the best search fitness so far against search episodes, median [IQR] over runs",
                 render.markdown_table(
-                    ["optimization", "runs", *(f"at {q:.0%} of the episodes" for q in CONVERGENCE_AT), "last half"],
-                    convergence_rows(runs, history),
-                ),
+                    [
+                        "optimization",
+                        "runs",
+                        *(f"at {q:.0%} of the episodes" for q in CONVERGENCE_AT),
+                        "last half",
+                        "search spread at the end",
+                    ],
+                    [[*r, spread_cell(out, runs, r[0])] for r in convergence_rows(runs, history)],
+                )
+                + "\n\n"
+                + SPREAD_NOTE,
             ),
             (
                 "The trade-off over ky (speed and lateral error: mean ± 95 % CI over runs; falls over distinct gaits)",
@@ -587,6 +599,30 @@ def convergence_rows(runs: list[dict[str, str]], history: list[dict[str, str]]) 
             cells.append(f"{med:.0f} [{q1:.0f}, {q3:.0f}]")
         table.append([g, str(len(ids)), *cells, f"{flat}/{len(ids)} runs improved < 1 %"])
     return table
+
+
+SPREAD_NOTE = (
+    "*Search spread at the end*: the largest standard deviation of the optimizer's search distribution along a "
+    "parameter, as a fraction of that parameter's search range, when the run stopped (median [IQR] over runs; "
+    "CMA-ES starts at sigma0, 0.3; from the runs' checkpoints in `runs/`, `-` without them). A search that has "
+    "settled samples a small neighbourhood of its mean; one still moving keeps a wide distribution."
+)
+
+
+def spread_cell(out: Path, runs: list[dict[str, str]], group: str) -> str:
+    """Median [IQR] over the group's runs of :func:`optruns.final_spread`'s largest coordinate; ``-`` without
+    checkpoints or spreads."""
+    values, mine = [], select(runs, group=group)
+    for r in mine:
+        ky, run = float(r["ky"]), int(float(r["run"]))
+        spread = optruns.final_spread(_checkpoint_in(Path(out), ky, run))
+        if spread is not None:
+            values.append(float(np.max(spread)))
+    if not values:
+        return "-"
+    q1, med, q3 = np.percentile(values, [25, 50, 75])
+    some = "" if len(values) == len(mine) else f" ({len(values)} of {len(mine)} runs)"
+    return f"{med:.3f} [{q1:.3f}, {q3:.3f}]{some}"
 
 
 def convergence_figure(path: Path, runs: list[dict[str, str]], history: list[dict[str, str]], title: str) -> Path:

@@ -42,6 +42,24 @@ class RunOutcome:
     wall_s: float
 
 
+def final_spread(checkpoint: Path) -> np.ndarray | None:
+    """The search distribution's spread along each parameter (a fraction of its range) where the run of this
+    checkpoint stopped, for an optimizer that has one (CMA-ES: ``spread()``); ``None`` without a checkpoint or
+    without a spread. The checkpoint is unpickled: read only checkpoints you wrote (as resuming does)."""
+    import base64
+    import json
+    import pickle
+
+    if not Path(checkpoint).exists():
+        return None
+    state = json.loads(Path(checkpoint).read_text(encoding="utf-8"))["optimizer"]["state"]
+    if not isinstance(state, str):  # a Rust optimizer's own state (the QEA's), not a pickled Python one
+        return None
+    opt = pickle.loads(base64.b64decode(state))
+    spread = getattr(opt, "spread", None)
+    return None if spread is None else spread()
+
+
 def optimize_run(
     group: str, run: int, seed: int, log: Log | None = None, *, checkpoint: Path | None = None, **kwargs: Any
 ) -> RunOutcome:

@@ -67,7 +67,7 @@ FIG5_SWEEP = (
     "fig5",
     "--ky",
     *("0", "50", "100", "200", "300", "400"),
-    *("--runs", "10", "--population", "10", "--generations", "90", "--optimizer", "cmaes"),
+    *("--runs", "10", "--population", "10", "--generations", "45", "--optimizer", "cmaes"),
 )
 
 #: Every committed results folder, in an order where a step's inputs exist before it runs.

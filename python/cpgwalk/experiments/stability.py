@@ -161,7 +161,7 @@ def _model_variant(folder: Path, v: Variation) -> str | None:
         kinds = set(servo["torque_model"])
         if kinds != {"constant"} or len({float(k) for k in servo["kp"]}) != 1:
             raise InvalidParameterError("servo kp: the built-in servos are no longer one constant-torque model")
-        config = {k: float(servo[k][0]) for k in ("kp", "kd", "armature", "damping", "friction")}
+        config: dict[str, Any] = {k: float(servo[k][0]) for k in ("kp", "kd", "armature", "damping", "friction")}
         config["kp"] *= v.kp_scale
         config |= {"torque_model": {"type": "constant"}, "joints": {}}
         (folder / "servo.json").write_text(json.dumps(config, indent=2) + "\n", encoding="utf-8")

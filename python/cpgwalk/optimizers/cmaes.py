@@ -99,6 +99,14 @@ class CmaEs:
             "restarts": self.restarts,
         }
 
+    def spread(self) -> NDArray[np.float64] | None:
+        """The search distribution's standard deviation along each parameter, as a fraction of its range
+        (``sigma * sqrt(diag C)`` in the unit box; ``sigma0`` at the start): how far the search still looks around
+        its mean. ``None`` before :meth:`setup`."""
+        if self._cma is None:
+            return None
+        return np.asarray(self._cma._sigma * np.sqrt(np.diag(self._cma._C)), dtype=np.float64)
+
     def setup(self, bounds: ArrayLike, seed: int) -> None:
         """Starts a run in ``bounds`` ``(D, 2)`` with the run ``seed``."""
         b = _checks.bounds(bounds)
