@@ -238,6 +238,9 @@ def test_fig5_reads_the_cmaes_search_spread_from_its_checkpoints(tmp_path: Path)
     cell = row.rstrip(" |").rsplit("|", 1)[1].strip()
     assert cell.startswith(f"{np.mean(largest):.3f} [") and cell.endswith("]")
     assert optruns.final_spread(tmp_path / "nowhere.json") is None
+    every = [optruns.final_spread(fig5.checkpoint_path(c, ky, r)) for ky in (100.0, 200.0) for r in (0, 1)]
+    assert f"median largest spread of {np.median([s.max() for s in every]):.3f}" in result.summary
+    assert "**Convergence test**: " in result.summary and " of 4 runs improved their best" in result.summary
 
 
 def test_fig5_resumes_from_its_run_checkpoints_to_the_uninterrupted_result(tmp_path: Path) -> None:

@@ -418,7 +418,9 @@ def report_from_csv(out: Path) -> Result:
                     [[*r, spread_cell(out, runs, r[0])] for r in convergence_rows(runs, history)],
                 )
                 + "\n\n"
-                + SPREAD_NOTE,
+                + SPREAD_NOTE
+                + "\n\n"
+                + convergence_sentence(out, runs, history),
             ),
             (
                 "The trade-off over ky (speed and lateral error: mean ± 95 % CI over runs; falls over distinct gaits)",
@@ -575,6 +577,33 @@ def _best_at(episodes: np.ndarray, best: np.ndarray, at: float) -> float:
     return float(best[episodes <= at][-1]) if np.any(episodes <= at) else math.nan
 
 
+def _levelled_off(episodes: np.ndarray, best: np.ndarray) -> bool:
+    """Whether a run improved its best search fitness by less than 1 % over the last half of its episodes."""
+    return bool(best[-1] >= 0.99 * _best_at(episodes, best, 0.5 * episodes[-1]))
+
+
+def convergence_sentence(out: Path, runs: list[dict[str, str]], history: list[dict[str, str]]) -> str:
+    """The convergence test's outcome over all runs, in one sentence, and the search spread beside it."""
+    keys = [(g, r) for g in unique(runs, "group") for r in unique(select(runs, group=g), "run")]
+    flat = sum(_levelled_off(*_episodes_and_best(runs, history, g, r)) for g, r in keys)
+    verdict = "most runs have levelled off" if 2 * flat > len(keys) else "most runs are still improving"
+    text = (
+        f"**Convergence test**: {flat} of {len(keys)} runs improved their best search fitness by less than 1 % over "
+        f"the last half of their episodes: {verdict} at this budget."
+    )
+    spreads = []
+    for r in runs:
+        s = optruns.final_spread(_checkpoint_in(Path(out), float(r["ky"]), int(float(r["run"]))))
+        if s is not None:
+            spreads.append(float(np.max(s)))
+    if spreads:
+        text += (
+            f" Their search distributions ended at a median largest spread of {np.median(spreads):.3f} of a "
+            f"parameter's range ({min(spreads):.3f}-{max(spreads):.3f} over runs)."
+        )
+    return text
+
+
 def convergence_rows(runs: list[dict[str, str]], history: list[dict[str, str]]) -> list[list[str]]:
     """Per ky: the median [IQR] over runs of the best search fitness so far at each fraction
     :data:`CONVERGENCE_AT` of the run's episodes, and how many runs improved it by less than 1 % over the last
@@ -588,8 +617,7 @@ def convergence_rows(runs: list[dict[str, str]], history: list[dict[str, str]]) 
         for i, r in enumerate(ids):
             episodes, best = _episodes_and_best(runs, history, g, r)
             at[i] = [_best_at(episodes, best, q * episodes[-1]) for q in CONVERGENCE_AT]
-            half = _best_at(episodes, best, 0.5 * episodes[-1])
-            flat += bool(best[-1] >= 0.99 * half)
+            flat += _levelled_off(episodes, best)
         cells = []
         for col in at.T:
             if np.isnan(col).all():  # before the first generation ended
