@@ -395,6 +395,10 @@ def test_the_stability_grid_varies_one_assumption_per_cell_and_resumes(tmp_path:
     text = path.read_text()
     assert "Cells finished: 5 of 5" in text and text.count("| fig3 |") == 6
     assert "fig3: no engine comparison in" in text  # the engine column is empty without a sim2sim run
+    moved = text.split("## Which assumptions move the verdicts")[1].split("##")[0]
+    assert sorted(line.split("|")[1].strip() for line in moved.splitlines() if " of 6 |" in line) == sorted(
+        f"{v.assumption} {v.label}" for v in picked
+    )  # one row per cell that ran, each of its 6 claims compared with the baseline
     # finished cells are not run again: the report is rebuilt from them alone
     before = (tmp_path / "cells" / "fig3-beta-3.0" / "trials.csv").stat().st_mtime_ns
     stability.run(c)

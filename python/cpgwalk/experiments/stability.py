@@ -208,6 +208,14 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     return path
 
 
+#: How a verdict comes out: the claim holds, the opposite holds, or neither.
+_CLASS = {
+    "holds": "holds",
+    "reversed": "reversed",
+    "not resolved": "open",
+    "no difference": "open",
+    "not measurable": "?",
+}
 _MARK = {"holds": "holds", "reversed": "reversed", "not resolved": "-", "no difference": "none", "not measurable": "?"}
 
 
@@ -258,6 +266,8 @@ def report(out: Path, c: Config | None = None) -> Path:
     rows = []
     done = 0
     engine_notes = []
+    # per column (a variation, or the engine): claims judged, and those whose verdict differs from the baseline's
+    moved: dict[str, list[int]] = {h: [0, 0] for h in head[3:-1]}
     for e in c.experiments:
         base_dir = Path(out) / CELLS_DIR / f"{e}-{BASELINE.key}"
         if not (base_dir / SUMMARY_MD).exists():
@@ -276,6 +286,10 @@ def report(out: Path, c: Config | None = None) -> Path:
             m = by_claim.get(b.claim.text)
             if m is not None:
                 outcomes.append(m.outcome)
+            for h, x in zip(head[3:-1], [*(None if x is None else x[k] for x in cells), m], strict=True):
+                if x is not None:
+                    moved[h][0] += 1
+                    moved[h][1] += _CLASS[x.outcome] != _CLASS[b.outcome]
             rows.append(
                 [
                     e,
@@ -310,6 +324,22 @@ def report(out: Path, c: Config | None = None) -> Path:
             "`some` or `none`.",
             "",
             render.markdown_table(head, rows) if rows else "(no baseline cell has finished yet)",
+            "",
+            "## Which assumptions move the verdicts",
+            "",
+            "Per cell, the claims whose verdict comes out another way than in the baseline (holds, reversed, or "
+            "neither: not resolved or no difference), of the claims the cell judged; most first.",
+            "",
+            render.markdown_table(
+                ["cell", "verdicts changed"],
+                [
+                    [h, f"{n} of {j}"]
+                    for h, (j, n) in sorted(moved.items(), key=lambda kv: -kv[1][1] / max(kv[1][0], 1))
+                    if j
+                ],
+            )
+            if any(j for j, _ in moved.values())
+            else "(no cell has finished yet)",
             "",
             "## Reproduce",
             "",
