@@ -45,7 +45,7 @@ from .common import (
 TABLE = (
     ("total_steps", "total steps"),
     ("mean_speed", "speed (m/s)"),
-    ("froude", "Froude number v²/(g Zc)"),
+    ("froude", "Froude number sign(v) v²/(g Zc)"),
     ("perr_mean_m", "lateral error per tick (m)"),
     ("perr_sum", "lateral error sum (m)"),
     ("heading_drift_deg", "heading drift (deg)"),
