@@ -127,3 +127,15 @@ def test_the_fsr_model_caps_and_smooths_the_readings() -> None:
         loads.append([sim.step(q).sole_forces.sum() for _ in range(125)][-1])
     assert loads[1] == pytest.approx(loads[0], rel=1e-6)
     assert loads[0] == pytest.approx(cpgwalk.Model().total_mass * 9.81, rel=1e-4)
+
+
+def test_contact_steps_count_what_the_robot_did_whatever_the_sole_sensors_read() -> None:
+    # sec3.1 runs without feedback: the sensor model changes what the sensors read, not a single motion.
+    trials = cpgwalk.PERTURBATIONS["trials"]
+    runs = [cpgwalk.walk("sec3.1", seed=1000, fsr_time_constant=tc, **trials) for tc in (0.0, 0.01, 0.02)]
+    assert {r.metrics.distance for r in runs} == {runs[0].metrics.distance}  # the same motion, bit for bit
+    assert [r.metrics.contact_steps for r in runs] == [4.0, 4.0, 4.0]
+    assert [r.metrics.steps for r in runs] == [5.0, 0.0, 0.0]  # noisy, filtered readings: the count moves
+    # where the sensors count every step, both counts agree
+    walk = cpgwalk.walk("walk", seed=1000, **trials)
+    assert walk.metrics.steps == walk.metrics.contact_steps == 15.0

@@ -81,6 +81,14 @@ def test_staleness_names_each_changed_default(tmp_path: Path) -> None:
     assert [w.split(":")[0] for w in provenance.staleness(tmp_path)] == ["episode_defaults.fsr_time_constant"]
 
 
+def test_a_table_of_steps_counted_from_the_sole_sensors_is_stale(tmp_path: Path) -> None:
+    provenance.write(tmp_path, {}, started=0.0)
+    (tmp_path / "trials.csv").write_text("group,total_steps,fell\nwalk,15,0\n", encoding="utf-8")
+    assert provenance.staleness(tmp_path) == ["trials.csv: total_steps counted from the sole sensors, not from contact"]
+    (tmp_path / "trials.csv").write_text("group,total_steps,sensor_steps,fell\nwalk,15,15,0\n", encoding="utf-8")
+    assert provenance.staleness(tmp_path) == []
+
+
 def test_the_cli_records_its_command_line(tmp_path: Path) -> None:
     from cpgwalk.cli import main
 

@@ -1008,6 +1008,9 @@ class Metrics:
     """Joint-steps in which a servo's torque limit may have bound."""
     foot_clearance_min: float
     """Smallest signed foot-to-foot distance after the standing phase, m (negative: overlapping)."""
+    contact_steps: float
+    """Steps counted from the true contact forces (the rule of `steps` without the sensor model): what the
+    robot did; not capped."""
     def keys(self) -> list[str]:
         """The metric names, in order."""
     def to_dict(self) -> dict[str, float]:

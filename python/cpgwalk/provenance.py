@@ -204,7 +204,20 @@ def staleness(folder: str | os.PathLike[str]) -> list[str]:
         # A results folder of another URDF: the built-in model's changes do not move it.
         then.pop("model_fingerprint", None)
         now.pop("model_fingerprint", None)
-    return _differences(then, now, "")
+    return _differences(then, now, "") + sensor_step_counts(folder)
+
+
+def sensor_step_counts(folder: str | os.PathLike[str]) -> list[str]:
+    """The folder's tables whose ``total_steps`` were counted from the sole sensors: written before steps were
+    counted from contact (their rows have no ``sensor_steps`` beside it). Every other number in them is what
+    the current code computes; their step counts are not."""
+    out = []
+    for csv in sorted(Path(folder).glob("*.csv")):
+        with csv.open(encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+        if "total_steps" in header and "sensor_steps" not in header:
+            out.append(f"{csv.name}: total_steps counted from the sole sensors, not from contact")
+    return out
 
 
 def archived_reason(folder: str | os.PathLike[str]) -> str | None:

@@ -144,7 +144,9 @@ def test_fig3_outputs_and_the_summary_recomputed_from_the_csv(tmp_path: Path) ->
         (g, c) for g in ("sec3.1", "walk") for c in ("lateral on", "lateral off")
     }
     for r in rows:
-        assert int(r["total_steps"]) == min(int(float(r["steps"])), 2)
+        # the paper's total steps from contact (what the robot did), beside the sole sensors' own count
+        assert int(r["total_steps"]) == min(int(float(r["contact_steps"])), 2)
+        assert int(r["sensor_steps"]) == int(float(r["steps"]))
         assert r["lateral"] == ("1" if r["condition"] == "lateral on" else "0")
         assert float(r["perr_mean_m"]) >= 0.0 and "mean_speed" in r
     assert sorted({int(r["seed"]) for r in rows}) == [5, 6, 7]

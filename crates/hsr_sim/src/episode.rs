@@ -8,6 +8,9 @@
 //! - **Step**: a touchdown of the swing foot. A foot is *unloaded* when its four sensors carry less than
 //!   `touchdown.off` of the body weight and *loaded* again above `touchdown.on` (hysteresis, fractions
 //!   of m g); a step is an unloaded -> loaded transition after at least `touchdown.min_swing` s unloaded.
+//!   The sensors' reading (the FSR model of [`crate::sole`]) counts `steps`, which end the episode and
+//!   which the controller could know; the same rule on the true contact forces (the tick's mean, no
+//!   sensor model) counts `contact_steps`: what the robot did.
 //! - **Fall**: the torso (pelvis origin) below `fall_height` times its starting height, or its z axis
 //!   tilted more than `fall_tilt` rad from the true vertical
 //!   (against gravity: on a slope not the ground's z).

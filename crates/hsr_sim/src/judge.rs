@@ -77,6 +77,21 @@ struct FootState {
     unloaded_since: f64,
 }
 
+impl FootState {
+    /// Updates the state with the foot's `load` (a fraction of the weight) at `time`; whether this is a
+    /// step: loaded again after at least `min_swing` unloaded (the hysteresis of [`Touchdown`]).
+    fn touchdown(&mut self, t: &Touchdown, time: f64, load: f64) -> bool {
+        if self.loaded && load < t.off {
+            self.loaded = false;
+            self.unloaded_since = time;
+        } else if !self.loaded && load > t.on {
+            self.loaded = true;
+            return time - self.unloaded_since >= t.min_swing;
+        }
+        false
+    }
+}
+
 /// The rules of one episode (module docs), fed one control tick at a time.
 #[derive(Debug, Clone)]
 pub struct EpisodeJudge {
@@ -101,6 +116,9 @@ pub struct EpisodeJudge {
     pressure: SolePressure,
     feet: [FootState; 2],
     steps: Vec<StepEvent>,
+    /// The touchdown rule on the true contact forces (`contact_steps`).
+    contact_feet: [FootState; 2],
+    contact_steps: u32,
     perr_sum: f64,
     perr_max: f64,
     last_pose: Isometry3<f64>,
@@ -171,6 +189,11 @@ impl EpisodeJudge {
                 unloaded_since: 0.0,
             }; 2],
             steps: Vec::new(),
+            contact_feet: [FootState {
+                loaded: true,
+                unloaded_since: 0.0,
+            }; 2],
+            contact_steps: 0,
             perr_sum: 0.0,
             perr_max: 0.0,
             last_pose: *start,
@@ -214,26 +237,26 @@ impl EpisodeJudge {
         if let (Some(c), Some(b)) = (&mut self.clearance, o.body_poses) {
             c.observe(&self.model, o.time, b);
         }
-        // Touchdowns.
+        // Touchdowns, on the true contact forces (the tick's mean), then on the sensors' reading.
+        let n = o.contact_forces.len() as f64;
+        for f in 0..2 {
+            let load = o.contact_forces.iter().map(|c| c[f].iter().sum::<f64>()).sum::<f64>() / n / self.weight;
+            if self.contact_feet[f].touchdown(&self.touchdown, o.time, load) {
+                self.contact_steps += 1;
+            }
+        }
         for (f, foot_forces) in forces.iter().enumerate() {
             let load = foot_forces.iter().sum::<f64>() / self.weight;
-            let s = &mut self.feet[f];
-            if s.loaded && load < self.touchdown.off {
-                s.loaded = false;
-                s.unloaded_since = o.time;
-            } else if !s.loaded && load > self.touchdown.on {
-                s.loaded = true;
-                if o.time - s.unloaded_since >= self.touchdown.min_swing {
-                    self.last_step_time = o.time;
-                    let c = o.sensor_points.map_or(Vector3::repeat(f64::NAN), |pts| {
-                        pts[f].iter().sum::<Vector3<f64>>() / 4.0
-                    });
-                    self.steps.push(StepEvent {
-                        time: o.time,
-                        foot: f,
-                        position: [c.x, c.y, c.z],
-                    });
-                }
+            if self.feet[f].touchdown(&self.touchdown, o.time, load) {
+                self.last_step_time = o.time;
+                let c = o.sensor_points.map_or(Vector3::repeat(f64::NAN), |pts| {
+                    pts[f].iter().sum::<Vector3<f64>>() / 4.0
+                });
+                self.steps.push(StepEvent {
+                    time: o.time,
+                    foot: f,
+                    position: [c.x, c.y, c.z],
+                });
             }
         }
         self.end = self.ends(o.time, &pose);
@@ -383,6 +406,7 @@ impl EpisodeJudge {
             ik_limit_clamps: self.counts.ik_limit_clamps.unwrap_or(0),
             torque_limited_steps: self.counts.torque_limited_steps.unwrap_or(0),
             foot_clearance_min: self.clearance.map_or(0.0, |c| c.min()),
+            contact_steps: self.contact_steps,
         }
     }
 

@@ -183,11 +183,16 @@ metrics! {
     /// The smallest signed distance between the two feet after the standing phase, m: negative when
     /// they overlap, 0 touching ([`crate::clearance`]).
     foot_clearance_min: f64 = "foot_clearance_min",
+    /// Steps counted from the true contact forces instead of the sole sensors' reading: the rule of
+    /// `steps` (touchdown thresholds, minimum swing) on each sole's contact force averaged over the
+    /// tick's physics steps, without the sensor model. What the robot did, whatever its sensors read; not
+    /// capped (the episode still ends on `steps`).
+    contact_steps: u32 = "contact_steps",
 }
 
 impl Metrics {
     /// Number of metrics.
-    pub const LEN: usize = 15;
+    pub const LEN: usize = 16;
 
     /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on
     /// several episodes.

@@ -274,3 +274,70 @@ fn tilt_is_judged_from_the_true_vertical_on_a_slope() {
     assert_eq!(j.end_reason(), None);
     assert!(j.tilt() < 1e-9, "{}", j.tilt());
 }
+
+/// Feeds `j` one control tick at `time` in which each foot's four sensors carry `load[foot]` of the weight
+/// at every physics step.
+fn feed(j: &mut EpisodeJudge, start: &Isometry3<f64>, substeps: usize, time: f64, load: [f64; 2]) {
+    let w = j.weight();
+    let tick: SoleForces = std::array::from_fn(|f| [load[f] * w / 4.0; 4]);
+    let contacts = vec![tick; substeps];
+    let o = Observed {
+        time,
+        torso_pose: *start,
+        contact_forces: &contacts,
+        speed: None,
+        sensor_points: None,
+        body_poses: None,
+        counts: Counts::default(),
+    };
+    j.observe(&o).unwrap().expect("the episode runs");
+}
+
+#[test]
+fn contact_steps_count_the_touchdowns_of_the_true_forces_whatever_the_sensors_read() {
+    // A slow sensor (1 s) never sees a 0.2 s swing: it counts no step; the contact count sees every one.
+    let mut options = EpisodeOptions::default();
+    options.sim.fsr.time_constant = 1.0;
+    options.max_time = 100.0;
+    let (mut j, start) = standing_judge(&options);
+    let dt = options.sim.control_period;
+    let substeps = (dt / options.sim.world.dt).round() as usize;
+    let mut t = 0.0;
+    let mut run = |j: &mut EpisodeJudge, seconds: f64, load: [f64; 2]| {
+        for _ in 0..(seconds / dt).round() as usize {
+            t += dt;
+            feed(j, &start, substeps, t, load);
+        }
+    };
+    run(&mut j, 1.0, [0.5, 0.5]); // standing
+    for _ in 0..3 {
+        run(&mut j, 0.2, [0.0, 1.0]); // the left foot swings, longer than min_swing
+        run(&mut j, 0.3, [0.5, 0.5]);
+    }
+    run(&mut j, 0.024, [1.0, 0.0]); // a lift shorter than min_swing (0.05 s) is no step
+    run(&mut j, 0.3, [0.5, 0.5]);
+    let m = j.metrics();
+    assert_eq!(m.contact_steps, 3, "{m:?}");
+    assert_eq!(m.steps, 0, "the slow sensor saw no swing: {m:?}");
+    // With the default sensor (10 ms) both counts agree.
+    let default = EpisodeOptions {
+        max_time: 100.0,
+        ..Default::default()
+    };
+    let (mut j, _) = standing_judge(&default);
+    let mut t = 0.0;
+    for (seconds, load) in [
+        (1.0, [0.5, 0.5]),
+        (0.2, [0.0, 1.0]),
+        (0.3, [0.5, 0.5]),
+        (0.2, [1.0, 0.0]),
+        (0.3, [0.5, 0.5]),
+    ] {
+        for _ in 0..(seconds / dt).round() as usize {
+            t += dt;
+            feed(&mut j, &start, substeps, t, load);
+        }
+    }
+    let m = j.metrics();
+    assert_eq!((m.steps, m.contact_steps), (2, 2), "{m:?}");
+}

@@ -144,6 +144,13 @@ impl PyMetrics {
         self.values[Metric::foot_clearance_min as usize]
     }
 
+    /// Steps counted from the true contact forces (the rule of `steps` without the sensor model): what the
+    /// robot did; not capped.
+    #[getter]
+    fn contact_steps(&self) -> f64 {
+        self.values[Metric::contact_steps as usize]
+    }
+
     /// The metric names, in order.
     fn keys(&self) -> Vec<&'static str> {
         Metrics::NAMES.to_vec()

@@ -60,9 +60,17 @@ CONFIG_JSON = "config.json"
 PARAM_COLUMNS = _core.WALK_PARAM_NAMES[: _core.WALK_PARAM_NAMES.index("feedback") + 1]
 #: The network's constants of a trial's gait beside its parameters: the weight reading and Matsuoka's beta, u0.
 NETWORK_COLUMNS = ("variant", "beta", "u0")
-#: Derived per-trial columns: the paper's total steps, the fall flag, the per-tick lateral error (m) and the
-#: heading drift in degrees. The speed is the rollout's ``mean_speed`` (m/s).
-DERIVED_COLUMNS = ("total_steps", "fell", "perr_mean_m", "heading_drift_deg", "froude")
+#: Derived per-trial columns: the paper's total steps (from contact, :func:`total_steps`), the steps the sole
+#: sensors counted, the fall flag, the per-tick lateral error (m) and the heading drift in degrees. The speed is
+#: the rollout's ``mean_speed`` (m/s).
+DERIVED_COLUMNS = ("total_steps", "sensor_steps", "fell", "perr_mean_m", "heading_drift_deg", "froude")
+
+
+def total_steps(metrics: Mapping[str, float], max_steps: int) -> int:
+    """The paper's total number of steps, min(n, ``max_steps``), with n the touchdowns of the swing foot counted
+    from the true contact forces (the metric ``contact_steps``): what the robot did, not what its sole sensors
+    told the controller (their count, ``steps``, ends the episode and depends on the sensor model)."""
+    return min(int(metrics["contact_steps"]), int(max_steps))
 
 
 _TRIALS = PERTURBATIONS["trials"]
@@ -178,12 +186,13 @@ def run_trials(
 
     Rows hold the experiment, group, condition, trial, seed, end reason, every metric of the rollout (SI
     units, as :attr:`~cpgwalk.rollout.Rollout.metrics`), the derived columns (``total_steps`` = the
-    paper's min(n, 15), ``fell``, ``perr_mean_m`` = mean |Perr| per control tick after the standing
-    phase, m, ``heading_drift_deg`` = |heading change| over the episode, degrees, ``froude`` = the Froude
-    number of the speed, :func:`froude`), the walking
-    parameters, the perturbations and the simulation set-up (``model``, ``physics``, ``dt``; empty for the
-    core's defaults), and any ``option_changes`` (further :class:`~cpgwalk.sim.EpisodeOptions` fields of every
-    trial, e.g. ``fsr_time_constant``). ``log`` receives one line when the batch is done.
+    paper's min(n, 15) from contact, :func:`total_steps`; ``sensor_steps`` = the sole sensors' count;
+    ``fell``; ``perr_mean_m`` = mean |Perr| per control tick after the standing phase, m;
+    ``heading_drift_deg`` = |heading change| over the episode, degrees; ``froude`` = the Froude number of
+    the speed, :func:`froude`), the walking parameters, the perturbations and the simulation set-up
+    (``model``, ``physics``, ``dt``; empty for the core's defaults), and any ``option_changes`` (further
+    :class:`~cpgwalk.sim.EpisodeOptions` fields of every trial, e.g. ``fsr_time_constant``). ``log`` receives
+    one line when the batch is done.
     """
     check_count("trials", trials, 2)
     seeds = trial_seeds(seed, trials)
@@ -210,7 +219,8 @@ def run_trials(
         row: dict[str, Any] = {"experiment": experiment, "group": c.group, "condition": c.label, **c.extra}
         row |= {"trial": i, "seed": s, "end_reason": r.end_reason}
         row |= {
-            "total_steps": int(m["steps"]),
+            "total_steps": total_steps(m, steps),
+            "sensor_steps": int(m["steps"]),
             "fell": int(r.end_reason == END_FALL),
             "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
@@ -380,7 +390,7 @@ class Claim:
 
 #: Metrics bounded or capped by construction (a fall is 0 or 1, steps are capped at the episode's target): their
 #: intervals are Wilson's (a share of trials) or percentile-bootstrap ones, which stay in the valid range.
-BOUNDED_METRICS = frozenset({"total_steps", "steps", "fell"})
+BOUNDED_METRICS = frozenset({"total_steps", "sensor_steps", "steps", "contact_steps", "fell"})
 #: Family-wise error rate of the verdicts of one summary (Holm's correction over its claims).
 ALPHA = 1.0 - LEVEL
 

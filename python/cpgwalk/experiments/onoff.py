@@ -44,6 +44,7 @@ from .common import (
 #: Columns of the summary table: (CSV column, heading).
 TABLE = (
     ("total_steps", "total steps"),
+    ("sensor_steps", "steps the sensors counted"),
     ("mean_speed", "speed (m/s)"),
     ("froude", "Froude number sign(v) v²/(g Zc)"),
     ("perr_mean_m", "lateral error per tick (m)"),

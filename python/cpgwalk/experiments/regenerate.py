@@ -89,7 +89,6 @@ PLAN: tuple[Step, ...] = (
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
-    Step("survival", ("experiment", "survival"), 50.2),
     Step("transport", ("experiment", "transport"), 0.1),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
@@ -141,6 +140,7 @@ PLAN: tuple[Step, ...] = (
         extra="mujoco",
         force=False,
     ),
+    Step("survival", ("experiment", "survival"), 50.2),
     Step(
         "random-search",
         ("--iterations", "25"),

@@ -25,13 +25,14 @@ from ..mujoco.episode import Episode, derived, mujoco_episode, settings_of
 from ..mujoco.model import build
 from ..sim import END_FALL, EpisodeOptions, Model, WalkParams, walk_many
 from . import fig3, fig4, onoff
-from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge_all, select
+from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge_all, select, total_steps
 from .stats import MeanCI, mean_ci, welch_difference, wilson_interval
 
 ENGINES = ("rapier", "mujoco")
 #: The compared quantities: (row column, heading).
 METRICS = (
     ("total_steps", "steps"),
+    ("sensor_steps", "steps the sensors counted"),
     ("distance", "distance (m)"),
     ("mean_speed", "speed (m/s)"),
     ("perr_mean_m", "lateral error per tick (m)"),
@@ -81,10 +82,18 @@ def experiment_conditions(name: str) -> list[Condition]:
 
 
 def _row(
-    engine: str, c: Condition, trial: int, seed: int, end: str, metrics: Mapping[str, float], extra: dict[str, float]
+    engine: str,
+    c: Condition,
+    trial: int,
+    seed: int,
+    end: str,
+    metrics: Mapping[str, float],
+    extra: dict[str, float],
+    max_steps: int,
 ) -> dict[str, Any]:
     row: dict[str, Any] = {"engine": engine, "group": c.group, "condition": c.label, "trial": trial, "seed": seed}
-    row |= {"end_reason": end, "total_steps": int(metrics["steps"]), "fell": int(end == END_FALL)}
+    row |= {"end_reason": end, "total_steps": total_steps(metrics, max_steps), "sensor_steps": int(metrics["steps"])}
+    row["fell"] = int(end == END_FALL)
     row |= {k: float(metrics[k]) for k in ("distance", "mean_speed", "perr_sum", "perr_max", "T1", "duration")}
     row["heading_drift_deg"] = abs(math.degrees(float(metrics["heading_drift"])))
     row |= extra
@@ -133,7 +142,7 @@ def run(
     traces: list[Trace] = []
     for (c, i, sd), r in zip(jobs, rollouts, strict=True):
         extra = derived(r.time, r.perr, r.sole_forces, s.stand_time) | {"friction": float(r.conditions["friction"])}
-        rows.append(_row("rapier", c, i, sd, r.end_reason, dict(r.metrics), extra))
+        rows.append(_row("rapier", c, i, sd, r.end_reason, dict(r.metrics), extra, s.steps))
         traces.append(Trace("rapier", c.group, c.label, sd, r.time, r.torso_pose[:, :2], r.sole_forces.sum(axis=2)))
     t0 = time.perf_counter()
     robots: dict[tuple[float, float], Any] = {}
@@ -163,7 +172,7 @@ def run(
             robot=robots[key],
         )
         extra = derived(e.time, e.perr, e.sole_forces, s.stand_time) | {"friction": e.friction}
-        rows.append(_row("mujoco", c, i, sd, e.end_reason, e.metrics, extra))
+        rows.append(_row("mujoco", c, i, sd, e.end_reason, e.metrics, extra, s.steps))
         traces.append(_trace(e, c, sd))
         if log:
             log(
@@ -191,6 +200,8 @@ def side_by_side(rows: Sequence[Mapping[str, Any]], group: str, condition: str) 
     out = []
     per = {e: select(rows, engine=e, group=group, condition=condition) for e in ENGINES}
     for metric, label in METRICS:
+        if rows and metric not in rows[0]:  # rows of before contact step counting have no sensor_steps
+            continue
         v = {e: _values(per[e], metric) for e in ENGINES}
         entry: dict[str, Any] = {"metric": metric, "label": label}
         for e in ENGINES:

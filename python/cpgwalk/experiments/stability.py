@@ -10,7 +10,8 @@ says, claim by claim, its verdict in the baseline and in every cell, and whether
 none of them.
 
 Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finished cell (its ``summary.md``)
-is not run again, so the command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
+is not run again unless the code has changed what it computes (:func:`cpgwalk.provenance.staleness`), so the
+command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
 cell's trials on its workers.
 
 The engine (MuJoCo instead of rapier) is a column of the table read from ``cpgwalk sim2sim --experiment`` runs
@@ -29,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .. import _core
+from .. import _core, provenance
 from ..exceptions import InvalidParameterError
 from . import fig3, fig4, render
 from .common import SUMMARY_MD, TRIAL_SEED, Log, Verdict, check_count, write_config
@@ -198,8 +199,8 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     cells = [(e, v) for e in c.experiments for v in (BASELINE, *c.variations)]
     for i, (e, v) in enumerate(cells):
         cc = cell_config(c, e, v)
-        if (Path(cc.out) / SUMMARY_MD).exists():
-            continue
+        if (Path(cc.out) / SUMMARY_MD).exists() and not provenance.staleness(cc.out):
+            continue  # finished by the current code
         if log is not None:
             log(f"[{i + 1}/{len(cells)}] {e}: {v.assumption} {v.label}")
         EXPERIMENTS[e].run(cc, executor=executor)
@@ -226,7 +227,6 @@ def _verdicts(folder: Path, experiment: str) -> list[Verdict]:
 def _engine_verdicts(c: Config, out: Path, experiment: str) -> tuple[list[Verdict] | None, str]:
     """The MuJoCo verdicts of ``experiment``'s claims from its engine comparison, if it is current and ran this
     grid's seeds; and a sentence on where they come from or why they are left out."""
-    from .. import provenance
     from .common import read_csv
     from .sim2sim import judge_claims
 

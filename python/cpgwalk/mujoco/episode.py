@@ -316,7 +316,7 @@ def mujoco_episode(
             rows[key].append(v)
     end = judge.end_reason or END_TIME_LIMIT
     jm = judge.metrics
-    metrics = {k: jm[k] for k in ("steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
+    metrics = {k: jm[k] for k in ("steps", "contact_steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
     metrics |= {k: jm[k] for k in ("heading_drift", "duration")}
     metrics["fell"] = float(end == END_FALL)
     time_s = np.array(rows["time"], dtype=np.float64)
