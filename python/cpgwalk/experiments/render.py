@@ -232,11 +232,12 @@ def setup_lines(rows: list, switch: str | None = None, gaits: bool = True) -> li
     )
     lines.append(seed_disjointness(seeds))
     lines.append(
-        f"An episode ends after {int(float(r0['max_steps']))} steps (touchdowns), a fall, or "
-        f"{float(r0['max_time']):g} s; total steps = min(n, {int(float(r0['max_steps']))})"
+        f"An episode ends when its sole sensors have counted {int(float(r0['max_steps']))} steps (touchdowns), "
+        f"at a fall, or after {float(r0['max_time']):g} s; total steps = min(n, {int(float(r0['max_steps']))})"
         + (
-            ", n = touchdowns of the swing foot on the ground, counted from the contact forces (the sole sensors' "
-            "own count, which ends the episode and which the controller reads, is `sensor_steps` in the CSV)."
+            ", n = touchdowns of the swing foot on the ground, counted from the contact forces (the sensors' own "
+            "count, which the controller reads, is `sensor_steps` in the CSV; an episode its sensors end may have "
+            "fewer contact steps)."
             if "sensor_steps" in r0
             else ", n = touchdowns counted from the sole sensors' reading (before contact step counting)."
         )
