@@ -87,6 +87,9 @@ def test_robustness_writes_curves_and_the_half_survival_levels(tmp_path: Path) -
     for r in curves:
         lo, p, hi = float(r["fall_ci_lo"]), float(r["fall_probability"]), float(r["fall_ci_hi"])
         assert 0.0 <= lo <= p <= hi <= 1.0
+        # the capped step count's bootstrap interval stays in [0, 15]
+        steps = [float(r[k]) for k in ("steps_ci_lo", "steps_mean", "steps_ci_hi")]
+        assert 0.0 <= steps[0] <= steps[1] <= steps[2] <= 15.0
     text = (out / "summary.md").read_text()
     assert "half the trials fall" in text and "--push-levels 0 4" in text
 

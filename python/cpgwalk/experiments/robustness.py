@@ -53,7 +53,7 @@ from .common import (
     write_config,
     write_csv,
 )
-from .stats import MeanCI, mean_ci, wilson_interval
+from .stats import MeanCI, bootstrap_ci, wilson_interval
 
 NAME = "robustness"
 TITLE = "Survival curves: fall probability against push, slope and roughness"
@@ -227,7 +227,9 @@ def curves(rows: Sequence[Mapping[str, str]]) -> list[Point]:
                     at = [r for r in sel if float(r["level"]) == level]
                     falls = int(column(at, "fell").sum())
                     lo, hi = wilson_interval(falls, len(at))
-                    out.append(Point(g, cond, axis, level, len(at), falls, lo, hi, mean_ci(column(at, "total_steps"))))
+                    out.append(
+                        Point(g, cond, axis, level, len(at), falls, lo, hi, bootstrap_ci(column(at, "total_steps")))
+                    )
     return out
 
 
@@ -381,7 +383,8 @@ def report(out: Path) -> Result:
         "of 5 cm cells whose vertex heights span the level (flat within 12 cm of the start).",
         f"A fall: the torso below 60 % of its starting height or tilted beyond 0.8 rad; an episode ends after "
         f"{int(float(r0['max_steps']))} steps, a fall or {float(r0['max_time']):g} s.",
-        "Fall probability intervals: 95 % Wilson score intervals; steps: 95 % Student t intervals.",
+        "Fall probability intervals: 95 % Wilson score intervals; steps (capped at 15): 95 % percentile-bootstrap "
+        "intervals, mean [lo, hi].",
     ]
     levels = {a: sorted({float(r["level"]) for r in select(rows, axis=a)}) for a in AXES}
     gait_specs = " ".join(unique(rows, "gait_spec")) if "gait_spec" in r0 else " ".join(unique(rows, "group"))
@@ -400,7 +403,7 @@ def report(out: Path) -> Result:
         setup=setup,
         tables=[
             ("The level at which half the trials fall (interpolated)", half_table),
-            ("Every point (falls of trials, fall probability, total steps mean ± 95 % CI)", curve_table),
+            ("Every point (falls of trials, fall probability, total steps with its 95 % interval)", curve_table),
         ],
         verdicts=[],
         extra_claims=claim_sentences(halves),
