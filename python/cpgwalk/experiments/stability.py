@@ -3,9 +3,9 @@ robot's assumed numbers.
 
 Every claim of Figs. 3 and 4 is judged again with one assumption varied at a time over a stated plausible
 range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
-weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the stance
-width), each
-cell a full Fig. 3 or Fig. 4 run of ``trials`` seeds per condition (the same seeds in every cell). The table
+weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the
+stance width, the minimum swing of a step), each cell a full Fig. 3 or Fig. 4 run of ``trials`` seeds per
+condition (the same seeds in every cell). The table
 says, claim by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or
 none of them.
 
@@ -77,7 +77,9 @@ class Variation:
 #: and Zc 20 cm are assumed where the paper gives none; the printed w1,5 reading against the other one; kp from
 #: OP3's servo model (MuJoCo Menagerie), +-30 %; the FSR's 10 ms response against an ideal and a slower sensor;
 #: friction 1.0 against 0.6 and 1.4 (the trials jitter it by x U(0.8, 1.2) on top); the 30 mm gap between the
-#: standing soles (which the paper does not give) against 20 and 40 mm.
+#: standing soles (which the paper does not give) against 20 and 40 mm; and the step's definition: a touchdown
+#: after at least 0.1 s unloaded instead of 0.05 s (the true contact force chatters: at sec3.2 without feedback
+#: the soles unload for 8-64 ms between bounces at seed 1000, and a 0.05 s rule counts the longest as steps).
 ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("beta", "2.0", gait_changes=(("beta", 2.0),)),
     Variation("beta", "3.0", gait_changes=(("beta", 3.0),)),
@@ -96,6 +98,7 @@ ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("friction", "1.4", option_changes=(("friction", 1.4),)),
     Variation("stance width", "20 mm", hip_offset_y=0.030),
     Variation("stance width", "40 mm", hip_offset_y=0.040),
+    Variation("minimum swing", "0.1 s", option_changes=(("min_swing", 0.1),)),
 )
 BASELINE = Variation("baseline", "as assumed")
 EXPERIMENTS = {"fig3": fig3, "fig4": fig4}
