@@ -300,7 +300,8 @@ def report(out: Path, c: Config | None = None) -> Path:
                     _MARK[b.outcome],
                     *("" if x is None else _MARK[x[k].outcome] for x in cells),
                     "" if m is None else _MARK[m.outcome],
-                    stability_of(outcomes),
+                    f"{stability_of(outcomes)} (holds {sum(o == 'holds' for o in outcomes)}, reversed "
+                    f"{sum(o == 'reversed' for o in outcomes)} of {len(outcomes)})",
                 ]
             )
     total = len(c.experiments) * (1 + len(c.variations))
@@ -323,8 +324,9 @@ def report(out: Path, c: Config | None = None) -> Path:
             *(f"- {n}" for n in engine_notes),
             "",
             "`holds` / `reversed`: the claim holds / the opposite is resolved; `-`: not resolved; `none`: no "
-            "difference at all; empty: the cell has not run. *Holds under*: `all` cells (the baseline included), "
-            "`some` or `none`.",
+            "difference at all; empty: the cell has not run. *Holds under*: `all` cells (the baseline and the engine "
+            "included), `some` or `none`, with the counts of cells where the claim holds and where its opposite "
+            "is resolved.",
             "",
             render.markdown_table(head, rows) if rows else "(no baseline cell has finished yet)",
             "",
