@@ -28,6 +28,10 @@ def test_every_planned_command_parses() -> None:
     for s in regenerate.PLAN:
         if s.script is None:
             build_parser().parse_args(s.command(RESULTS)[1:] + ["--force"] * s.force + ["--ray"] * s.ray)
+        else:  # the example scripts take neither option (a plan that passed --force failed its step)
+            text = (regenerate._ROOT / s.script).read_text(encoding="utf-8")
+            for flag, used in (("--force", s.force), ("--ray", s.ray)):
+                assert not used or f'"{flag}"' in text, f"{s.script} takes no {flag}"
 
 
 def test_a_recorded_command_is_compared_without_out_force_and_ray() -> None:

@@ -147,6 +147,7 @@ PLAN: tuple[Step, ...] = (
         19.4,
         extra="gym",
         ray=False,
+        force=False,  # the example writes into its cleared folder and takes no --force
         script="examples/random_search_cpgwalk.py",
     ),
 )
