@@ -140,6 +140,17 @@ PLAN: tuple[Step, ...] = (
         extra="mujoco",
         force=False,
     ),
+    Step(
+        "transfer-search-k10-cmaes",
+        (
+            *("experiment", "transfer", "--seeds", "0", "1", "2", "3", "--modes", "mujoco-search"),
+            *("--ky", "100", "--rescore-top", "10", "--rescore-episodes", "10", "--trials", "20"),
+            *("--optimizer", "cmaes"),
+        ),
+        10.5,
+        extra="mujoco",
+        force=False,
+    ),
     Step("survival", ("experiment", "survival"), 50.2),
     Step(
         "random-search",
