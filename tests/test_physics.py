@@ -96,3 +96,26 @@ def test_episode_options_carry_the_profile_and_early_ends() -> None:
     assert o.to_dict()["physics"] == "fast" and o.to_dict()["early_stop"] is True
     r = walk("sec3.4", options=o, record_links=False)
     assert r.end_reason == "stalled" and r.metrics["duration"] == pytest.approx(3.5, abs=0.01)
+
+
+def test_a_softer_ground_contact_lets_the_standing_robot_sink_deeper_on_the_same_load() -> None:
+    heights, loads = [], []
+    for hz in (5.0, 10.0, 60.0):
+        sim = Simulation(contact_frequency=hz)
+        q = sim.stand_posture()
+        for _ in range(1000):
+            state = sim.step(q)
+        heights.append(state.torso_pose[2])
+        loads.append(state.sole_forces.sum())
+    assert heights[0] < heights[1] < heights[2]
+    assert heights[2] - heights[0] > 0.002  # 5 Hz against rapier's 60 Hz: millimetres deeper
+    np.testing.assert_allclose(loads, cpgwalk.Model().total_mass * 9.81, rtol=1e-4)  # m g whatever the softness
+    # rapier's default is the default: the same rollout bit for bit
+    assert (
+        walk("walk", seed=1, max_time=2.0, contact_frequency=60.0).metrics == walk("walk", seed=1, max_time=2.0).metrics
+    )
+
+
+def test_the_contact_frequency_is_checked() -> None:
+    with pytest.raises(cpgwalk.InvalidParameterError, match=r"contact_frequency.*1.*must be in \[5, 500\] Hz"):
+        walk("walk", max_time=0.1, contact_frequency=1.0)

@@ -81,6 +81,19 @@ def test_staleness_names_each_changed_default(tmp_path: Path) -> None:
     assert [w.split(":")[0] for w in provenance.staleness(tmp_path)] == ["episode_defaults.fsr_time_constant"]
 
 
+def test_an_option_added_later_at_the_old_behaviour_does_not_make_a_record_stale(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = provenance.write(tmp_path, {}, started=0.0)
+    rec = json.loads(path.read_text(encoding="utf-8"))
+    del rec["defaults"]["episode_defaults"]["contact_frequency"]  # a record of before the option
+    path.write_text(json.dumps(rec), encoding="utf-8")
+    assert provenance.staleness(tmp_path) == []
+    # were the current default another value, the old record would be stale for it
+    monkeypatch.setitem(provenance.ADDED_DEFAULTS, "episode_defaults.contact_frequency", 30.0)
+    assert provenance.staleness(tmp_path) == ["episode_defaults.contact_frequency: new since the run (60.0)"]
+
+
 def test_a_table_of_steps_counted_from_the_sole_sensors_is_stale(tmp_path: Path) -> None:
     provenance.write(tmp_path, {}, started=0.0)
     (tmp_path / "trials.csv").write_text("group,total_steps,fell\nwalk,15,0\n", encoding="utf-8")

@@ -173,11 +173,19 @@ def read(folder: str | os.PathLike[str]) -> dict[str, Any] | None:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
+#: Defaults added after results were recorded, each with the value that gives exactly what the code did before
+#: it existed (the rollout pins test that): a record without the key is not stale for it while the current default
+#: is that value. ``contact_frequency`` made rapier's ground contact softness (its 60 Hz default) an option.
+ADDED_DEFAULTS: dict[str, Any] = {"episode_defaults.contact_frequency": 60.0}
+
+
 def _differences(then: Any, now: Any, where: str) -> list[str]:
     if isinstance(then, dict) and isinstance(now, dict):
         out = []
         for k in sorted(set(then) | set(now)):
             key = f"{where}.{k}" if where else k
+            if k not in then and key in ADDED_DEFAULTS and now[k] == ADDED_DEFAULTS[key]:
+                continue  # an option added later, at the value of the code before it
             if k not in then:
                 out.append(f"{key}: new since the run ({now[k]!r})")
             elif k not in now:

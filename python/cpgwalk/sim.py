@@ -87,6 +87,9 @@ class EpisodeOptions:
             options below (``init_perturbation`` ... ``push_window``), which override it if given.
         friction: Ground friction coefficient [1.0].
         gravity: Gravity, m/s^2 [9.81].
+        contact_frequency: Natural frequency of the ground contact's position correction, Hz: rapier's
+            softness of a contact with the fixed ground (damping ratio 10), lower is softer [60, rapier's
+            default; 5 to 500].
         sensor_noise: Standard deviation of the noise on each sole-force reading, N [0].
         friction_jitter: Relative random change of the friction per episode, from the seed [0].
         init_perturbation: Amplitude of the random change of the oscillator's initial state, from the seed
@@ -138,6 +141,7 @@ class EpisodeOptions:
     perturbations: str | None = None
     friction: float | None = None
     gravity: float | None = None
+    contact_frequency: float | None = None
     sensor_noise: float | None = None
     friction_jitter: float | None = None
     init_perturbation: float | None = None

@@ -379,3 +379,9 @@ def test_the_stability_table_reads_the_engine_column_from_a_comparison_on_its_se
     # a comparison on other seeds is not this grid's: left out, and said so
     other = dataclasses.replace(c, seed=c.seed + 1, out=tmp_path / "s2")
     assert "ran other seeds, left out" in stability.run(other).read_text()
+
+
+def test_rapier_contact_softness_is_refused_by_name() -> None:
+    with pytest.raises(cpgwalk.InvalidParameterError, match="contact_frequency"):
+        mujoco_episode("walk", seed=0, max_time=0.1, options=cpgwalk.EpisodeOptions(contact_frequency=30.0))
+    mujoco_episode("walk", seed=0, max_time=0.1, options=cpgwalk.EpisodeOptions(contact_frequency=60.0))

@@ -309,6 +309,7 @@ impl EpisodeOptions {
             "slope_pitch": w.slope[0],
             "slope_roll": w.slope[1],
             "payload": w.payload,
+            "contact_frequency": w.ground_contact_frequency,
             "kp_spread": self.sim.kp_spread,
             "strength_spread": self.sim.strength_spread,
             "push_count": rp.map_or(0, |p| p.count),

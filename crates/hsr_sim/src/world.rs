@@ -128,6 +128,10 @@ pub struct WorldParams {
     pub slope: [f64; 2],
     /// A payload on the torso, kg: a point mass at the torso's centre of mass.
     pub payload: f64,
+    /// Natural frequency of the ground contact's position correction, Hz: rapier's softness of a contact
+    /// with a fixed body (`static_contact_softness`, damping ratio 10), which sets how fast a sole that
+    /// sinks into the ground is pushed back out. rapier's default is 60 Hz; lower is softer.
+    pub ground_contact_frequency: f64,
 }
 
 impl Default for WorldParams {
@@ -143,9 +147,17 @@ impl Default for WorldParams {
             collisions: Collisions::All,
             slope: [0.0, 0.0],
             payload: 0.0,
+            ground_contact_frequency: DEFAULT_GROUND_CONTACT_FREQUENCY,
         }
     }
 }
+
+/// rapier's natural frequency of a contact with a fixed body, Hz (`SpringCoefficients::contact_static_defaults`).
+pub const DEFAULT_GROUND_CONTACT_FREQUENCY: f64 = 60.0;
+
+/// The range of [`WorldParams::ground_contact_frequency`], Hz: from a sole that sinks centimetres to one
+/// corrected within a few physics steps at 1 ms.
+pub const GROUND_CONTACT_FREQUENCY_RANGE: (f64, f64) = (5.0, 500.0);
 
 /// The steepest ground slope, rad (30 degrees: far beyond what a small humanoid walks up).
 pub const MAX_SLOPE: f64 = std::f64::consts::FRAC_PI_6;
@@ -194,6 +206,14 @@ impl WorldParams {
                 "payload",
                 self.payload,
                 format!("must be in [0, {MAX_PAYLOAD}] kg"),
+            ));
+        }
+        let (lo, hi) = GROUND_CONTACT_FREQUENCY_RANGE;
+        if !(lo..=hi).contains(&self.ground_contact_frequency) {
+            return Err(crate::Error::invalid(
+                "contact_frequency",
+                self.ground_contact_frequency,
+                format!("must be in [{lo}, {hi}] Hz"),
             ));
         }
         Ok(())
@@ -328,6 +348,7 @@ impl World {
         // default (2 cm) made the foot boxes (4 mm above the ground) and the two feet (5 mm apart) generate contact constraints
         // every step, at 12 % of the step cost.
         ip.normalized_prediction_distance = 0.002 + params.dt * 0.5;
+        ip.static_contact_softness.natural_frequency = params.ground_contact_frequency;
 
         let ground_body = pw.bodies.insert(RigidBodyBuilder::fixed());
         let ground_shape = match terrain {

@@ -125,6 +125,7 @@ pub fn sim_params_from(o: &mut Opts<'_, '_>, base: SimParams) -> PyResult<SimPar
     s.world.collisions = collisions.parse().map_err(sim_err)?;
     s.world.ground_friction = o.get("friction", d.world.ground_friction)?;
     s.world.gravity = o.get("gravity", d.world.gravity)?;
+    s.world.ground_contact_frequency = o.get("contact_frequency", d.world.ground_contact_frequency)?;
     s.control_period = o.get("control_period", d.control_period)?;
     s.sensor_noise = o.get("sensor_noise", d.sensor_noise)?;
     s.friction_jitter = o.get("friction_jitter", d.friction_jitter)?;

@@ -4,10 +4,9 @@ robot's assumed numbers.
 Every claim of Figs. 3 and 4 is judged again with one assumption varied at a time over a stated plausible
 range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
 weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the
-stance width, the minimum swing of a step), each cell a full Fig. 3 or Fig. 4 run of ``trials`` seeds per
-condition (the same seeds in every cell). The table
-says, claim by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or
-none of them.
+stance width, the minimum swing of a step, the ground contact's softness), each cell a full Fig. 3 or Fig. 4
+run of ``trials`` seeds per condition (the same seeds in every cell). The table says, claim by claim, its
+verdict in the baseline and in every cell, and whether it holds under all, some or none of them.
 
 Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finished cell (its ``summary.md``)
 is not run again unless the code has changed what it computes (:func:`cpgwalk.provenance.staleness`), so the
@@ -15,8 +14,7 @@ command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
 cell's trials on its workers.
 
 The engine (MuJoCo instead of rapier) is a column of the table read from ``cpgwalk sim2sim --experiment`` runs
-on the same seeds (docs/results/sim2sim). Not varied here: the contact model's softness (rapier's contact
-stiffness is not an option of the simulation yet).
+on the same seeds (docs/results/sim2sim).
 """
 
 from __future__ import annotations
@@ -79,7 +77,8 @@ class Variation:
 #: friction 1.0 against 0.6 and 1.4 (the trials jitter it by x U(0.8, 1.2) on top); the 30 mm gap between the
 #: standing soles (which the paper does not give) against 20 and 40 mm; and the step's definition: a touchdown
 #: after at least 0.1 s unloaded instead of 0.05 s (the true contact force chatters: at sec3.2 without feedback
-#: the soles unload for 8-64 ms between bounces at seed 1000, and a 0.05 s rule counts the longest as steps).
+#: the soles unload for 8-64 ms between bounces at seed 1000, and a 0.05 s rule counts the longest as steps);
+#: the ground contact's softness, rapier's 60 Hz position correction, at half and twice that.
 ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("beta", "2.0", gait_changes=(("beta", 2.0),)),
     Variation("beta", "3.0", gait_changes=(("beta", 3.0),)),
@@ -99,6 +98,8 @@ ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("stance width", "20 mm", hip_offset_y=0.030),
     Variation("stance width", "40 mm", hip_offset_y=0.040),
     Variation("minimum swing", "0.1 s", option_changes=(("min_swing", 0.1),)),
+    Variation("contact softness", "30 Hz", option_changes=(("contact_frequency", 30.0),)),
+    Variation("contact softness", "120 Hz", option_changes=(("contact_frequency", 120.0),)),
 )
 BASELINE = Variation("baseline", "as assumed")
 EXPERIMENTS = {"fig3": fig3, "fig4": fig4}

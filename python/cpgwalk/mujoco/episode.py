@@ -84,6 +84,8 @@ UNSUPPORTED_PERTURBATIONS = tuple(k for k in PERTURBATIONS["nominal"] if k not i
 
 #: The core's episode defaults (``hsr_sim::options::EpisodeOptions::default()``), the defaults of :class:`Settings`.
 _DEFAULTS: dict[str, Any] = episode_defaults()
+#: rapier's ground contact softness, the only value the MuJoCo episode accepts for ``contact_frequency``.
+DEFAULT_CONTACT_FREQUENCY = float(_DEFAULTS["contact_frequency"])
 
 
 @dataclass(frozen=True)
@@ -150,6 +152,11 @@ def settings_of(
             )
     if o.pushes:
         raise InvalidParameterError("invalid parameter `pushes`: the MuJoCo episode has no pushes")
+    if o.contact_frequency is not None and o.contact_frequency != DEFAULT_CONTACT_FREQUENCY:
+        raise InvalidParameterError(
+            f"invalid parameter `contact_frequency` = {o.contact_frequency!r}: rapier's contact softness; the "
+            "MuJoCo episode has MuJoCo's own soft contact"
+        )
     if o.early_stop:
         raise InvalidParameterError("invalid parameter `early_stop` = True: the MuJoCo episode runs to its end")
     physics = o.physics or "accurate"
