@@ -318,6 +318,7 @@ def report_from_csv(out: Path) -> Result:
     per_ky = group_stats(rows, ("group",), metrics, unit="run")
     per_run = group_stats(rows, ("group", "condition"), metrics)
     verdicts = judge_all(rows, claims(groups))
+    spreads = largest_spreads(out, runs)
     n_runs = len(unique(select(rows, group=groups[0]), "run"))
     trials = len(select(rows, group=groups[0], condition=rows[0]["condition"]))
     bars = [
@@ -415,12 +416,12 @@ def report_from_csv(out: Path) -> Result:
                         "last half",
                         "search spread at the end",
                     ],
-                    [[*r, spread_cell(out, runs, r[0])] for r in convergence_rows(runs, history)],
+                    [[*r, spread_cell(spreads, runs, r[0])] for r in convergence_rows(runs, history)],
                 )
                 + "\n\n"
                 + SPREAD_NOTE
                 + "\n\n"
-                + convergence_sentence(out, runs, history),
+                + convergence_sentence(runs, history, spreads),
             ),
             (
                 "The trade-off over ky (speed and lateral error: mean ± 95 % CI over runs; falls over distinct gaits)",
@@ -582,8 +583,11 @@ def _levelled_off(episodes: np.ndarray, best: np.ndarray) -> bool:
     return bool(best[-1] >= 0.99 * _best_at(episodes, best, 0.5 * episodes[-1]))
 
 
-def convergence_sentence(out: Path, runs: list[dict[str, str]], history: list[dict[str, str]]) -> str:
-    """The convergence test's outcome over all runs, in one sentence, and the search spread beside it."""
+def convergence_sentence(
+    runs: list[dict[str, str]], history: list[dict[str, str]], spreads: Mapping[tuple[str, str], float | None]
+) -> str:
+    """The convergence test's outcome over all runs, in one sentence, and the search spread beside it
+    (:func:`largest_spreads`)."""
     keys = [(g, r) for g in unique(runs, "group") for r in unique(select(runs, group=g), "run")]
     flat = sum(_levelled_off(*_episodes_and_best(runs, history, g, r)) for g, r in keys)
     verdict = "most runs have levelled off" if 2 * flat > len(keys) else "most runs are still improving"
@@ -591,15 +595,11 @@ def convergence_sentence(out: Path, runs: list[dict[str, str]], history: list[di
         f"**Convergence test**: {flat} of {len(keys)} runs improved their best search fitness by less than 1 % over "
         f"the last half of their episodes: {verdict} at this budget."
     )
-    spreads = []
-    for r in runs:
-        s = optruns.final_spread(_checkpoint_in(Path(out), float(r["ky"]), int(float(r["run"]))))
-        if s is not None:
-            spreads.append(float(np.max(s)))
-    if spreads:
+    found = [v for v in spreads.values() if v is not None]
+    if found:
         text += (
-            f" Their search distributions ended at a median largest spread of {np.median(spreads):.3f} of a "
-            f"parameter's range ({min(spreads):.3f}-{max(spreads):.3f} over runs)."
+            f" Their search distributions ended at a median largest spread of {np.median(found):.3f} of a "
+            f"parameter's range ({min(found):.3f}-{max(found):.3f} over runs)."
         )
     return text
 
@@ -637,15 +637,21 @@ SPREAD_NOTE = (
 )
 
 
-def spread_cell(out: Path, runs: list[dict[str, str]], group: str) -> str:
-    """Median [IQR] over the group's runs of :func:`optruns.final_spread`'s largest coordinate; ``-`` without
-    checkpoints or spreads."""
-    values, mine = [], select(runs, group=group)
-    for r in mine:
-        ky, run = float(r["ky"]), int(float(r["run"]))
-        spread = optruns.final_spread(_checkpoint_in(Path(out), ky, run))
-        if spread is not None:
-            values.append(float(np.max(spread)))
+def largest_spreads(out: Path, runs: list[dict[str, str]]) -> dict[tuple[str, str], float | None]:
+    """Per run ``(group, run)``: the largest coordinate of :func:`optruns.final_spread` from its checkpoint in
+    ``out`` (``None`` without a checkpoint or a spread). Each checkpoint is read once."""
+    out_dir = Path(out)
+    spreads: dict[tuple[str, str], float | None] = {}
+    for r in runs:
+        s = optruns.final_spread(_checkpoint_in(out_dir, float(r["ky"]), int(float(r["run"]))))
+        spreads[(r["group"], r["run"])] = None if s is None else float(np.max(s))
+    return spreads
+
+
+def spread_cell(spreads: Mapping[tuple[str, str], float | None], runs: list[dict[str, str]], group: str) -> str:
+    """Median [IQR] over the group's runs of their :func:`largest_spreads`; ``-`` without any."""
+    mine = select(runs, group=group)
+    values = [v for r in mine if (v := spreads.get((r["group"], r["run"]))) is not None]
     if not values:
         return "-"
     q1, med, q3 = np.percentile(values, [25, 50, 75])
