@@ -282,6 +282,24 @@ def test_sec34_optimizes_only_the_gains(tmp_path: Path) -> None:
     assert "stably" in result.summary
 
 
+def test_sec34_varies_an_assumption_in_the_search_and_in_every_trial(tmp_path: Path) -> None:
+    from cpgwalk.experiments import stability
+
+    small = {"runs": 1, "generations": 1, "population": 2, "trials": 2, "steps": 1, "max_time": 1.5}
+    changed = sec34.Config(
+        **small, gait_changes=(("beta", 3.0),), option_changes=(("friction", 0.6),), out=tmp_path / "changed"
+    )
+    rows = _read(sec34.run(changed).files["trials"])
+    assert {r["beta"] for r in rows} == {"3.0"} and {r["friction"] for r in rows} == {"0.6"}
+    runs = _read(tmp_path / "changed" / "runs.csv")
+    as_is = _read(sec34.run(sec34.Config(**small, out=tmp_path / "as-is")).files["runs"])
+    assert runs[0]["fitness"] != as_is[0]["fitness"]  # the search ran on the changed robot too
+    # in the stability grid a Sec. 3.4 cell keeps its own optimization seeds and time limit
+    cell = stability.cell_config(stability.Config(trials=20), "sec34", stability.ASSUMPTIONS[0])
+    assert (cell.seed, cell.max_time, cell.trials) == (sec34.Config().seed, sec34.Config().max_time, 20)
+    assert cell.gait_changes == (("beta", 2.0),)
+
+
 def test_wilson_intervals_are_the_textbook_values() -> None:
     from cpgwalk.experiments.stats import wilson_interval
 

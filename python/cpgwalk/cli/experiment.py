@@ -29,7 +29,7 @@ EPILOG = f"""examples:
   cpgwalk experiment pushes                       # pushes by direction, impulse and gait phase
   cpgwalk experiment phases                       # the Sec. 2.2 phase lags, open and closed loop
   cpgwalk experiment transport                    # mechanical cost of transport from the servo work
-  cpgwalk experiment stability --ray              # Figs. 3, 4 with each assumption varied (resumes)
+  cpgwalk experiment stability --ray              # Figs. 3, 4, Sec. 3.4 with each assumption varied
   cpgwalk experiment all --dry-run                # every committed result: the plan and its wall time
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
@@ -252,7 +252,7 @@ def _add_stability(names: argparse._SubParsersAction[argparse.ArgumentParser]) -
     )
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"seeds per condition (default: {d.trials})")
     q.add_argument(
-        "--experiments", nargs="+", choices=tuple(stability.EXPERIMENTS), default=None, help="default: fig3 fig4"
+        "--experiments", nargs="+", choices=tuple(stability.EXPERIMENTS), default=None, help="default: fig3 fig4 sec34"
     )
     q.add_argument("--report", action="store_true", help="only rewrite README.md from the finished cells")
     _common.add_threads(q, what="simulation threads (the results do not depend on it)")

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..parallel import backend
-from ..sim import _params
+from ..sim import EpisodeOptions, WalkParams, _params
 from . import optruns, render
 from .common import (
     CONFIG_JSON,
@@ -88,6 +88,10 @@ class Config:
         physics: Physics profile of the re-evaluation trials, and of the re-scoring of each run's best
             candidates (the search runs on the optimizer's own profile); ``None``: the core's default.
         dt: Physics time step of the re-evaluation trials, s (``None``: the profile's).
+        gait_changes: ``(field, value)`` pairs set on the preset (e.g. ``("beta", 3.0)``): an assumption varied,
+            in the search and in every trial.
+        gait_scales: ``(field, factor)`` pairs multiplying a field of the preset.
+        option_changes: ``(EpisodeOptions field, value)`` pairs of every search episode and trial.
         out: Output directory.
     """
 
@@ -107,7 +111,21 @@ class Config:
     model: str | None = None
     physics: str | None = None
     dt: float | None = None
+    gait_changes: tuple[tuple[str, Any], ...] = ()
+    gait_scales: tuple[tuple[str, float], ...] = ()
+    option_changes: tuple[tuple[str, Any], ...] = ()
     out: Path = Path("out/experiments/sec34")
+
+
+def _base(c: Config) -> WalkParams:
+    """The preset with the config's assumed changes."""
+    p = _params(PRESET)
+    return p.replace(**dict(c.gait_changes), **{k: getattr(p, k) * f for k, f in c.gait_scales})
+
+
+def _search_options(c: Config) -> EpisodeOptions | None:
+    """The search episodes' options: the config's changes (``None``: the optimizer's defaults)."""
+    return EpisodeOptions(**dict(c.option_changes)) if c.option_changes else None
 
 
 def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
@@ -140,7 +158,7 @@ def _baselines_and_trials(
     c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any
 ) -> tuple[list[dict[str, float]], list[dict[str, Any]]]:
     """The baselines' fitness per run, and the trials of the baselines and of every gain set found."""
-    base = _params(PRESET)
+    base = _base(c)
     baselines = {ZERO: (0.0, 0.0, 0.0), PRESET_GAINS: (base.k1, base.k2, base.k3)}
     baseline_fitness = [_baseline_fitness(c, o.seed, baselines) for o in outcomes]
     conditions = [
@@ -162,6 +180,7 @@ def _baselines_and_trials(
         physics=c.physics,
         dt=c.dt,
         executor=evaluator,
+        option_changes=dict(c.option_changes),
     )
     return baseline_fitness, rows
 
@@ -187,11 +206,12 @@ def _optimize_all(c: Config, log: Log | None, evaluator: Any) -> list[optruns.Ru
             population=c.population,
             optimizer=c.optimizer,
             threads=c.threads,
-            params=PRESET,
+            params=_base(c),
             names=("k1", "k2", "k3"),
             bounds=c.bounds,
             steps=c.steps,
             max_time=c.max_time,
+            options=_search_options(c),
             executor=evaluator,
             **optruns.setup_kwargs(c.model, c.physics),
         )
@@ -213,7 +233,7 @@ def _baseline_fitness(c: Config, seed: int, gains: dict[str, tuple[float, float,
             out[key] = float(
                 walking_objective(
                     [list(k)],
-                    params=PRESET,
+                    params=_base(c),
                     names=("k1", "k2", "k3"),
                     bounds=c.bounds,
                     kx=c.kx,
@@ -223,6 +243,7 @@ def _baseline_fitness(c: Config, seed: int, gains: dict[str, tuple[float, float,
                     seed=seed,
                     threads=c.threads,
                     model=c.model,
+                    options=_search_options(c),
                 )[0]
             )
         except ValueError:

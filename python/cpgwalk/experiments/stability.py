@@ -1,12 +1,13 @@
-"""Verdict stability: which of Figs. 3 and 4's verdicts belong to the paper's method and which to this
-robot's assumed numbers.
+"""Verdict stability: which of the verdicts of Figs. 3 and 4 and Sec. 3.4 belong to the paper's method and which
+to this robot's assumed numbers.
 
-Every claim of Figs. 3 and 4 is judged again with one assumption varied at a time over a stated plausible
+Every claim of Figs. 3 and 4 and Sec. 3.4 is judged again with one assumption varied at a time over a stated plausible
 range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
 weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the
 stance width, the minimum swing of a step, the ground contact's softness), each cell a full Fig. 3 or Fig. 4
-run of ``trials`` seeds per condition (the same seeds in every cell). The table says, claim by claim, its
-verdict in the baseline and in every cell, and whether it holds under all, some or none of them.
+run of ``trials`` seeds per condition (the same seeds in every cell), or a full Sec. 3.4 run (its k1..k3
+optimizations on their own seeds, then ``trials`` re-evaluation seeds per condition). The table says, claim
+by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or none of them.
 
 Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finished cell (its ``summary.md``)
 is not run again unless the code has changed what it computes (:func:`cpgwalk.provenance.staleness`), so the
@@ -30,12 +31,12 @@ from typing import Any
 
 from .. import _core, provenance
 from ..exceptions import InvalidParameterError
-from . import fig3, fig4, render
+from . import fig3, fig4, render, sec34
 from .common import SUMMARY_MD, TRIAL_SEED, Log, Verdict, check_count, write_config
 
 NAME = "stability"
-TITLE = "Verdict stability: Figs. 3 and 4 with one assumption varied at a time"
-SUMMARY = "the verdicts of Figs. 3 and 4 again with each assumed number varied over a plausible range"
+TITLE = "Verdict stability: Figs. 3 and 4 and Sec. 3.4 with one assumption varied at a time"
+SUMMARY = "the verdicts of Figs. 3, 4 and Sec. 3.4 again with each assumed number varied over a plausible range"
 #: Folder of the cells in ``out``.
 CELLS_DIR = "cells"
 
@@ -102,7 +103,7 @@ ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("contact softness", "120 Hz", option_changes=(("contact_frequency", 120.0),)),
 )
 BASELINE = Variation("baseline", "as assumed")
-EXPERIMENTS = {"fig3": fig3, "fig4": fig4}
+EXPERIMENTS = {"fig3": fig3, "fig4": fig4, "sec34": sec34}
 
 
 @dataclass(frozen=True)
@@ -125,7 +126,7 @@ class Config:
     trials: int = 20
     seed: int = TRIAL_SEED
     variations: tuple[Variation, ...] = ASSUMPTIONS
-    experiments: tuple[str, ...] = ("fig3", "fig4")
+    experiments: tuple[str, ...] = ("fig3", "fig4", "sec34")
     threads: int | None = None
     max_time: float = 20.0
     out: Path = Path("out/experiments/stability")
@@ -174,21 +175,22 @@ def _model_variant(folder: Path, v: Variation) -> str | None:
 
 
 def cell_config(c: Config, experiment: str, v: Variation) -> Any:
-    """The Fig. 3 / Fig. 4 config of one cell."""
+    """The config of one cell: Fig. 3 / Fig. 4 on the grid's trial seeds and time limit; Sec. 3.4 (whose cells
+    are optimizations) on its own optimization seeds and time limit, with the grid's trials per condition."""
     module = EXPERIMENTS[experiment]
     folder = Path(c.out) / CELLS_DIR / f"{experiment}-{v.key}"
     model = _model_variant(folder / "model", v)
+    own = {} if experiment == "sec34" else {"seed": c.seed, "max_time": c.max_time}
     return dataclasses.replace(
         module.Config(),
         trials=c.trials,
-        seed=c.seed,
         threads=c.threads,
-        max_time=c.max_time,
         model=model,
         gait_changes=v.gait_changes,
         gait_scales=v.gait_scales,
         option_changes=v.option_changes,
         out=folder,
+        **own,
     )
 
 
