@@ -31,7 +31,7 @@ from typing import Any
 
 from .. import _core, provenance
 from ..exceptions import InvalidParameterError
-from . import fig3, fig4, render, sec34
+from . import fig3, fig4, optruns, render, sec34
 from .common import SUMMARY_MD, TRIAL_SEED, Log, Verdict, check_count, write_config
 
 NAME = "stability"
@@ -319,7 +319,9 @@ def report(out: Path, c: Config | None = None) -> Path:
             f"Cells finished: {done} of {total}"
             + ("" if done == total else " (the table covers the finished ones)")
             + f". Each cell: a full run of its figure, {c.trials} seeds per condition from seed {c.seed}, the same "
-            "seeds in every cell; verdicts by the figure's own rule (permutation tests, Holm over its claims).",
+            "seeds in every cell (Sec. 3.4: its own k1..k3 optimizations, then "
+            f"{c.trials} re-evaluation seeds per condition from {optruns.EVAL_SEED_OFFSET + sec34.Config().seed}); "
+            "verdicts by the figure's own rule (permutation tests, Holm over its claims).",
             "",
             f"Varied, one at a time, against the baseline: {ranges}; and the engine (MuJoCo instead of rapier, "
             "the same controller, judge and seeds: `cpgwalk sim2sim --experiment`).",
