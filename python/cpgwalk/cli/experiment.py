@@ -252,7 +252,11 @@ def _add_stability(names: argparse._SubParsersAction[argparse.ArgumentParser]) -
     )
     q.add_argument("--trials", type=int, default=None, metavar="N", help=f"seeds per condition (default: {d.trials})")
     q.add_argument(
-        "--experiments", nargs="+", choices=tuple(stability.EXPERIMENTS), default=None, help="default: fig3 fig4 sec34"
+        "--experiments",
+        nargs="+",
+        choices=tuple(stability.EXPERIMENTS),
+        default=None,
+        help="default: " + " ".join(d.experiments),
     )
     q.add_argument("--report", action="store_true", help="only rewrite README.md from the finished cells")
     _common.add_threads(q, what="simulation threads (the results do not depend on it)")

@@ -26,7 +26,7 @@ import numpy as np
 from ..exceptions import InvalidParameterError
 from ..optimize import DEFAULT_NAMES
 from ..parallel import backend
-from ..sim import EpisodeOptions, _params
+from ..sim import EpisodeOptions, WalkParams, _params
 from . import optruns, render
 from .common import (
     CONFIG_JSON,
@@ -112,6 +112,10 @@ class Config:
         physics: Physics profile of the re-evaluation trials, and of the re-scoring of each run's best
             candidates (the search runs on the optimizer's own profile); ``None``: the core's default.
         dt: Physics time step of the re-evaluation trials, s (``None``: the profile's).
+        gait_changes: ``(field, value)`` pairs set on ``base`` (e.g. ``("beta", 2.0)``): an assumption varied, in
+            the search (its box is centred on the changed base) and in every trial.
+        gait_scales: ``(field, factor)`` pairs multiplying a field of ``base``.
+        option_changes: ``(EpisodeOptions field, value)`` pairs of every search episode and trial.
         out: Output directory.
     """
 
@@ -139,7 +143,17 @@ class Config:
     model: str | None = None
     physics: str | None = None
     dt: float | None = None
+    gait_changes: tuple[tuple[str, Any], ...] = ()
+    gait_scales: tuple[tuple[str, float], ...] = ()
+    option_changes: tuple[tuple[str, Any], ...] = ()
     out: Path = Path("out/experiments/fig5")
+
+
+def base_params(c: Config) -> WalkParams:
+    """The base gait with the config's assumed changes: the centre of the search box and the parameters
+    that are not optimized."""
+    p = _params(c.base, "base")
+    return p.replace(**dict(c.gait_changes), **{k: getattr(p, k) * f for k, f in c.gait_scales})
 
 
 def group_label(i: int, kx: float, ky: float) -> str:
@@ -214,13 +228,15 @@ def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, eval
         physics=c.physics,
         dt=c.dt,
         executor=evaluator,
+        option_changes=dict(c.option_changes),
     )
 
 
 def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
     """The :func:`cpgwalk.optimize` arguments of one Fig. 5 search with weight ``ky`` (the seed aside)."""
     names = c.names or DEFAULT_NAMES
-    bounds = None if c.search_box is None else optruns.local_box(_params(c.base, "base"), names, c.search_box)
+    base = base_params(c)
+    bounds = None if c.search_box is None else optruns.local_box(base, names, c.search_box)
     return {
         "kx": c.kx,
         "ky": ky,
@@ -231,11 +247,11 @@ def search_kwargs(c: Config, ky: float) -> dict[str, Any]:
         "rescore_episodes": c.rescore_episodes,
         "validate": c.validate,
         "threads": c.threads,
-        "params": c.base,
+        "params": base if c.gait_changes or c.gait_scales else c.base,
         "names": names,
         "bounds": bounds,
         "episodes_per_candidate": c.episodes_per_candidate,
-        "options": EpisodeOptions(perturbations=c.search_perturbations),
+        "options": EpisodeOptions(perturbations=c.search_perturbations, **dict(c.option_changes)),
         "seed_schedule": c.seed_schedule,
         "steps": c.steps,
         "max_time": c.max_time,

@@ -1,18 +1,21 @@
-"""Verdict stability: which of the verdicts of Figs. 3 and 4 and Sec. 3.4 belong to the paper's method and which
-to this robot's assumed numbers.
+"""Verdict stability: which of the verdicts of Figs. 3, 4 and 5 and Sec. 3.4 belong to the paper's method and
+which to this robot's assumed numbers.
 
-Every claim of Figs. 3 and 4 and Sec. 3.4 is judged again with one assumption varied at a time over a stated plausible
-range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
+Every claim of Figs. 3, 4 and 5 and Sec. 3.4 is judged again with one assumption varied at a time over a stated
+plausible range (:data:`ASSUMPTIONS`: the oscillator's beta and u0, the assumed AY and Zc, the reading of the w1,5
 weight, the servo gain kp +-30 %, the sole sensor's time constant 0 / 10 / 20 ms, the ground friction, the
 stance width, the minimum swing of a step, the ground contact's softness), each cell a full Fig. 3 or Fig. 4
 run of ``trials`` seeds per condition (the same seeds in every cell), or a full Sec. 3.4 run (its k1..k3
-optimizations on their own seeds, then ``trials`` re-evaluation seeds per condition). The table says, claim
-by claim, its verdict in the baseline and in every cell, and whether it holds under all, some or none of them.
+optimizations on their own seeds, then ``trials`` re-evaluation seeds per condition), or a Fig. 5 run (ky 100
+against 200, :data:`FIG5_RUNS` optimizations each, as the committed Fig. 5 searches). Fig. 5's cells are
+optimizations, about 25 min each on 2 cores, so only the assumptions that move Figs. 3 and 4 most are run for
+it (``fig5_variations``). The table says, claim by claim, its verdict in the baseline and in every cell, and
+whether it holds under all, some or none of them.
 
-Each cell is a folder of ``cells/`` written by the Fig. 3 / Fig. 4 code; a finished cell (its ``summary.md``)
-is not run again unless the code has changed what it computes (:func:`cpgwalk.provenance.staleness`), so the
-command resumes after a stop at any point. On a Ray cluster, ``--ray`` runs each
-cell's trials on its workers.
+Each cell is a folder of ``cells/`` written by the figure's own code; a finished cell (its ``summary.md``)
+is not run again unless the code has changed what it computes (:func:`cpgwalk.provenance.staleness`), and a
+Fig. 5 cell checkpoints every search, so the command resumes after a stop at any point. On a Ray cluster,
+``--ray`` runs each cell's episodes on its workers.
 
 The engine (MuJoCo instead of rapier) is a column of the table read from ``cpgwalk sim2sim --experiment`` runs
 on the same seeds (docs/results/sim2sim).
@@ -31,12 +34,12 @@ from typing import Any
 
 from .. import _core, provenance
 from ..exceptions import InvalidParameterError
-from . import fig3, fig4, optruns, render, sec34
+from . import fig3, fig4, fig5, optruns, render, sec34
 from .common import SUMMARY_MD, TRIAL_SEED, Log, Verdict, check_count, write_config
 
 NAME = "stability"
-TITLE = "Verdict stability: Figs. 3 and 4 and Sec. 3.4 with one assumption varied at a time"
-SUMMARY = "the verdicts of Figs. 3, 4 and Sec. 3.4 again with each assumed number varied over a plausible range"
+TITLE = "Verdict stability: Figs. 3, 4 and 5 and Sec. 3.4 with one assumption varied at a time"
+SUMMARY = "the verdicts of Figs. 3, 4, 5 and Sec. 3.4 again with each assumed number varied over a plausible range"
 #: Folder of the cells in ``out``.
 CELLS_DIR = "cells"
 
@@ -103,7 +106,17 @@ ASSUMPTIONS: tuple[Variation, ...] = (
     Variation("contact softness", "120 Hz", option_changes=(("contact_frequency", 120.0),)),
 )
 BASELINE = Variation("baseline", "as assumed")
-EXPERIMENTS = {"fig3": fig3, "fig4": fig4, "sec34": sec34}
+EXPERIMENTS = {"fig3": fig3, "fig4": fig4, "sec34": sec34, "fig5": fig5}
+#: Fig. 5's cells: ky 100 against 200 (the paper's two points), this many optimizations each (seeds 0, 1, ...),
+#: each the committed Fig. 5's search (CMA-ES, 45 generations of 10 in the walk gait's box, K = 3), its best
+#: gait re-evaluated on ``FIG5_TRIALS`` perturbed episodes.
+FIG5_RUNS = 10
+FIG5_TRIALS = 10
+FIG5_SEARCH = {"kys": (100.0, 200.0), "generations": 45, "population": 10, "optimizer": "cmaes"}
+#: The assumptions Fig. 5 is run under, most first: those that moved most Fig. 3 and 4 verdicts (the engine,
+#: which moved most, needs MuJoCo optimizations and is not run; AY and Zc are optimized by Fig. 5, so their
+#: cell only moves the centre of the search box).
+FIG5_VARIATIONS = ("AY-x1.33", "beta-2.0", "servo_kp-x0.7", "friction-0.6")
 
 
 @dataclass(frozen=True)
@@ -114,7 +127,8 @@ class Config:
         trials: Seeds per condition in every cell, >= 2 (the issue asks >= 20).
         seed: First trial seed.
         variations: The cells besides the baseline.
-        experiments: Which of ``fig3``, ``fig4``.
+        experiments: Which of ``fig3``, ``fig4``, ``sec34``, ``fig5``.
+        fig5_variations: The keys (:attr:`Variation.key`) of the variations Fig. 5 is run under.
         threads: Simulation threads (``None``: all cores).
         max_time: Episode time limit of every cell, s.
         out: Output directory.
@@ -126,7 +140,8 @@ class Config:
     trials: int = 20
     seed: int = TRIAL_SEED
     variations: tuple[Variation, ...] = ASSUMPTIONS
-    experiments: tuple[str, ...] = ("fig3", "fig4", "sec34")
+    experiments: tuple[str, ...] = ("fig3", "fig4", "sec34", "fig5")
+    fig5_variations: tuple[str, ...] = FIG5_VARIATIONS
     threads: int | None = None
     max_time: float = 20.0
     out: Path = Path("out/experiments/stability")
@@ -180,10 +195,13 @@ def cell_config(c: Config, experiment: str, v: Variation) -> Any:
     module = EXPERIMENTS[experiment]
     folder = Path(c.out) / CELLS_DIR / f"{experiment}-{v.key}"
     model = _model_variant(folder / "model", v)
-    own = {} if experiment == "sec34" else {"seed": c.seed, "max_time": c.max_time}
+    own: dict[str, Any] = {"seed": c.seed, "max_time": c.max_time, "trials": c.trials}
+    if experiment == "sec34":
+        own = {"trials": c.trials}
+    elif experiment == "fig5":
+        own = {"runs": FIG5_RUNS, "trials": FIG5_TRIALS, **FIG5_SEARCH}
     return dataclasses.replace(
         module.Config(),
-        trials=c.trials,
         threads=c.threads,
         model=model,
         gait_changes=v.gait_changes,
@@ -202,17 +220,57 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     unknown = [e for e in c.experiments if e not in EXPERIMENTS]
     if unknown or not c.experiments:
         raise InvalidParameterError(f"experiments: {unknown or 'none'}; a subset of {', '.join(EXPERIMENTS)}")
-    cells = [(e, v) for e in c.experiments for v in (BASELINE, *c.variations)]
+    cells = [(e, v) for e in c.experiments for v in (BASELINE, *variations_of(c, e))]
     for i, (e, v) in enumerate(cells):
         cc = cell_config(c, e, v)
         if (Path(cc.out) / SUMMARY_MD).exists() and not provenance.staleness(cc.out):
             continue  # finished by the current code
         if log is not None:
             log(f"[{i + 1}/{len(cells)}] {e}: {v.assumption} {v.label}")
+        if e == "fig5" and v is BASELINE:
+            reuse_fig5_searches(cc, Path(c.out).parent / fig5.NAME, log)
         EXPERIMENTS[e].run(cc, executor=executor)
     path = report(Path(c.out), c)
     write_config(Path(c.out) / "config.json", c, started=started)
     return path
+
+
+def variations_of(c: Config, experiment: str) -> tuple[Variation, ...]:
+    """The variations ``experiment`` is run under: all of them, Fig. 5 only those of ``fig5_variations``."""
+    if experiment != "fig5":
+        return c.variations
+    by_key = {v.key: v for v in c.variations}
+    unknown = [k for k in c.fig5_variations if k not in by_key]
+    if unknown:
+        raise InvalidParameterError(f"fig5_variations: {unknown} are not variations; one of {sorted(by_key)}")
+    return tuple(by_key[k] for k in c.fig5_variations)
+
+
+def reuse_fig5_searches(cell: fig5.Config, committed: Path, log: Log | None = None) -> int:
+    """Copies the committed Fig. 5's checkpoints of the cell's searches (``committed/runs``) into the baseline
+    cell, when that Fig. 5 is current and ran the same searches: the baseline's searches are then not run
+    again (the driver checks each checkpoint's set-up on resume). Returns how many were copied."""
+    import shutil
+
+    config = committed / "config.json"
+    if not config.exists() or provenance.staleness(committed):
+        return 0
+    done = json.loads(config.read_text(encoding="utf-8"))
+    same = all(done.get(k) == getattr(cell, k) for k in ("kx", "generations", "population", "optimizer", "seed"))
+    same = same and all(done.get(k) == getattr(cell, k) for k in ("search_box", "episodes_per_candidate"))
+    if not same or not set(cell.kys) <= set(done.get("kys", ())) or done.get("runs", 0) < cell.runs:
+        return 0
+    copied = 0
+    for ky in cell.kys:
+        for r in range(cell.runs):
+            src, dst = fig5._checkpoint_in(committed, ky, r), fig5.checkpoint_path(cell, ky, r)
+            if src.exists() and not dst.exists():
+                dst.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(src, dst)
+                copied += 1
+    if log is not None and copied:
+        log(f"fig5 baseline: {copied} finished searches taken from {committed}")
+    return copied
 
 
 #: How a verdict comes out: the claim holds, the opposite holds, or neither.
@@ -307,7 +365,8 @@ def report(out: Path, c: Config | None = None) -> Path:
                     f"{sum(o == 'reversed' for o in outcomes)} of {len(outcomes)})",
                 ]
             )
-    total = len(c.experiments) * (1 + len(c.variations))
+    total = sum(1 + len(variations_of(c, e)) for e in c.experiments)
+    fig5_cells = ", ".join(f"{v.assumption} {v.label}" for v in variations_of(c, "fig5"))
     ranges = "; ".join(
         f"{a}: " + ", ".join(v.label for v in c.variations if v.assumption == a)
         for a in dict.fromkeys(v.assumption for v in c.variations)
@@ -320,8 +379,21 @@ def report(out: Path, c: Config | None = None) -> Path:
             + ("" if done == total else " (the table covers the finished ones)")
             + f". Each cell: a full run of its figure, {c.trials} seeds per condition from seed {c.seed}, the same "
             "seeds in every cell (Sec. 3.4: its own k1..k3 optimizations, then "
-            f"{c.trials} re-evaluation seeds per condition from {optruns.EVAL_SEED_OFFSET + sec34.Config().seed}); "
+            f"{c.trials} re-evaluation seeds per condition from {optruns.EVAL_SEED_OFFSET + sec34.Config().seed}; "
+            f"Fig. 5: ky 100 against 200, {FIG5_RUNS} CMA-ES searches each on seeds 0-{FIG5_RUNS - 1}, each best "
+            f"gait on {FIG5_TRIALS} re-evaluation seeds from {optruns.EVAL_SEED_OFFSET}, the runs paired by seed); "
             "verdicts by the figure's own rule (permutation tests, Holm over its claims).",
+            "",
+            *(
+                [
+                    f"Fig. 5's cells are optimizations (about 25 min each on 2 cores), so Fig. 5 runs only under the "
+                    f"assumptions that moved most Fig. 3 and 4 verdicts: {fig5_cells}; its other cells are empty by "
+                    "design. The engine, which moved most, would need the searches run in MuJoCo and is not run. AY "
+                    "is one of the parameters Fig. 5 optimizes: its cell moves the centre of the search box."
+                ]
+                if "fig5" in c.experiments
+                else []
+            ),
             "",
             f"Varied, one at a time, against the baseline: {ranges}; and the engine (MuJoCo instead of rapier, "
             "the same controller, judge and seeds: `cpgwalk sim2sim --experiment`).",
