@@ -298,6 +298,23 @@ fn setup_of(objective: &WalkingObjective) -> BTreeMap<String, String> {
     .collect()
 }
 
+/// Settings added to the episode after checkpoints were written, as they print at the default that reproduces
+/// the episodes from before: a checkpoint that does not show one ran with its default.
+const ADDED_DEFAULTS: &[&str] = &[", ground_contact_frequency: 60.0"];
+
+/// Whether a checkpoint's setup value `saved` is the run's `now`, the [`ADDED_DEFAULTS`] that `saved` predates
+/// left out.
+fn same_setup(saved: &str, now: &str) -> bool {
+    if saved == now {
+        return true;
+    }
+    let stripped = ADDED_DEFAULTS
+        .iter()
+        .filter(|a| !saved.contains(**a))
+        .fold(now.to_string(), |s, a| s.replacen(a, "", 1));
+    saved == stripped
+}
+
 /// The checksum of a checkpoint's `value` without its checksum (see [`Checkpoint`]).
 fn checksum(value: &Value) -> Result<String> {
     let text = serde_json::to_string(value).map_err(|e| Error::invalid("checkpoint", "(state)", e.to_string()))?;
@@ -426,7 +443,7 @@ impl Checkpoint {
         }
         for (key, value) in &setup_of(objective) {
             let saved = self.setup.get(key).map_or("(missing)", String::as_str);
-            if saved != value {
+            if !same_setup(saved, value) {
                 return Err(differs(key, &saved, value));
             }
         }
@@ -750,4 +767,22 @@ where
         rescored,
         reevaluated,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_setup;
+
+    #[test]
+    fn a_checkpoint_from_before_an_added_setting_matches_the_setting_at_its_default() {
+        let before = "WorldParams { dt: 0.002, payload: 0.0 }, control_period: 0.008";
+        let now = "WorldParams { dt: 0.002, payload: 0.0, ground_contact_frequency: 60.0 }, control_period: 0.008";
+        assert!(same_setup(before, now));
+        assert!(same_setup(now, now));
+        // Another value of the added setting is another episode, and so is any other difference.
+        let softer = now.replace("60.0", "30.0");
+        assert!(!same_setup(before, &softer));
+        assert!(!same_setup(now, &softer));
+        assert!(!same_setup(&before.replace("0.002", "0.001"), now));
+    }
 }
