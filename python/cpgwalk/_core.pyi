@@ -1011,6 +1011,12 @@ class Metrics:
     contact_steps: float
     """Steps counted from the true contact forces (the rule of `steps` without the sensor model): what the
     robot did; not capped."""
+    walking_distance: float
+    """The hip centre's forward displacement over the walking part (after the stand and the ramp), m."""
+    positive_work: float
+    """The servos' positive mechanical work over the walking part, J (NaN if the engine gave none)."""
+    absolute_work: float
+    """The servos' absolute mechanical work over the walking part, J (NaN if the engine gave none)."""
     def keys(self) -> list[str]:
         """The metric names, in order."""
     def to_dict(self) -> dict[str, float]:
@@ -1242,8 +1248,8 @@ class EpisodeJudge:
     force of each sole sensor at each physics step of the tick (n, 2, 4) N, and optionally `speed` (the
     largest generalized speed: else no numerical failure is judged from speed), `sensor_points` (2, 4, 3) m
     (else step positions are NaN), `body_poses` (B, 7) (else `foot_clearance_min` is NaN) and the counters
-    `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` (each NaN in `metrics` if never given). It
-    returns the sole forces the controller reads next (2, 4) N.
+    `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` and the servos' cumulative work `servo_work`
+    `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller reads next (2, 4) N.
     """
 
     def __new__(
@@ -1268,6 +1274,7 @@ class EpisodeJudge:
         ik_reach_clamps: int | None = None,
         ik_limit_clamps: int | None = None,
         torque_limited_steps: int | None = None,
+        servo_work: ArrayLike | None = None,
     ) -> NDArray[np.float64]:
         """Judges one control tick and returns the sole forces the controller reads next, (2, 4) N; after the
         end it judges nothing and returns the last reading."""

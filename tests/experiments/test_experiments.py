@@ -300,6 +300,61 @@ def test_sec34_varies_an_assumption_in_the_search_and_in_every_trial(tmp_path: P
     assert cell.gait_changes == (("beta", 2.0),)
 
 
+def test_fig5_varies_an_assumption_in_the_search_and_in_every_trial(tmp_path: Path) -> None:
+    from cpgwalk.experiments import fig5
+
+    small = {"kys": (100.0, 200.0), "runs": 2, "generations": 1, "population": 2, "trials": 2, "steps": 1}
+    small |= {"max_time": 1.5, "episodes_per_candidate": 1, "rescore_top": 1}
+    changed = fig5.Config(
+        **small,
+        gait_changes=(("beta", 3.0),),
+        gait_scales=(("ay", 4.0 / 3.0),),
+        option_changes=(("friction", 0.6),),
+        out=tmp_path / "changed",
+    )
+    rows = _read(fig5.run(changed).files["trials"])
+    assert {r["beta"] for r in rows} == {"3.0"} and {r["friction"] for r in rows} == {"0.6"}
+    # the search box is centred on the changed gait, and the search's episodes run on the changed ground
+    kw = fig5.search_kwargs(changed, 100.0)
+    walk_ay = cpgwalk.WalkParams.preset("walk").ay
+    assert kw["bounds"]["ay"] == pytest.approx((walk_ay, min(walk_ay * 4 / 3 * 1.25, 8.0)))
+    assert kw["params"].beta == 3.0 and kw["options"].friction == 0.6
+    # without changes the search is the committed one's: the preset by name, the optimizer's own options
+    plain = fig5.search_kwargs(fig5.Config(**small), 100.0)
+    assert plain["params"] == "walk" and plain["options"] == cpgwalk.EpisodeOptions(perturbations="trials")
+
+
+def test_the_fig5_cells_reuse_the_committed_searches_when_they_are_the_same(tmp_path: Path) -> None:
+    from cpgwalk.experiments import fig5, stability
+
+    small = {"kys": (100.0, 200.0), "runs": 2, "generations": 2, "population": 2, "trials": 2, "steps": 1}
+    small |= {"max_time": 1.5, "episodes_per_candidate": 1, "rescore_top": 1}
+    committed = fig5.run(fig5.Config(**small, out=tmp_path / "fig5"))
+    cell = fig5.Config(**small, out=tmp_path / "stability" / "cells" / "fig5-baseline-as_assumed")
+    assert stability.reuse_fig5_searches(cell, tmp_path / "fig5") == 4
+    assert sorted(p.name for p in (Path(cell.out) / "runs").iterdir()) == [
+        "ky100-r0.json",
+        "ky100-r1.json",
+        "ky200-r0.json",
+        "ky200-r1.json",
+    ]
+    again = fig5.run(cell)
+    assert [r["fitness"] for r in _read(again.files["runs"])] == [
+        r["fitness"] for r in _read(committed.files["runs"])
+    ]
+    # other searches are not taken: another population, or a cell that already has its checkpoints
+    other = dataclasses.replace(cell, population=3, out=tmp_path / "other")
+    assert stability.reuse_fig5_searches(other, tmp_path / "fig5") == 0
+    assert stability.reuse_fig5_searches(cell, tmp_path / "fig5") == 0
+    # the grid's Fig. 5 cells: ky 100 against 200, 10 CMA-ES searches of 45 generations each
+    grid = stability.Config()
+    base = stability.cell_config(grid, "fig5", stability.BASELINE)
+    assert (base.kys, base.runs, base.generations, base.optimizer, base.seed) == ((100.0, 200.0), 10, 45, "cmaes", 0)
+    assert [v.key for v in stability.variations_of(grid, "fig5")] == list(stability.FIG5_VARIATIONS)
+    with pytest.raises(cpgwalk.InvalidParameterError, match="fig5_variations"):
+        stability.variations_of(dataclasses.replace(grid, fig5_variations=("beta-9",)), "fig5")
+
+
 def test_wilson_intervals_are_the_textbook_values() -> None:
     from cpgwalk.experiments.stats import wilson_interval
 
@@ -431,13 +486,16 @@ def test_cost_of_transport_from_the_servo_work(tmp_path: Path) -> None:
 
     result = transport.run(transport.Config(gaits=("walk",), trials=2, max_time=6.0, out=tmp_path))
     for r in result.rows:
-        w_pos, w_abs, cot = float(r["w_pos"]), float(r["w_abs"]), float(r["cot"])
+        w_pos, w_abs, cot = float(r["positive_work"]), float(r["absolute_work"]), float(r["cost_of_transport"])
         assert r["fell"] == "0" and 0.0 < w_pos <= w_abs
-        # W+ / (m g d) with the robot's 3.85 kg and the distance walked
-        assert cot == pytest.approx(w_pos / (3.85 * 9.81 * float(r["distance"])))
-    # the loop walks as cpgwalk.walk does: the torso's travel over the same window
-    walked = cpgwalk.walk("walk", seed=int(result.rows[0]["seed"]), max_time=6.0, steps=100_000)
+        # W+ / (m g d) with the robot's 3.85 kg and the distance walked after the ramp
+        assert cot == pytest.approx(w_pos / (3.85 * 9.81 * float(r["walking_distance"])))
+        assert float(r["cot_abs"]) == pytest.approx(w_abs / (3.85 * 9.81 * float(r["walking_distance"])))
+    # the distance is the torso's travel from the first tick of the walking part (1.5 s) to the end
+    seed = int(result.rows[0]["seed"])
+    walked = cpgwalk.walk("walk", seed=seed, max_time=6.0, steps=100_000, **cpgwalk.PERTURBATIONS["trials"])
     t, x = walked.time, walked.torso_pose[:, 0]
     start = int(np.searchsorted(t, transport.WALK_FROM_S - 1e-9))
-    assert float(result.rows[0]["distance"]) == pytest.approx(x[-1] - x[start], rel=0.02)
-    assert "| walk | 2/2 |" in result.summary and transport.report(tmp_path).summary == result.summary
+    assert float(result.rows[0]["walking_distance"]) == pytest.approx(x[-1] - x[start], rel=1e-3)
+    assert walked.metrics.positive_work == pytest.approx(float(result.rows[0]["positive_work"]))
+    assert "| walk | 0/2 |" in result.summary and transport.report(tmp_path).summary == result.summary

@@ -150,11 +150,25 @@ def test_judge_fed_the_rapier_episode_gives_its_steps_end_and_metrics() -> None:
     np.testing.assert_array_equal(judge.step_times, r.step_times)
     np.testing.assert_array_equal(judge.step_feet, r.step_feet)
     missing = {"ik_reach_clamps", "ik_limit_clamps", "torque_limited_steps", "foot_clearance_min"}
+    missing |= {"positive_work", "absolute_work"}
     for k in r.metrics.keys():
         if k in missing:
             assert np.isnan(judge.metrics[k]), k
         else:
             assert judge.metrics[k] == r.metrics[k], k
+
+
+def test_the_servos_work_as_much_in_mujoco_as_in_rapier() -> None:
+    # The same gait, controller and seed: the actuators' work (force x speed at every MuJoCo step) and
+    # rapier's servo-model work integrate to about the same energy over 6.5 s of walking (measured: 38.6 J
+    # against 39.3 J, 1.7 %).
+    e = mujoco_episode("walk", seed=1000, steps=1000, max_time=8.0)
+    r = cpgwalk.walk("walk", seed=1000, steps=1000, max_time=8.0)
+    assert e.end_reason == r.end_reason == "time_limit"
+    m = e.metrics
+    assert 0.0 < m["positive_work"] <= m["absolute_work"]
+    assert m["positive_work"] == pytest.approx(r.metrics.positive_work, rel=0.05)
+    assert m["walking_distance"] == pytest.approx(r.metrics.walking_distance, rel=0.05)
 
 
 def test_same_seed_same_episode_and_the_rapier_episodes_start() -> None:

@@ -146,6 +146,7 @@ impl Episode {
             ik_reach_clamps: Some(self.ctl.reach_clamps),
             ik_limit_clamps: Some(self.ctl.limit_clamps),
             torque_limited_steps: Some(self.sim.world().torque_limited_steps()),
+            servo_work: Some(self.sim.world().servo_work()),
         }
     }
 

@@ -39,6 +39,9 @@ pub struct Counts {
     pub ik_limit_clamps: Option<u64>,
     /// Joint-steps in which a servo's torque limit may have bound.
     pub torque_limited_steps: Option<u64>,
+    /// The servos' positive and absolute mechanical work so far, J (`[positive, absolute]`, see
+    /// [`crate::world::World::servo_work`]).
+    pub servo_work: Option<[f64; 2]>,
 }
 
 /// What an engine reports after one control tick (module docs for the optional fields).
@@ -121,6 +124,8 @@ pub struct EpisodeJudge {
     contact_steps: u32,
     perr_sum: f64,
     perr_max: f64,
+    /// The hip centre and the servo work at the first tick of the walking part (after the ramp).
+    walk_start: Option<(Vector3<f64>, Option<[f64; 2]>)>,
     last_pose: Isometry3<f64>,
     time: f64,
     last_step_time: f64,
@@ -196,6 +201,7 @@ impl EpisodeJudge {
             contact_steps: 0,
             perr_sum: 0.0,
             perr_max: 0.0,
+            walk_start: None,
             last_pose: *start,
             time: 0.0,
             last_step_time: walking_from,
@@ -234,6 +240,9 @@ impl EpisodeJudge {
             self.perr_sum += perr.abs();
         }
         self.perr_max = self.perr_max.max(perr.abs());
+        if self.walk_start.is_none() && o.time >= self.walking_from - 1e-9 {
+            self.walk_start = Some((p, self.counts.servo_work));
+        }
         if let (Some(c), Some(b)) = (&mut self.clearance, o.body_poses) {
             c.observe(&self.model, o.time, b);
         }
@@ -386,6 +395,19 @@ impl EpisodeJudge {
         let mean_speed = if t1 > 0.0 { distance / t1 } else { 0.0 };
         let perr_sum = if self.perr_sum.is_finite() { self.perr_sum } else { 0.0 };
         let commanded_speed = self.commanded_speed;
+        // The walking part: from the first tick after the ramp to the end.
+        let (walking_distance, work) = match self.walk_start {
+            Some((p, w)) if finite_pose => {
+                let d = (last_pose.translation.vector - p).dot(&self.fwd);
+                let work = match (w, self.counts.servo_work) {
+                    (Some(a), Some(b)) => [b[0] - a[0], b[1] - a[1]],
+                    _ => [0.0; 2],
+                };
+                (d, work)
+            }
+            _ => (0.0, [0.0; 2]),
+        };
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         Metrics {
             steps: self.steps().min(self.max_steps),
             t1,
@@ -407,6 +429,9 @@ impl EpisodeJudge {
             torque_limited_steps: self.counts.torque_limited_steps.unwrap_or(0),
             foot_clearance_min: self.clearance.map_or(0.0, |c| c.min()),
             contact_steps: self.contact_steps,
+            walking_distance,
+            positive_work: finite(work[0]),
+            absolute_work: finite(work[1]),
         }
     }
 
@@ -419,6 +444,8 @@ impl EpisodeJudge {
             ("ik_limit_clamps", self.counts.ik_limit_clamps.is_none()),
             ("torque_limited_steps", self.counts.torque_limited_steps.is_none()),
             ("foot_clearance_min", self.clearance.is_none()),
+            ("positive_work", self.counts.servo_work.is_none()),
+            ("absolute_work", self.counts.servo_work.is_none()),
         ];
         for (name, absent) in missing {
             if absent {
@@ -435,6 +462,7 @@ fn merge(into: &mut Counts, from: &Counts) {
     into.ik_reach_clamps = from.ik_reach_clamps.or(into.ik_reach_clamps);
     into.ik_limit_clamps = from.ik_limit_clamps.or(into.ik_limit_clamps);
     into.torque_limited_steps = from.torque_limited_steps.or(into.torque_limited_steps);
+    into.servo_work = from.servo_work.or(into.servo_work);
 }
 
 fn ensure_finite(name: &str, values: &[f64]) -> Result<()> {

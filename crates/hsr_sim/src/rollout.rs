@@ -188,11 +188,20 @@ metrics! {
     /// tick's physics steps, without the sensor model. What the robot did, whatever its sensors read; not
     /// capped (the episode still ends on `steps`).
     contact_steps: u32 = "contact_steps",
+    /// The hip centre's displacement along the initial heading over the walking part (from the first tick
+    /// after the stand and the ramp to the end), m: the distance of the cost of transport.
+    walking_distance: f64 = "walking_distance",
+    /// The servos' positive mechanical work over the walking part, J: the sum over joints and physics
+    /// steps of max(tau qdot, 0) dt ([`crate::world::World::servo_work`]). The mechanical cost of transport
+    /// is positive_work / (m g walking_distance).
+    positive_work: f64 = "positive_work",
+    /// The servos' absolute mechanical work |tau qdot| dt over the walking part, J.
+    absolute_work: f64 = "absolute_work",
 }
 
 impl Metrics {
     /// Number of metrics.
-    pub const LEN: usize = 16;
+    pub const LEN: usize = 19;
 
     /// The mean of each value over `metrics` (`None` if empty): the metrics of a candidate scored on
     /// several episodes.

@@ -317,6 +317,8 @@ pub struct World {
     targets: [f64; 12],
     steps: u64,
     limited_steps: u64,
+    /// Positive and absolute mechanical work of the servos so far, J ([`World::servo_work`]).
+    servo_work: [f64; 2],
 }
 
 impl World {
@@ -526,6 +528,7 @@ impl World {
             targets: *q0,
             steps: 0,
             limited_steps: 0,
+            servo_work: [0.0; 2],
         })
     }
 
@@ -604,6 +607,7 @@ impl World {
         let (links, dofs, servos, targets) = (self.link_of_joint, self.dof_of_joint, self.servos, self.targets);
         let solver = self.servo_solver;
         let mut limited = 0;
+        let mut power = [0.0; 2];
         let mb = self
             .pw
             .multibody_joints
@@ -615,6 +619,10 @@ impl World {
             let torque = s.kp * (targets[k] - q[k]) - s.kd * qd[k];
             let binds = torque.abs() > IMPLICIT_TORQUE_MARGIN * limit;
             limited += u64::from(binds);
+            // The servo's mechanical power at the start of the step, held over it.
+            let p = torque.clamp(-limit, limit) * qd[k];
+            power[0] += p.max(0.0);
+            power[1] += p.abs();
             let link = mb.link_mut(links[k]).expect("link exists");
             let beyond = q[k] < s.lower || q[k] > s.upper;
             link.joint.data.limit_axes.set(JointAxesMask::ANG_X, beyond);
@@ -636,6 +644,9 @@ impl World {
             }
         }
         self.limited_steps += limited;
+        let dt = self.pw.integration_parameters.dt;
+        self.servo_work[0] += power[0] * dt;
+        self.servo_work[1] += power[1] * dt;
         self.pw.step();
         self.steps += 1;
     }
@@ -645,6 +656,14 @@ impl World {
     /// [`ServoSolver::Implicit`] those joints were solved as motors with the limit).
     pub fn torque_limited_steps(&self) -> u64 {
         self.limited_steps
+    }
+
+    /// The servos' mechanical work since construction, J: `[positive, absolute]`, the sums over joints and
+    /// physics steps of max(P, 0) dt and |P| dt, with P = tau qdot from each servo's torque
+    /// clamp(kp (q* - q) - kd qdot, +-tau_max) and speed at the start of the step. The positive parts are taken
+    /// joint by joint: a servo does not get back the work another absorbs.
+    pub fn servo_work(&self) -> [f64; 2] {
+        self.servo_work
     }
 
     /// Simulated time since construction, s.

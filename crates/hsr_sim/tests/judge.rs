@@ -48,6 +48,7 @@ fn record(options: &EpisodeOptions, seed: u64) -> (Episode, Vec<Tick>, Isometry3
                 ik_reach_clamps: Some(e.controller().reach_clamps),
                 ik_limit_clamps: Some(e.controller().limit_clamps),
                 torque_limited_steps: Some(w.torque_limited_steps()),
+                servo_work: Some(w.servo_work()),
             },
         });
         if end.is_some() {
@@ -155,6 +156,8 @@ fn without_the_optional_inputs_their_metrics_are_missing_not_wrong() {
             "ik_limit_clamps",
             "torque_limited_steps",
             "foot_clearance_min",
+            "positive_work",
+            "absolute_work",
         ];
         if missing.contains(name) {
             assert!(v[k].is_nan(), "{name} = {}", v[k]);

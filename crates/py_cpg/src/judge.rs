@@ -57,6 +57,21 @@ fn counter(name: &str, value: Option<i128>) -> PyResult<Option<u64>> {
     value.map(|v| conv::count(name, v)).transpose()
 }
 
+/// The cumulative `[positive, absolute]` servo work, J: finite, non-negative, the absolute at least the positive.
+fn work(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<[f64; 2]>> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let w = conv::fixed::<2>(v, "servo_work")?;
+    if !(w[0] >= 0.0 && w[1] >= w[0] && w[1].is_finite()) {
+        return Err(crate::errors::invalid(format!(
+            "invalid parameter `servo_work` = {w:?}: must be [positive, absolute] work in J, finite, \
+             0 <= positive <= absolute"
+        )));
+    }
+    Ok(Some(w))
+}
+
 /// The rules of one episode (start-up, touchdowns and steps, fall height and tilt from the true vertical,
 /// early ends, the time limit, every metric, and the sole sensors' FSR model), for an engine that reports
 /// once per control tick: the same code as `cpgwalk.walk`'s episode.
@@ -69,8 +84,8 @@ fn counter(name: &str, value: Option<i128>) -> PyResult<Option<u64>> {
 /// force of each sole sensor at each physics step of the tick (n, 2, 4) N, and optionally `speed` (the
 /// largest generalized speed: else no numerical failure is judged from speed), `sensor_points` (2, 4, 3) m
 /// (else step positions are NaN), `body_poses` (B, 7) (else `foot_clearance_min` is NaN) and the counters
-/// `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` (each NaN in `metrics` if never given). It
-/// returns the sole forces the controller reads next (2, 4) N.
+/// `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` and the servos' cumulative work `servo_work`
+/// `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller reads next (2, 4) N.
 #[pyclass(name = "EpisodeJudge", module = "cpgwalk._core")]
 pub struct PyEpisodeJudge {
     inner: EpisodeJudge,
@@ -112,7 +127,7 @@ impl PyEpisodeJudge {
 
     /// Judges one control tick and returns the sole forces the controller reads next, (2, 4) N; after the
     /// end it judges nothing and returns the last reading.
-    #[pyo3(signature = (time, torso_pose, contact_forces, *, speed = None, sensor_points = None, body_poses = None, ik_reach_clamps = None, ik_limit_clamps = None, torque_limited_steps = None))]
+    #[pyo3(signature = (time, torso_pose, contact_forces, *, speed = None, sensor_points = None, body_poses = None, ik_reach_clamps = None, ik_limit_clamps = None, torque_limited_steps = None, servo_work = None))]
     #[allow(clippy::too_many_arguments)]
     fn observe<'py>(
         &mut self,
@@ -126,6 +141,7 @@ impl PyEpisodeJudge {
         #[pyo3(from_py_with = arg)] ik_reach_clamps: Option<i128>,
         #[pyo3(from_py_with = arg)] ik_limit_clamps: Option<i128>,
         #[pyo3(from_py_with = arg)] torque_limited_steps: Option<i128>,
+        servo_work: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let pose = isometry(&conv::fixed::<7>(torso_pose, "torso_pose")?);
         let (raw, _) = conv::shaped(contact_forces, "contact_forces", &[None, Some(2), Some(4)])?;
@@ -147,6 +163,7 @@ impl PyEpisodeJudge {
             ik_reach_clamps: counter("ik_reach_clamps", ik_reach_clamps)?,
             ik_limit_clamps: counter("ik_limit_clamps", ik_limit_clamps)?,
             torque_limited_steps: counter("torque_limited_steps", torque_limited_steps)?,
+            servo_work: work(servo_work)?,
         };
         let observed = Observed {
             time,
@@ -174,6 +191,7 @@ impl PyEpisodeJudge {
             ik_reach_clamps: counter("ik_reach_clamps", ik_reach_clamps)?,
             ik_limit_clamps: counter("ik_limit_clamps", ik_limit_clamps)?,
             torque_limited_steps: counter("torque_limited_steps", torque_limited_steps)?,
+            servo_work: None,
         };
         self.inner.fail(&counts);
         Ok(())

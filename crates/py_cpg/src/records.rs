@@ -151,6 +151,24 @@ impl PyMetrics {
         self.values[Metric::contact_steps as usize]
     }
 
+    /// The hip centre's forward displacement over the walking part (after the stand and the ramp), m.
+    #[getter]
+    fn walking_distance(&self) -> f64 {
+        self.values[Metric::walking_distance as usize]
+    }
+
+    /// The servos' positive mechanical work over the walking part, J (NaN if the engine gave none).
+    #[getter]
+    fn positive_work(&self) -> f64 {
+        self.values[Metric::positive_work as usize]
+    }
+
+    /// The servos' absolute mechanical work over the walking part, J (NaN if the engine gave none).
+    #[getter]
+    fn absolute_work(&self) -> f64 {
+        self.values[Metric::absolute_work as usize]
+    }
+
     /// The metric names, in order.
     fn keys(&self) -> Vec<&'static str> {
         Metrics::NAMES.to_vec()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import functools
 import json
 import math
 import time
@@ -63,7 +64,17 @@ NETWORK_COLUMNS = ("variant", "beta", "u0")
 #: Derived per-trial columns: the paper's total steps (from contact, :func:`total_steps`), the steps the sole
 #: sensors counted, the fall flag, the per-tick lateral error (m) and the heading drift in degrees. The speed is
 #: the rollout's ``mean_speed`` (m/s).
-DERIVED_COLUMNS = ("total_steps", "sensor_steps", "fell", "perr_mean_m", "heading_drift_deg", "froude")
+DERIVED_COLUMNS = (
+    "total_steps",
+    "sensor_steps",
+    "fell",
+    "perr_mean_m",
+    "heading_drift_deg",
+    "froude",
+    "cost_of_transport",
+)
+#: The least forward distance of the walking part for which a cost of transport is computed, m.
+COT_MIN_DISTANCE_M = 0.01
 
 
 def total_steps(metrics: Mapping[str, float], max_steps: int) -> int:
@@ -71,6 +82,27 @@ def total_steps(metrics: Mapping[str, float], max_steps: int) -> int:
     from the true contact forces (the metric ``contact_steps``): what the robot did, not what its sole sensors
     told the controller (their count, ``steps``, ends the episode and depends on the sensor model)."""
     return min(int(metrics["contact_steps"]), int(max_steps))
+
+
+def cost_of_transport(metrics: Mapping[str, float], weight_n: float) -> float:
+    """The mechanical cost of transport of an episode's walking part (after the stand and the ramp): the servos'
+    positive work over the weight times the forward distance, positive_work / (m g d); NaN where the engine
+    gives no work or the robot walked less than :data:`COT_MIN_DISTANCE_M` forward (the ratio is then
+    meaningless). ``weight_n``: m g of the robot and its payload, N."""
+    d, w = float(metrics["walking_distance"]), float(metrics["positive_work"])
+    if not (d >= COT_MIN_DISTANCE_M and math.isfinite(w)):
+        return math.nan
+    return w / (weight_n * d)
+
+
+def weight_of(model: str | None, payload_kg: float = 0.0, gravity: float = 9.81) -> float:
+    """m g of the robot of ``model`` (``None``: the built-in one) with a payload, N."""
+    return (_mass(model) + payload_kg) * gravity
+
+
+@functools.lru_cache(maxsize=16)
+def _mass(model: str | None) -> float:
+    return float((_core.Model(model) if model else _core.Model()).total_mass)
 
 
 _TRIALS = PERTURBATIONS["trials"]
@@ -225,6 +257,7 @@ def run_trials(
             "perr_mean_m": perr_mean(r.time, r.perr, m),
             "heading_drift_deg": abs(math.degrees(float(m["heading_drift"]))),
             "froude": froude(float(m["mean_speed"]), c.params.zc_m),
+            "cost_of_transport": cost_of_transport(m, weight_of(model, float(r.conditions["payload"]))),
         }
         row |= m
         row |= {k: getattr(c.params, k) for k in (*PARAM_COLUMNS, *NETWORK_COLUMNS)}

@@ -89,7 +89,7 @@ PLAN: tuple[Step, ...] = (
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
-    Step("transport", ("experiment", "transport"), 0.1),
+    Step("transport", ("experiment", "transport"), 0.7),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
         "sim2sim/presets",
@@ -108,8 +108,9 @@ PLAN: tuple[Step, ...] = (
         ray=False,
         keep=("fig5_best.json",),
     ),
-    # After the engine comparisons: its table reads their MuJoCo verdicts.
-    Step("stability", ("experiment", "stability", "--trials", "20"), 12.0, force=False, resumable=True),
+    # After the engine comparisons: its table reads their MuJoCo verdicts. Figs. 3 and 4: 12 min; Sec. 3.4: 19 min;
+    # Fig. 5: about 25 min per cell of optimizations (its baseline reuses the fig5 step's searches).
+    Step("stability", ("experiment", "stability", "--trials", "20"), 135.0, force=False, resumable=True),
     Step(
         "transfer",
         (

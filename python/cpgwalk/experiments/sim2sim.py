@@ -25,7 +25,18 @@ from ..mujoco.episode import Episode, derived, mujoco_episode, settings_of
 from ..mujoco.model import build
 from ..sim import END_FALL, EpisodeOptions, Model, WalkParams, walk_many
 from . import fig3, fig4, onoff
-from .common import PARAM_COLUMNS, Condition, Verdict, fmt_ci, fmt_num, judge_all, select, total_steps
+from .common import (
+    PARAM_COLUMNS,
+    Condition,
+    Verdict,
+    cost_of_transport,
+    fmt_ci,
+    fmt_num,
+    judge_all,
+    select,
+    total_steps,
+    weight_of,
+)
 from .stats import MeanCI, mean_ci, welch_difference, wilson_interval
 
 ENGINES = ("rapier", "mujoco")
@@ -90,11 +101,14 @@ def _row(
     metrics: Mapping[str, float],
     extra: dict[str, float],
     max_steps: int,
+    weight_n: float,
 ) -> dict[str, Any]:
     row: dict[str, Any] = {"engine": engine, "group": c.group, "condition": c.label, "trial": trial, "seed": seed}
     row |= {"end_reason": end, "total_steps": total_steps(metrics, max_steps), "sensor_steps": int(metrics["steps"])}
     row["fell"] = int(end == END_FALL)
     row |= {k: float(metrics[k]) for k in ("distance", "mean_speed", "perr_sum", "perr_max", "T1", "duration")}
+    row |= {k: float(metrics[k]) for k in ("walking_distance", "positive_work", "absolute_work")}
+    row["cost_of_transport"] = cost_of_transport(metrics, weight_n)
     row["heading_drift_deg"] = abs(math.degrees(float(metrics["heading_drift"])))
     row |= extra
     row |= {k: getattr(c.params, k) for k in PARAM_COLUMNS}
@@ -142,7 +156,8 @@ def run(
     traces: list[Trace] = []
     for (c, i, sd), r in zip(jobs, rollouts, strict=True):
         extra = derived(r.time, r.perr, r.sole_forces, s.stand_time) | {"friction": float(r.conditions["friction"])}
-        rows.append(_row("rapier", c, i, sd, r.end_reason, dict(r.metrics), extra, s.steps))
+        weight = weight_of(model, float(r.conditions["payload"]), s.gravity)
+        rows.append(_row("rapier", c, i, sd, r.end_reason, dict(r.metrics), extra, s.steps, weight))
         traces.append(Trace("rapier", c.group, c.label, sd, r.time, r.torso_pose[:, :2], r.sole_forces.sum(axis=2)))
     t0 = time.perf_counter()
     robots: dict[tuple[float, float], Any] = {}
@@ -172,7 +187,7 @@ def run(
             robot=robots[key],
         )
         extra = derived(e.time, e.perr, e.sole_forces, s.stand_time) | {"friction": e.friction}
-        rows.append(_row("mujoco", c, i, sd, e.end_reason, e.metrics, extra, s.steps))
+        rows.append(_row("mujoco", c, i, sd, e.end_reason, e.metrics, extra, s.steps, e.weight))
         traces.append(_trace(e, c, sd))
         if log:
             log(

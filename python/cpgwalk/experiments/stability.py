@@ -236,14 +236,16 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
 
 
 def variations_of(c: Config, experiment: str) -> tuple[Variation, ...]:
-    """The variations ``experiment`` is run under: all of them, Fig. 5 only those of ``fig5_variations``."""
+    """The variations ``experiment`` is run under: all of them; Fig. 5 those of ``fig5_variations`` that the grid
+    has."""
     if experiment != "fig5":
         return c.variations
     by_key = {v.key: v for v in c.variations}
-    unknown = [k for k in c.fig5_variations if k not in by_key]
+    known = by_key.keys() | {v.key for v in ASSUMPTIONS}
+    unknown = [k for k in c.fig5_variations if k not in known]
     if unknown:
-        raise InvalidParameterError(f"fig5_variations: {unknown} are not variations; one of {sorted(by_key)}")
-    return tuple(by_key[k] for k in c.fig5_variations)
+        raise InvalidParameterError(f"fig5_variations: {unknown} are not variations; one of {sorted(known)}")
+    return tuple(by_key[k] for k in c.fig5_variations if k in by_key)
 
 
 def reuse_fig5_searches(cell: fig5.Config, committed: Path, log: Log | None = None) -> int:

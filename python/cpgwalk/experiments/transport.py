@@ -1,17 +1,17 @@
 """Cost of transport of each gait: the servos' mechanical work per weight and distance walked.
 
-Each gait walks ``trials`` episodes in the closed loop of :class:`cpgwalk.Simulation` and
-:class:`cpgwalk.Controller` (the loop ``cpgwalk.walk`` runs, stepped from Python so that the servo torques
-can be read), without perturbations beyond the seed's sensor noise and friction jitter. Every control period
-(8 ms) the servo loops' torques tau = clamp(kp (q* - q) - kd qdot) and the joint velocities qdot give each
-joint's mechanical power tau_i qdot_i; the positive parts, joint by joint (a servo does not get back the work
-another one absorbs), integrated over the walking part of the episode are the positive mechanical work W+,
-the absolute values the total work |W|. The mechanical cost of transport is
-W+ / (m g d), with d the torso's forward distance over the same time; |W| / (m g d) beside it.
+Each gait walks ``trials`` episodes of ``max_time`` (``cpgwalk.walk_many``, the ``trials`` perturbations: every
+experiment's trial seeds), not ended by a step count. The core integrates the servos' mechanical power at every
+physics step (1 ms): each joint's power P = tau qdot from the servo torque clamp(kp (q* - q) - kd qdot, +-tau_max)
+and the joint speed at the start of the step, held over it; the positive parts, joint by joint (a servo does
+not get back the work another absorbs), summed over the walking part of the episode (after the stand and the
+ramp) are the positive mechanical work W+ (the metric ``positive_work``), the absolute values the total work
+|W| (``absolute_work``). The mechanical cost of transport is W+ / (m g d), with d the hip centre's forward
+distance over the same time (``walking_distance``); |W| / (m g d) beside it. Every experiment's ``trials.csv``
+carries the same ``cost_of_transport`` per episode.
 
-The power is sampled once per control period, at its end: impacts within a period are not resolved, so the
-numbers are an estimate. For scale, Collins et al. (Science 307:1082, 2005) report mechanical costs of
-transport of about 0.05 for human walking and 1.6 for Honda's ASIMO.
+For scale, Collins et al. (Science 307:1082, 2005) report mechanical costs of transport of about 0.05 for human
+walking and 1.6 for Honda's ASIMO.
 """
 
 from __future__ import annotations
@@ -24,24 +24,25 @@ from typing import Any
 
 import numpy as np
 
-from ..controller import Controller
 from ..exceptions import InvalidParameterError
-from ..sim import Model, Simulation
 from . import render
 from .common import (
     CONFIG_JSON,
+    COT_MIN_DISTANCE_M,
     TRIAL_SEED,
     TRIALS_CSV,
+    Condition,
     Log,
+    Perturbations,
     Result,
     check_count,
     column,
     fmt_ci,
     read_csv,
+    run_trials,
     save_summary,
     select,
     tail_lines,
-    trial_seeds,
     unique,
     write_config,
     write_csv,
@@ -54,8 +55,8 @@ TITLE = "Cost of transport: the servos' mechanical work per weight and distance"
 SUMMARY = "mechanical cost of transport of each gait from the servo torques and joint speeds"
 #: The work is counted after the standing phase (0.5 s) and the ramp (1 s), s.
 WALK_FROM_S = 1.5
-#: An episode counts as fallen when the torso drops below this share of its standing height.
-FALL_SHARE = 0.6
+#: A step count no episode reaches: the episodes end at a fall or at their time limit.
+NO_STEP_END = 100_000
 
 
 @dataclass(frozen=True)
@@ -67,15 +68,15 @@ class Config:
         trials: Episodes per gait, >= 2.
         seed: First trial seed.
         max_time: Episode length, s (> 1.5 + 2).
-        threads: Not used: the loop is stepped one episode at a time.
+        threads: Simulation threads (``None``: all cores); the results do not depend on it.
         model: URDF of the robot (``None``: the built-in one).
         physics: Physics profile (``None``: the core's default).
         dt: Physics time step, s (``None``: the profile's).
         out: Output directory.
     """
 
-    gaits: tuple[str, ...] = ("walk", "sec3.2")
-    trials: int = 5
+    gaits: tuple[str, ...] = ("walk", "sec3.1", "sec3.2", "sec3.4")
+    trials: int = 20
     seed: int = TRIAL_SEED
     max_time: float = 10.0
     threads: int | None = None
@@ -85,76 +86,37 @@ class Config:
     out: Path = Path("out/experiments/transport")
 
 
-def episode(params: Any, seed: int, duration: float, c: Config | None = None) -> dict[str, float]:
-    """One closed-loop episode: positive and absolute servo work (J), forward distance (m), speed (m/s), the
-    costs of transport, and whether it fell (the work and distance stop at the fall)."""
-    c = c or Config()
-    model = None if c.model is None else Model(c.model)
-    mass = (model or Model()).total_mass
-    setup = {k: v for k, v in (("physics", c.physics), ("dt", c.dt)) if v is not None}
-    sim = Simulation(model, stand_height=params.zc_m, **setup)
-    ctl = Controller(params)
-    sim.reset(seed)
-    ctl.reset(seed)
-    obs = sim.observe()
-    z0 = float(obs.torso_pose[2])
-    forces = obs.sole_forces
-    w_pos = w_abs = 0.0
-    x0 = t0 = None
-    fell = False
-    while sim.time < duration - 1e-9:
-        before = obs.time
-        obs = sim.step(ctl.step(forces, time=sim.time))
-        forces = obs.sole_forces
-        if obs.torso_pose[2] < FALL_SHARE * z0:
-            fell = True
-            break
-        if obs.time < WALK_FROM_S:
-            continue
-        if x0 is None:  # the window starts here: work and distance count from this tick on
-            x0, t0 = float(obs.torso_pose[0]), float(obs.time)
-            continue
-        # The power at the end of the control period, held over it.
-        power = sim.servo_torques() * obs.joint_velocities  # per joint, W
-        dt = float(obs.time - before)
-        w_pos += float(np.clip(power, 0.0, None).sum()) * dt
-        w_abs += float(np.abs(power).sum()) * dt
-    last = obs
-    if x0 is None:
-        nan = dict.fromkeys(("w_pos", "w_abs", "distance", "speed", "cot", "cot_abs"), math.nan)
-        return {"fell": int(fell), **nan, "walked_s": 0.0}
-    d = float(last.torso_pose[0]) - x0
-    walked = float(last.time) - t0
-    weight_distance = mass * 9.81 * d
-    return {
-        "fell": int(fell),
-        "w_pos": w_pos,
-        "w_abs": w_abs,
-        "distance": d,
-        "speed": d / walked if walked > 0 else math.nan,
-        "cot": w_pos / weight_distance if d > 0.01 else math.nan,
-        "cot_abs": w_abs / weight_distance if d > 0.01 else math.nan,
-        "walked_s": walked,
-    }
-
-
 def run(config: Config | None = None, *, log: Log | None = None, executor: Any = None) -> Result:
-    """Walks every gait's episodes, writes the CSV and config, then the summary (``executor`` is not used:
-    the loop is stepped here)."""
+    """Walks every gait's episodes (on ``executor``, see :mod:`cpgwalk.parallel`; the rows do not depend on it),
+    writes the CSV and config, then the summary."""
     started = time.time()
     c = config or Config()
     check_count("trials", c.trials, 2)
     if not c.gaits or not c.max_time > WALK_FROM_S + 2.0:
         raise InvalidParameterError(f"need gaits and max_time > {WALK_FROM_S + 2.0:g} s, got {c.gaits}, {c.max_time}")
-    rows = []
-    t0 = time.perf_counter()
-    for spec in c.gaits:
-        params = load_gait(spec)
-        for s in trial_seeds(c.seed, c.trials):
-            row = {"group": gait_name(spec), "seed": s, "duration": c.max_time}
-            rows.append(row | episode(params, s, c.max_time, c))
-    if log is not None:
-        log(f"{NAME}: {len(rows)} episodes in {time.perf_counter() - t0:.1f} s")
+    conditions = [Condition(gait_name(spec), "as it is", load_gait(spec)) for spec in c.gaits]
+    rows = run_trials(
+        NAME,
+        conditions,
+        trials=c.trials,
+        seed=c.seed,
+        threads=c.threads,
+        steps=NO_STEP_END,
+        max_time=c.max_time,
+        perturbations=Perturbations(),
+        log=log,
+        model=c.model,
+        physics=c.physics,
+        dt=c.dt,
+        executor=executor,
+    )
+    for row in rows:
+        walked = float(row["duration"]) - WALK_FROM_S
+        d = float(row["walking_distance"])
+        row["speed"] = d / walked if walked > 0 else math.nan
+        cot = float(row["cost_of_transport"])
+        # |W| / (m g d) where W+ / (m g d) is defined: the same weight and distance
+        row["cot_abs"] = cot * float(row["absolute_work"]) / float(row["positive_work"]) if cot > 0 else math.nan
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
     write_config(out / CONFIG_JSON, c, started=started)
@@ -168,15 +130,20 @@ def report_from_csv(out: Path) -> Result:
     table = []
     for g in unique(rows, "group"):
         mine = select(rows, group=g)
-        ok = [r for r in mine if r["fell"] == "0" and math.isfinite(float(r["cot"]))]
+        stood = [r for r in mine if r["fell"] == "0"]
+        ok = [r for r in stood if math.isfinite(float(r["cost_of_transport"]))]
+        cot = column(ok, "cost_of_transport")
         table.append(
             [
                 g,
+                f"{len(mine) - len(stood)}/{len(mine)}",
+                fmt_ci(mean_ci(column(stood, "walking_distance"))) if len(stood) > 1 else "n/a",
+                fmt_ci(mean_ci(column(stood, "positive_work"))) if len(stood) > 1 else "n/a",
                 f"{len(ok)}/{len(mine)}",
-                fmt_ci(mean_ci(column(ok, "speed"))) if ok else "n/a",
-                fmt_ci(mean_ci(column(ok, "w_pos"))) if ok else "n/a",
-                fmt_ci(mean_ci(column(ok, "cot"))) if ok else "n/a",
-                fmt_ci(mean_ci(column(ok, "cot_abs"))) if ok else "n/a",
+                fmt_ci(mean_ci(column(ok, "speed"))) if len(ok) > 1 else "n/a",
+                fmt_ci(mean_ci(cot)) if len(ok) > 1 else "n/a",
+                f"{np.min(cot):.3f}-{np.max(cot):.3f}" if ok else "n/a",
+                fmt_ci(mean_ci(column(ok, "cot_abs"))) if len(ok) > 1 else "n/a",
             ]
         )
     r0 = rows[0]
@@ -187,13 +154,18 @@ def report_from_csv(out: Path) -> Result:
             "",
             "## Set-up",
             "",
-            f"- {n} episodes per gait of {float(r0['duration']):g} s in the Simulation + Controller loop (seeds from "
-            "the experiments' trial seed: sensor noise and friction jitter only). Work from the servo loops' "
-            f"torques and the joint speeds, sampled every 8 ms, counted from {WALK_FROM_S:g} s; distance: the "
-            "torso's forward travel over the same time.",
-            "- Mechanical cost of transport = positive work / (m g d); |work| / (m g d) beside it; means ± 95 % t "
-            "intervals over the episodes that walked forward without falling. An estimate: impacts within a "
-            "control period are not resolved.",
+            f"- {n} episodes per gait of {float(r0['max_time']):g} s (`cpgwalk.walk_many`, seeds "
+            f"{r0['seed']}.. with the `trials` perturbations: initial state, sensor noise, friction jitter), ended "
+            "only by a fall or the time limit. The servos' mechanical work is integrated by the core at every "
+            "physics step (P = tau qdot per joint, the positive parts joint by joint), counted from "
+            f"{WALK_FROM_S:g} s (after the stand and the ramp); d: the hip centre's forward travel over the same "
+            "time.",
+            "- Forward distance and positive work: means ± 95 % t intervals over the episodes that did not fall. "
+            "Mechanical cost of transport = positive work / (m g d); |work| / (m g d) beside it; means ± 95 % t "
+            f"intervals and the range over the episodes that walked at least {COT_MIN_DISTANCE_M * 100:g} cm "
+            "forward without falling (*walked forward*); a gait that walks in place or backward has none. "
+            "The torque is the servo model's, clamp(kp (q* - q) - kd qdot, +-tau_max): "
+            "rapier does not report the motor's own impulse.",
             "- For scale (Collins et al., Science 307:1082, 2005): about 0.05 for human walking, 1.6 for ASIMO.",
             "",
             "## Cost of transport",
@@ -201,17 +173,20 @@ def report_from_csv(out: Path) -> Result:
             render.markdown_table(
                 [
                     "gait",
-                    "episodes counted",
-                    "speed (m/s)",
+                    "fell",
+                    "forward distance (m)",
                     "positive work (J)",
+                    "walked forward",
+                    "speed (m/s)",
                     "CoT, positive work",
+                    "CoT range",
                     "CoT, absolute work",
                 ],
                 table,
             ),
             "",
             *tail_lines(
-                f"cpgwalk experiment transport --trials {n}",
+                f"cpgwalk experiment transport --trials {n} --gaits {' '.join(unique(rows, 'group'))}",
                 figure=False,
             ),
         ]

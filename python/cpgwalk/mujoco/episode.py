@@ -292,6 +292,7 @@ def mujoco_episode(
     rows: dict[str, list[Any]] = {k: [] for k in ("time", "pose", "forces", "targets", "perr")}
     forces = judge.sole_forces
     raw = np.zeros((s.substeps, 2, 4))
+    work = np.zeros(2)  # the servos' positive and absolute mechanical work so far, J
     k = 0
     while judge.end_reason is None:
         t = (k + 1) * s.control_period
@@ -305,6 +306,9 @@ def mujoco_episode(
         for i in range(s.substeps):
             mj.mj_step(mm, d)
             raw[i] = robot.sensor_forces()
+            # The actuators' power at the step's state (the force and speed its forward pass used), held over it.
+            power = d.actuator_force * d.actuator_velocity
+            work += (np.clip(power, 0.0, None).sum() * s.dt, np.abs(power).sum() * s.dt)
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and np.isfinite(raw).all()):
             judge.fail(ik_reach_clamps=ctl.reach_clamps, ik_limit_clamps=ctl.limit_clamps)
             break
@@ -316,6 +320,7 @@ def mujoco_episode(
             speed=float(np.abs(d.qvel).max()),
             ik_reach_clamps=ctl.reach_clamps,
             ik_limit_clamps=ctl.limit_clamps,
+            servo_work=work,
         )
         if judge.end_reason == END_NUMERICAL_FAILURE:
             break
@@ -324,7 +329,7 @@ def mujoco_episode(
     end = judge.end_reason or END_TIME_LIMIT
     jm = judge.metrics
     metrics = {k: jm[k] for k in ("steps", "contact_steps", "T1", "distance", "mean_speed", "perr_sum", "perr_max")}
-    metrics |= {k: jm[k] for k in ("heading_drift", "duration")}
+    metrics |= {k: jm[k] for k in ("heading_drift", "duration", "walking_distance", "positive_work", "absolute_work")}
     metrics["fell"] = float(end == END_FALL)
     time_s = np.array(rows["time"], dtype=np.float64)
     perr_s = np.array(rows["perr"], dtype=np.float64)
