@@ -1249,7 +1249,8 @@ class EpisodeJudge:
     largest generalized speed: else no numerical failure is judged from speed), `sensor_points` (2, 4, 3) m
     (else step positions are NaN), `body_poses` (B, 7) (else `foot_clearance_min` is NaN) and the counters
     `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` and the servos' cumulative work `servo_work`
-    `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller reads next (2, 4) N.
+    `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller
+    reads next (2, 4) N.
     """
 
     def __new__(

@@ -85,7 +85,8 @@ fn work(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<[f64; 2]>> {
 /// largest generalized speed: else no numerical failure is judged from speed), `sensor_points` (2, 4, 3) m
 /// (else step positions are NaN), `body_poses` (B, 7) (else `foot_clearance_min` is NaN) and the counters
 /// `ik_reach_clamps`, `ik_limit_clamps`, `torque_limited_steps` and the servos' cumulative work `servo_work`
-/// `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller reads next (2, 4) N.
+/// `[positive, absolute]` J (each NaN in `metrics` if never given). It returns the sole forces the controller
+/// reads next (2, 4) N.
 #[pyclass(name = "EpisodeJudge", module = "cpgwalk._core")]
 pub struct PyEpisodeJudge {
     inner: EpisodeJudge,
