@@ -89,7 +89,6 @@ PLAN: tuple[Step, ...] = (
     Step("sec34", ("experiment", "sec34"), 2.7),
     Step("phases", ("experiment", "phases"), 16.1),
     Step("pushes", ("experiment", "pushes"), 40.2),
-    Step("transport", ("experiment", "transport"), 0.7),
     Step("optimizers", ("experiment", "optimizers"), 156.0, force=False, resumable=True),
     Step(
         "sim2sim/presets",
@@ -107,6 +106,21 @@ PLAN: tuple[Step, ...] = (
         extra="mujoco",
         ray=False,
         keep=("fig5_best.json",),
+    ),
+    # Every preset and the best Fig. 5 gait.
+    Step(
+        "transport",
+        (
+            "experiment",
+            "transport",
+            "--gaits",
+            "walk",
+            "sec3.1",
+            "sec3.2",
+            "sec3.4",
+            "{out}/sim2sim/optimized/fig5_best.json",
+        ),
+        1.0,
     ),
     # After the engine comparisons: its table reads their MuJoCo verdicts. Figs. 3 and 4: 12 min; Sec. 3.4: 19 min;
     # Fig. 5: about 25 min per cell of optimizations (its baseline reuses the fig5 step's searches).

@@ -94,7 +94,7 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     check_count("trials", c.trials, 2)
     if not c.gaits or not c.max_time > WALK_FROM_S + 2.0:
         raise InvalidParameterError(f"need gaits and max_time > {WALK_FROM_S + 2.0:g} s, got {c.gaits}, {c.max_time}")
-    conditions = [Condition(gait_name(spec), "as it is", load_gait(spec)) for spec in c.gaits]
+    conditions = [Condition(gait_name(spec), "as it is", load_gait(spec), {"gait": spec}) for spec in c.gaits]
     rows = run_trials(
         NAME,
         conditions,
@@ -186,7 +186,7 @@ def report_from_csv(out: Path) -> Result:
             ),
             "",
             *tail_lines(
-                f"cpgwalk experiment transport --trials {n} --gaits {' '.join(unique(rows, 'group'))}",
+                f"cpgwalk experiment transport --trials {n} --gaits {' '.join(unique(rows, 'gait'))}",
                 figure=False,
             ),
         ]
