@@ -139,3 +139,36 @@ def test_contact_steps_count_what_the_robot_did_whatever_the_sole_sensors_read()
     # where the sensors count every step, both counts agree
     walk = cpgwalk.walk("walk", seed=1000, **trials)
     assert walk.metrics.steps == walk.metrics.contact_steps == 15.0
+
+
+#: The sole sensors' sphere centres in each foot's frame, m (the built-in URDF: radius 4 mm).
+_SENSORS = {
+    "l_foot": [(0.0835, 0.056), (0.0835, -0.016), (-0.0355, 0.056), (-0.0355, -0.016)],
+    "r_foot": [(0.0835, 0.016), (0.0835, -0.056), (-0.0355, 0.016), (-0.0355, -0.056)],
+}
+
+
+def _lowest_sensor_rise_mm(r: cpgwalk.Rollout, foot: str) -> float:
+    """How far the foot's lowest sole sensor rises above its ground level (5th percentile) while walking, mm."""
+    pose = r.link_poses[:, r.link_names.index(foot)]
+    x, y, z, w = pose[:, 3], pose[:, 4], pose[:, 5], pose[:, 6]
+    # the z row of each tick's rotation matrix
+    rz = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
+    lowest = np.min([pose[:, 2] + rz @ np.array([px, py, -0.0265]) - 0.004 for px, py in _SENSORS[foot]], axis=0)
+    walking = lowest[r.time > 1.5]
+    return float((walking - np.percentile(walking, 5)).max() * 1000)
+
+
+def test_a_lift_threshold_cannot_tell_steps_from_bounces() -> None:
+    # Why steps are counted from the unloading of a sole and not from its lift (docs/results/README.md, Fig. 4):
+    # walk with feedback takes 15 steps with its swing foot tilted on an edge, its lowest sensor under 1 mm
+    # above the ground; sec3.2 lifts it, by 6 mm with feedback and 1.5 mm in the gait that stalls without.
+    trials = cpgwalk.PERTURBATIONS["trials"]
+    rise = {}
+    for name, feedback in (("walk", True), ("sec3.2", True), ("sec3.2", False)):
+        params = cpgwalk.WalkParams.preset(name).replace(feedback=feedback)
+        r = cpgwalk.walk(params, seed=1000, max_time=20.0, **trials)
+        rise[name, feedback] = max(_lowest_sensor_rise_mm(r, f) for f in _SENSORS), r.metrics.contact_steps
+    assert rise["walk", True][1] == 15.0 and rise["walk", True][0] < 1.0
+    assert rise["sec3.2", True][0] > 5.0
+    assert rise["sec3.2", False][0] > rise["walk", True][0]  # the stalled gait lifts more than the walking one

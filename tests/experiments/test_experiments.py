@@ -339,9 +339,7 @@ def test_the_fig5_cells_reuse_the_committed_searches_when_they_are_the_same(tmp_
         "ky200-r1.json",
     ]
     again = fig5.run(cell)
-    assert [r["fitness"] for r in _read(again.files["runs"])] == [
-        r["fitness"] for r in _read(committed.files["runs"])
-    ]
+    assert [r["fitness"] for r in _read(again.files["runs"])] == [r["fitness"] for r in _read(committed.files["runs"])]
     # other searches are not taken: another population, or a cell that already has its checkpoints
     other = dataclasses.replace(cell, population=3, out=tmp_path / "other")
     assert stability.reuse_fig5_searches(other, tmp_path / "fig5") == 0
