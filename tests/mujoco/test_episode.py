@@ -395,6 +395,38 @@ def test_the_stability_table_reads_the_engine_column_from_a_comparison_on_its_se
     assert "ran other seeds, left out" in stability.run(other).read_text()
 
 
+def test_the_fig5_engine_column_simulates_the_baseline_gaits_in_both_engines(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from cpgwalk.experiments import common, stability
+
+    tiny = {"kys": (100.0, 200.0), "generations": 1, "population": 4, "optimizer": "cmaes", "max_time": 1.0}
+    tiny |= {"steps": 2, "episodes_per_candidate": 1, "rescore_top": 1}
+    monkeypatch.setattr(stability, "FIG5_SEARCH", tiny)
+    monkeypatch.setattr(stability, "FIG5_RUNS", 2)
+    monkeypatch.setattr(stability, "FIG5_TRIALS", 2)
+    c = stability.Config(trials=2, variations=(), experiments=("fig5",), out=tmp_path / "s")
+    text = stability.run(c).read_text()
+    folder = tmp_path / "s" / "cells" / stability.FIG5_ENGINE_CELL
+    rows = common.read_csv(folder / "trials.csv")
+    # every baseline gait on its re-evaluation seeds, in both engines
+    assert sorted({(r["engine"], r["group"], r["run"]) for r in rows}) == sorted(
+        (e, g, str(k)) for e in ("mujoco", "rapier") for g in ("A: kx 500, ky 100", "B: kx 500, ky 200") for k in (0, 1)
+    )
+    # rapier's episodes are the baseline cell's trials, bit for bit
+    base = common.read_csv(tmp_path / "s" / "cells" / "fig5-baseline-as_assumed" / "trials.csv")
+    rapier = [r for r in rows if r["engine"] == "rapier"]
+    key = lambda r: (r["group"], r["condition"], r["seed"])  # noqa: E731
+    assert {key(r): r["mean_speed"] for r in rapier} == {key(r): r["mean_speed"] for r in base}
+    assert "fig5: MuJoCo verdicts from" in text
+    marks = [line.split("|")[-3].strip() for line in text.splitlines() if line.startswith("| fig5 |")]
+    assert len(marks) == 3 and all(marks)  # each of Fig. 5's three claims has a MuJoCo mark
+    # finished, it is read again and not rerun
+    before = (folder / "trials.csv").stat().st_mtime_ns
+    stability.run(c)
+    assert (folder / "trials.csv").stat().st_mtime_ns == before
+
+
 def test_rapier_contact_softness_is_refused_by_name() -> None:
     with pytest.raises(cpgwalk.InvalidParameterError, match="contact_frequency"):
         mujoco_episode("walk", seed=0, max_time=0.1, options=cpgwalk.EpisodeOptions(contact_frequency=30.0))

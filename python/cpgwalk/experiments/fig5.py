@@ -202,10 +202,10 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
     return report_from_csv(out)
 
 
-def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any) -> list[dict[str, Any]]:
-    """Every run's best gait on the re-evaluation trials."""
+def conditions_of(c: Config, outcomes: Sequence[optruns.RunOutcome]) -> list[Condition]:
+    """Every run's best gait as a condition of the re-evaluation: its ky's group, ``run r``, and the run's columns."""
     kys = {group_label(i, c.kx, ky): ky for i, ky in enumerate(c.kys)}
-    conditions = [
+    return [
         Condition(
             o.group,
             f"run {o.run}",
@@ -214,6 +214,17 @@ def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, eval
         )
         for o in outcomes
     ]
+
+
+def optimize_all(c: Config, log: Log | None = None, executor: Any = None) -> list[optruns.RunOutcome]:
+    """Every optimization run of ``c`` (resumed from its checkpoints: a finished run costs only its re-scoring)."""
+    with backend(executor) as evaluator:
+        return _optimize_all(c, log, evaluator)
+
+
+def _trials(c: Config, outcomes: list[optruns.RunOutcome], log: Log | None, evaluator: Any) -> list[dict[str, Any]]:
+    """Every run's best gait on the re-evaluation trials."""
+    conditions = conditions_of(c, outcomes)
     return run_trials(
         NAME,
         conditions,

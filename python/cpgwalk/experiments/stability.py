@@ -113,9 +113,9 @@ EXPERIMENTS = {"fig3": fig3, "fig4": fig4, "sec34": sec34, "fig5": fig5}
 FIG5_RUNS = 10
 FIG5_TRIALS = 10
 FIG5_SEARCH = {"kys": (100.0, 200.0), "generations": 45, "population": 10, "optimizer": "cmaes"}
-#: The assumptions Fig. 5 is run under, most first: those that moved most Fig. 3 and 4 verdicts (the engine,
-#: which moved most, needs MuJoCo optimizations and is not run; AY and Zc are optimized by Fig. 5, so their
-#: cell only moves the centre of the search box).
+#: The assumptions Fig. 5 is run under, most first: those that moved most Fig. 3 and 4 verdicts (the engine, which
+#: moved most, is :func:`fig5_engine`'s column; AY and Zc are optimized by Fig. 5, so their cell only moves the
+#: centre of the search box).
 FIG5_VARIATIONS = ("AY-x1.33", "beta-2.0", "servo_kp-x0.7", "friction-0.6")
 
 
@@ -230,6 +230,8 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         if e == "fig5" and v is BASELINE:
             reuse_fig5_searches(cc, Path(c.out).parent / fig5.NAME, log)
         EXPERIMENTS[e].run(cc, executor=executor)
+    if "fig5" in c.experiments:
+        fig5_engine(c, log)
     path = report(Path(c.out), c)
     write_config(Path(c.out) / "config.json", c, started=started)
     return path
@@ -275,6 +277,72 @@ def reuse_fig5_searches(cell: fig5.Config, committed: Path, log: Log | None = No
     return copied
 
 
+#: The Fig. 5 cell of the engine: the baseline's best gaits simulated in both engines.
+FIG5_ENGINE_CELL = "fig5-engine-MuJoCo"
+
+
+def fig5_engine(c: Config, log: Log | None = None) -> Path | None:
+    """The engine column of Fig. 5: each of the baseline cell's best gaits on its re-evaluation seeds in rapier and
+    in MuJoCo (``cpgwalk sim2sim``'s comparison: the same controller, judge, seeds and drawn friction), written to
+    ``cells/fig5-engine-MuJoCo`` with a summary of Fig. 5's claims in each engine. The searches are not run in
+    MuJoCo: the column says whether the gaits rapier's searches found keep Fig. 5's verdicts in the other engine.
+    Returns the folder; ``None`` (and nothing written) without the baseline cell or without MuJoCo."""
+    from ..mujoco.model import MujocoMissingError, import_mujoco
+    from . import sim2sim
+    from .common import Perturbations, judge_all, read_csv, write_csv
+
+    folder = Path(c.out) / CELLS_DIR / FIG5_ENGINE_CELL
+    base = cell_config(c, "fig5", BASELINE)
+    if (folder / SUMMARY_MD).exists() and not provenance.staleness(folder):
+        return folder
+    if not (Path(base.out) / SUMMARY_MD).exists():
+        return None
+    try:
+        import_mujoco()
+    except MujocoMissingError:
+        if log is not None:
+            log("fig5 engine column: MuJoCo is not installed (the extra `mujoco`), not run")
+        return None
+    started = time.time()
+    if log is not None:
+        log("fig5: the engine (the baseline's best gaits in MuJoCo)")
+    conditions = fig5.conditions_of(base, fig5.optimize_all(base))
+    runs = {(k.group, k.label): k.extra["run"] for k in conditions}
+    comparison = sim2sim.run(
+        conditions,
+        trials=base.trials,
+        seed=optruns.EVAL_SEED_OFFSET + base.seed,
+        options=Perturbations().options(),
+        steps=base.steps,
+        max_time=base.max_time,
+        threads=c.threads,
+        log=log,
+    )
+    rows = [r | {"run": runs[r["group"], r["condition"]]} for r in comparison.rows]
+    write_csv(folder / "trials.csv", rows)
+    write_config(folder / "config.json", dataclasses.replace(base, out=folder), started=started)
+    rows = read_csv(folder / "trials.csv")
+    groups = list(dict.fromkeys(r["group"] for r in rows))
+    verdicts = {e: judge_all([r for r in rows if r["engine"] == e], fig5.claims(groups)) for e in sim2sim.ENGINES}
+    text = "\n".join(
+        [
+            "# Fig. 5's verdicts in both engines",
+            "",
+            f"The {len(conditions)} best gaits of the baseline Fig. 5 cell (`{Path(base.out).name}`: ky 100 against "
+            f"200, {base.runs} CMA-ES searches each in rapier), each on its {base.trials} re-evaluation seeds from "
+            f"{optruns.EVAL_SEED_OFFSET + base.seed} (the `trials` perturbations) in rapier and in MuJoCo, as "
+            "`cpgwalk sim2sim` compares them: the same controller, judge, seeds and drawn friction. The claims are "
+            "Fig. 5's, judged as there (runs paired by seed, permutation tests, Holm over the claims). The searches "
+            "themselves ran in rapier only.",
+            "",
+            sim2sim.claims_markdown(verdicts),
+            "",
+        ]
+    )
+    (folder / SUMMARY_MD).write_text(text, encoding="utf-8")
+    return folder
+
+
 #: How a verdict comes out: the claim holds, the opposite holds, or neither.
 _CLASS = {
     "holds": "holds",
@@ -296,6 +364,8 @@ def _engine_verdicts(c: Config, out: Path, experiment: str) -> tuple[list[Verdic
     from .common import read_csv
     from .sim2sim import judge_claims
 
+    if experiment == "fig5":
+        return _fig5_engine_verdicts(out)
     folder = Path(c.engines) if c.engines is not None else Path(out).parent / "sim2sim"
     folder = folder / experiment
     csv = folder / "trials.csv"
@@ -310,6 +380,23 @@ def _engine_verdicts(c: Config, out: Path, experiment: str) -> tuple[list[Verdic
     if seeds != want:
         return None, f"{experiment}: the engine comparison in {folder} ran other seeds, left out"
     return judge_claims(rows, experiment)["mujoco"], f"{experiment}: MuJoCo verdicts from {folder}, the same seeds"
+
+
+def _fig5_engine_verdicts(out: Path) -> tuple[list[Verdict] | None, str]:
+    """Fig. 5's claims judged on the MuJoCo episodes of :func:`fig5_engine`'s cell, if it is current."""
+    from .common import judge_all, read_csv
+
+    folder = Path(out) / CELLS_DIR / FIG5_ENGINE_CELL
+    if not (folder / SUMMARY_MD).exists():
+        return None, f"fig5: no engine cell in {folder}"
+    stale = provenance.staleness(folder)
+    if stale:
+        return None, f"fig5: the engine cell {folder} is stale ({stale[0]}), left out"
+    rows = [r for r in read_csv(folder / "trials.csv") if r["engine"] == "mujoco"]
+    groups = list(dict.fromkeys(r["group"] for r in rows))
+    return judge_all(rows, fig5.claims(groups)), (
+        f"fig5: MuJoCo verdicts from {folder}: the baseline's best gaits on the same seeds (the searches ran in rapier)"
+    )
 
 
 def stability_of(outcomes: Sequence[str]) -> str:
@@ -390,8 +477,9 @@ def report(out: Path, c: Config | None = None) -> Path:
                 [
                     f"Fig. 5's cells are optimizations (about 25 min each on 2 cores), so Fig. 5 runs only under the "
                     f"assumptions that moved most Fig. 3 and 4 verdicts: {fig5_cells}; its other cells are empty by "
-                    "design. The engine, which moved most, would need the searches run in MuJoCo and is not run. AY "
-                    "is one of the parameters Fig. 5 optimizes: its cell moves the centre of the search box."
+                    "design. Its engine column judges the baseline's best gaits simulated in MuJoCo (the searches "
+                    "ran in rapier). AY is one of the parameters Fig. 5 optimizes: its cell moves the centre of the "
+                    "search box."
                 ]
                 if "fig5" in c.experiments
                 else []
