@@ -18,7 +18,8 @@ Fig. 5 cell checkpoints every search, so the command resumes after a stop at any
 ``--ray`` runs each cell's episodes on its workers.
 
 The engine (MuJoCo instead of rapier) is a column of the table read from ``cpgwalk sim2sim --experiment`` runs
-on the same seeds (docs/results/sim2sim).
+on the same seeds (docs/results/sim2sim); for Fig. 5, from the baseline cell's best gaits simulated in both engines
+(:func:`fig5_engine`).
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .. import _core, provenance
 from ..exceptions import InvalidParameterError
@@ -289,7 +292,7 @@ def fig5_engine(c: Config, log: Log | None = None) -> Path | None:
     Returns the folder; ``None`` (and nothing written) without the baseline cell or without MuJoCo."""
     from ..mujoco.model import MujocoMissingError, import_mujoco
     from . import sim2sim
-    from .common import Perturbations, judge_all, read_csv, write_csv
+    from .common import Perturbations, write_csv
 
     folder = Path(c.out) / CELLS_DIR / FIG5_ENGINE_CELL
     base = cell_config(c, "fig5", BASELINE)
@@ -321,26 +324,65 @@ def fig5_engine(c: Config, log: Log | None = None) -> Path | None:
     rows = [r | {"run": runs[r["group"], r["condition"]]} for r in comparison.rows]
     write_csv(folder / "trials.csv", rows)
     write_config(folder / "config.json", dataclasses.replace(base, out=folder), started=started)
+    fig5_engine_summary(folder, base)
+    return folder
+
+
+def fig5_engine_summary(folder: Path, base: fig5.Config) -> Path:
+    """Writes the engine cell's ``summary.md`` from its ``trials.csv``: falls, speed and lateral error per ky and
+    engine, and Fig. 5's claims judged in each engine."""
+    from . import sim2sim
+    from .common import column, fmt_ci, judge_all, read_csv
+    from .stats import mean_ci, wilson_interval
+
     rows = read_csv(folder / "trials.csv")
     groups = list(dict.fromkeys(r["group"] for r in rows))
     verdicts = {e: judge_all([r for r in rows if r["engine"] == e], fig5.claims(groups)) for e in sim2sim.ENGINES}
+    table = []
+    for g in groups:
+        for e in sim2sim.ENGINES:
+            mine = [r for r in rows if r["group"] == g and r["engine"] == e]
+            falls = sum(r["fell"] == "1" for r in mine)
+            lo, hi = wilson_interval(falls, len(mine))
+            runs = sorted({r["run"] for r in mine})
+            per_run = {
+                m: [float(np.mean(column([r for r in mine if r["run"] == k], m))) for k in runs]
+                for m in ("mean_speed", "perr_mean_m")
+            }
+            table.append(
+                [
+                    g,
+                    e,
+                    f"{falls}/{len(mine)} [{lo:.2f}, {hi:.2f}]",
+                    fmt_ci(mean_ci(np.array(per_run["mean_speed"]))),
+                    fmt_ci(mean_ci(np.array(per_run["perr_mean_m"]))),
+                ]
+            )
     text = "\n".join(
         [
             "# Fig. 5's verdicts in both engines",
             "",
-            f"The {len(conditions)} best gaits of the baseline Fig. 5 cell (`{Path(base.out).name}`: ky 100 against "
-            f"200, {base.runs} CMA-ES searches each in rapier), each on its {base.trials} re-evaluation seeds from "
-            f"{optruns.EVAL_SEED_OFFSET + base.seed} (the `trials` perturbations) in rapier and in MuJoCo, as "
-            "`cpgwalk sim2sim` compares them: the same controller, judge, seeds and drawn friction. The claims are "
+            f"The {len(rows) // (2 * base.trials)} best gaits of the baseline Fig. 5 cell (`{Path(base.out).name}`: ky "
+            f"100 against 200, {base.runs} CMA-ES searches each in rapier), each on its {base.trials} re-evaluation "
+            f"seeds from {optruns.EVAL_SEED_OFFSET + base.seed} (the `trials` perturbations) in rapier and in MuJoCo, "
+            "as `cpgwalk sim2sim` compares them: the same controller, judge, seeds and drawn friction. The claims are "
             "Fig. 5's, judged as there (runs paired by seed, permutation tests, Holm over the claims). The searches "
             "themselves ran in rapier only.",
+            "",
+            "Falls (Wilson 95 %) over the trials; speed and lateral error per tick as means ± 95 % t intervals over "
+            "the runs of each run's mean over its trials:",
+            "",
+            render.markdown_table(
+                ["optimization", "engine", "falls", "speed (m/s)", "lateral error per tick (m)"], table
+            ),
             "",
             sim2sim.claims_markdown(verdicts),
             "",
         ]
     )
-    (folder / SUMMARY_MD).write_text(text, encoding="utf-8")
-    return folder
+    path = folder / SUMMARY_MD
+    path.write_text(text, encoding="utf-8")
+    return path
 
 
 #: How a verdict comes out: the claim holds, the opposite holds, or neither.
