@@ -29,6 +29,7 @@ from . import render
 from .common import (
     CONFIG_JSON,
     COT_MIN_DISTANCE_M,
+    FIGURE_PNG,
     TRIAL_SEED,
     TRIALS_CSV,
     Condition,
@@ -128,11 +129,16 @@ def report_from_csv(out: Path) -> Result:
     out = Path(out)
     rows = read_csv(out / TRIALS_CSV)
     table = []
+    bars = []
     for g in unique(rows, "group"):
         mine = select(rows, group=g)
         stood = [r for r in mine if r["fell"] == "0"]
         ok = [r for r in stood if math.isfinite(float(r["cost_of_transport"]))]
         cot = column(ok, "cost_of_transport")
+        work = column(stood, "positive_work")
+        short = g.rsplit("/", 1)[-1].removesuffix(".json")  # a file's name fits under its bar
+        ci = {"positive_work": mean_ci(work), "cost_of_transport": mean_ci(cot)}
+        bars.append(render.Bar(short, short, ci, {"positive_work": work, "cost_of_transport": cot}))
         table.append(
             [
                 g,
@@ -148,6 +154,13 @@ def report_from_csv(out: Path) -> Result:
         )
     r0 = rows[0]
     n = len(select(rows, group=r0["group"]))
+    figure = render.bar_figure(
+        out / FIGURE_PNG,
+        bars,
+        (("positive_work", "positive servo work (J)"), ("cost_of_transport", "cost of transport W+ / (m g d)")),
+        TITLE,
+        f"{n} episodes per gait (dots), mean and 95 % t interval; the cost of transport of those that walked forward",
+    )
     text = "\n".join(
         [
             f"# {TITLE}",
@@ -170,6 +183,8 @@ def report_from_csv(out: Path) -> Result:
             "",
             "## Cost of transport",
             "",
+            f"![Cost of transport]({FIGURE_PNG})",
+            "",
             render.markdown_table(
                 [
                     "gait",
@@ -187,11 +202,11 @@ def report_from_csv(out: Path) -> Result:
             "",
             *tail_lines(
                 f"cpgwalk experiment transport --trials {n} --gaits {' '.join(unique(rows, 'gait'))}",
-                figure=False,
+                figure=True,
             ),
         ]
     )
-    return save_summary(NAME, out, text, rows)
+    return save_summary(NAME, out, text, rows, figure)
 
 
 def report(out: Path) -> Result:
