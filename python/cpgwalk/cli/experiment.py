@@ -29,7 +29,7 @@ EPILOG = f"""examples:
   cpgwalk experiment pushes                       # pushes by direction, impulse and gait phase
   cpgwalk experiment phases                       # the Sec. 2.2 phase lags, open and closed loop
   cpgwalk experiment transport                    # mechanical cost of transport from the servo work
-  cpgwalk experiment stability --ray              # Figs. 3, 4, Sec. 3.4 with each assumption varied
+  cpgwalk experiment stability --ray              # Figs. 3, 4, 5, Sec. 3.4 with each assumption varied
   cpgwalk experiment all --dry-run                # every committed result: the plan and its wall time
 """
 #: Options of the experiments that run optimizations: (flag, Config field, type, help).
@@ -239,14 +239,14 @@ def _add_all(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def _add_stability(names: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """``experiment stability``: Figs. 3 and 4 with one assumption varied at a time
+    """``experiment stability``: Figs. 3, 4, 5 and Sec. 3.4 with one assumption varied at a time
     (:mod:`cpgwalk.experiments.stability`)."""
     from ..experiments import stability
 
     d = stability.Config()
     q = names.add_parser(
         "stability",
-        help="the verdicts of Figs. 3 and 4 with each assumed number varied (resumable)",
+        help="the verdicts of Figs. 3, 4, 5 and Sec. 3.4 with each assumed number varied (resumable)",
         description=(stability.__doc__ or "").replace("``", ""),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
