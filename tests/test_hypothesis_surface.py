@@ -320,6 +320,11 @@ EPISODE_FIELDS: dict[str, st.SearchStrategy[Any]] = {
     "payload": maybe(floats(0.0, 1.0)),
     "kp_spread": maybe(floats(0.0, 0.5)),
     "strength_spread": maybe(floats(0.0, 0.5)),
+    "imu_rate": maybe(st.sampled_from([0.0, 125.0, 500.0])),
+    "gyro_noise": maybe(floats(0.0, 0.01)),
+    "gyro_bias": maybe(floats(0.0, 0.01)),
+    "accel_noise": maybe(floats(0.0, 0.1)),
+    "accel_bias": maybe(floats(0.0, 0.1)),
     "push_count": maybe(st.integers(0, 3)),
     "push_impulse": maybe(floats(0.0, 2.0)),
     "push_impulse_spread": maybe(floats(0.0, 1.0)),
@@ -367,6 +372,11 @@ SIM_OPTIONS: dict[str, st.SearchStrategy[Any]] = {
         "payload",
         "kp_spread",
         "strength_spread",
+        "imu_rate",
+        "gyro_noise",
+        "gyro_bias",
+        "accel_noise",
+        "accel_bias",
     )
 } | {
     "stand_height": maybe(floats(0.18, 0.21)),

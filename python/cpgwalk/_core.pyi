@@ -1038,7 +1038,8 @@ class Rollout:
     Arrays: `time` (T,) s; `oscillator` (T, 6) Matsuoka outputs o1..o6; `commanded` (T, 5) PLX, PRX, PLZ,
     PRZ, PCOHY of eqs. 4-8, m (`COMMANDED_COLUMNS`); `joint_targets`, `joint_angles` (T, 12) rad in the
     order of `joint_names`; `sole_forces` (T, 2, 4) N (`FEET` x `SENSOR_CORNERS`); `ankle_positions`
-    (T, 2, 3) measured ankle positions in the pelvis frame, m; `torso_pose` (T, 7); `link_poses` (T, L, 7)
+    (T, 2, 3) measured ankle positions in the pelvis frame, m; `torso_pose` (T, 7); `imu_gyro` (T, 3) rad/s and
+    `imu_accel` (T, 3) m/s^2 the torso IMU's last sample at each tick, torso frame; `link_poses` (T, L, 7)
     in the order of `link_names` (empty unless recorded); `perr` (T,) lateral error of the hip centre
     from the walking line, m, + left; `step_times` (S,) s, `step_feet` (S,) 0 left / 1 right,
     `step_positions` (S, 3) m of the detected touchdowns. `end_reason`: "steps", "fall", "time_limit",
@@ -1058,6 +1059,8 @@ class Rollout:
     sole_forces: NDArray[np.float64]
     ankle_positions: NDArray[np.float64]
     torso_pose: NDArray[np.float64]
+    imu_gyro: NDArray[np.float64]
+    imu_accel: NDArray[np.float64]
     link_names: list[str]
     link_poses: NDArray[np.float64]
     step_times: NDArray[np.float64]
@@ -1099,7 +1102,8 @@ def walk_many(
 class Observation:
     """What the robot senses after a control period: `time` s, `joint_angles` (12,) rad, `joint_velocities`
     (12,) rad/s, `sole_forces` (2, 4) mean normal force of each sole sensor over the period, N (feet x
-    corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s.
+    corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s,
+    `imu_gyro` (3,) rad/s and `imu_accel` (3,) m/s^2 the torso IMU's last sample, torso frame.
     """
 
     time: float
@@ -1108,6 +1112,8 @@ class Observation:
     sole_forces: NDArray[np.float64]
     torso_pose: NDArray[np.float64]
     torso_velocity: NDArray[np.float64]
+    imu_gyro: NDArray[np.float64]
+    imu_accel: NDArray[np.float64]
 
 @final
 class Replay:

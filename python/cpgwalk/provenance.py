@@ -175,8 +175,16 @@ def read(folder: str | os.PathLike[str]) -> dict[str, Any] | None:
 
 #: Defaults added after results were recorded, each with the value that gives exactly what the code did before
 #: it existed (the rollout pins test that): a record without the key is not stale for it while the current default
-#: is that value. ``contact_frequency`` made rapier's ground contact softness (its 60 Hz default) an option.
-ADDED_DEFAULTS: dict[str, Any] = {"episode_defaults.contact_frequency": 60.0}
+#: is that value. ``contact_frequency`` made rapier's ground contact softness (its 60 Hz default) an option; the
+#: torso IMU's options change no motion (the IMU only reads, from a random stream of its own).
+ADDED_DEFAULTS: dict[str, Any] = {
+    "episode_defaults.contact_frequency": 60.0,
+    "episode_defaults.imu_rate": 0.0,
+    "episode_defaults.gyro_noise": 0.0,
+    "episode_defaults.gyro_bias": 0.0,
+    "episode_defaults.accel_noise": 0.0,
+    "episode_defaults.accel_bias": 0.0,
+}
 
 
 def _differences(then: Any, now: Any, where: str) -> list[str]:

@@ -105,6 +105,12 @@ class EpisodeOptions:
         payload: A mass on the torso at its centre of mass, kg [0].
         kp_spread: Each servo's gain kp is scaled by U(1 - s, 1 + s), from the seed [0].
         strength_spread: Each servo's torque limit is scaled by U(1 - s, 1 + s), from the seed [0].
+        imu_rate: The torso IMU's sample rate, Hz, a whole number of physics steps per sample [0: once per control
+            period].
+        gyro_noise: White noise of the IMU's gyro per sample and axis, standard deviation, rad/s [0].
+        gyro_bias: Standard deviation of the gyro's constant bias per axis, drawn from the seed, rad/s [0].
+        accel_noise: White noise of the IMU's accelerometer per sample and axis, standard deviation, m/s^2 [0].
+        accel_bias: Standard deviation of the accelerometer's constant bias per axis, from the seed, m/s^2 [0].
         push_count: Random pushes on the torso, from the seed [0]: each at a time uniform in ``push_window``,
             in a horizontal direction uniform in [0, 360) degrees, of impulse ``push_impulse`` N s
             x U(1 - ``push_impulse_spread``, 1 + ``push_impulse_spread``), for ``push_duration`` s.
@@ -155,6 +161,11 @@ class EpisodeOptions:
     payload: float | None = None
     kp_spread: float | None = None
     strength_spread: float | None = None
+    imu_rate: float | None = None
+    gyro_noise: float | None = None
+    gyro_bias: float | None = None
+    accel_noise: float | None = None
+    accel_bias: float | None = None
     push_count: int | None = None
     push_impulse: float | None = None
     push_impulse_spread: float | None = None

@@ -133,6 +133,7 @@ def test_recording_holds_every_entity_with_one_row_per_tick(rollout: Rollout, re
     per_tick += [f"/plots/ankles/{c}" for c in ("PLX", "PRX", "PLZ", "PRZ")] + ["/plots/hip/PCOHY"]
     per_tick += [f"/{kind}/sole_forces/{foot}" for kind in ("world", "plots") for foot in ("left", "right")]
     per_tick += [f"/plots/joints/{kind}" for kind in JOINT_KINDS] + ["/plots/perr"]
+    per_tick += ["/plots/imu/gyro", "/plots/imu/accel"]
     for entity in per_tick:
         assert rows[entity] == t, entity
     s = len(rollout.step_times)
@@ -338,7 +339,12 @@ def test_saved_blueprint_follows_the_robot_from_the_side_and_plots_one_quantity_
         for v in plots:
             assert v["origin"] in logged, v["origin"]  # every plot shows logged data
             assert v["PlotLegend"] == {"PlotLegend:visible": [False]}, v["name"]  # no legend over the data
-            assert str(v["name"]).split(":")[0].endswith((", m", ", N", ", deg")) or "CPG" in str(v["name"])
+            name = str(v["name"])
+            assert (
+                name.split(":")[0].endswith((", m", ", N", ", deg"))
+                or name.endswith((", rad/s", ", m/s^2"))
+                or ("CPG" in name)
+            )
         by_origin: dict[object, list[str]] = {}
         for v in plots:
             by_origin.setdefault(v["origin"], []).append(str(v["name"]))

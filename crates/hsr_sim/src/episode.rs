@@ -220,6 +220,9 @@ impl Episode {
         r.ankle_positions
             .push(self.sim.ankle_positions().map(|a| [a.x, a.y, a.z]));
         r.torso_pose.push(pose7(&pose));
+        let imu = self.sim.imu();
+        r.imu_gyro.push(imu.gyro);
+        r.imu_accel.push(imu.accel);
         r.perr.push(judged.perr);
         if self.options.record_links {
             r.link_poses.push(self.sim.link_poses().iter().map(pose7).collect());

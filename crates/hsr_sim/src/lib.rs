@@ -8,7 +8,8 @@
 //! - [`params`]: the walking parameters and presets; [`profile`]: named physics settings.
 //! - [`controller`]: the paper's closed loop (feedback, oscillator, pattern, IK).
 //! - [`episode`]: one episode with its end conditions and metrics; [`rollout`]: its record; [`judge`]: its
-//!   rules for any engine; [`sole`]: the sole sensors' FSR model; [`push`]: pushes on the torso.
+//!   rules for any engine; [`sole`]: the sole sensors' FSR model; [`imu`]: the torso IMU; [`push`]: pushes on
+//!   the torso.
 //! - [`mod@env`]: reinforcement-learning environments stepping an episode from outside (and many in threads).
 //! - [`batch`]: many episodes in parallel; [`clearance`]: the distance between the feet.
 //! - [`optimize`]: the QEA on eq. (15) of simulated episodes (the paper's optimization).
@@ -22,6 +23,7 @@ pub mod controller;
 pub mod env;
 pub mod episode;
 pub mod error;
+pub mod imu;
 pub mod judge;
 pub mod model;
 pub mod optimize;

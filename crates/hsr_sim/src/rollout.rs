@@ -238,6 +238,10 @@ pub struct Rollout {
     pub ankle_positions: Vec<[[f64; 3]; 2]>,
     /// (T, 7) torso pose `[x, y, z, qx, qy, qz, qw]`.
     pub torso_pose: Vec<[f64; 7]>,
+    /// (T, 3) the torso IMU's gyro at the end of each tick (its last sample), torso frame, rad/s.
+    pub imu_gyro: Vec<[f64; 3]>,
+    /// (T, 3) the torso IMU's accelerometer (specific force) at the end of each tick, torso frame, m/s^2.
+    pub imu_accel: Vec<[f64; 3]>,
     /// (T,) lateral position error Perr of each tick (hip centre from the walking line), m.
     pub perr: Vec<f64>,
     /// Names of the links of `link_poses`.

@@ -27,6 +27,7 @@ use crate::error::{Error, Result, ensure_non_negative, ensure_positive};
 use crate::model::{LEG_JOINT_NAMES, RobotModel};
 use cpg_core::error::fmt_num;
 
+use crate::imu::{Imu, ImuParams, ImuReading};
 use crate::random::Random;
 pub use crate::sole::Fsr;
 use crate::sole::{SoleForces, SolePressure};
@@ -61,6 +62,8 @@ pub struct SimParams {
     pub kp_spread: f64,
     /// Spread of the servo strengths: servo k's torque limit is scaled by a uniform draw in [1 - s, 1 + s].
     pub strength_spread: f64,
+    /// The torso IMU's rate, noise and bias ([`crate::imu`]).
+    pub imu: ImuParams,
 }
 
 impl Default for SimParams {
@@ -78,6 +81,7 @@ impl Default for SimParams {
             roughness: 0.0,
             kp_spread: 0.0,
             strength_spread: 0.0,
+            imu: ImuParams::default(),
         }
     }
 }
@@ -164,6 +168,7 @@ impl SimParams {
                 return Err(Error::invalid(name, v, "must be in [0, 1)"));
             }
         }
+        self.imu.validate(self.world.dt, n as usize)?;
         Ok(n as usize)
     }
 
@@ -224,6 +229,8 @@ pub struct Observation {
     pub torso_pose: Isometry3<f64>,
     /// Torso linear velocity, world frame, m/s.
     pub torso_velocity: Vector3<f64>,
+    /// The torso IMU's last sample ([`crate::imu`]).
+    pub imu: ImuReading,
 }
 
 /// A robot in a world, stepped at control rate.
@@ -236,6 +243,7 @@ pub struct Simulation {
     /// The contact forces of the last control period's physics steps, N.
     contacts: Vec<SoleForces>,
     drawn: Drawn,
+    imu: Imu,
     ticks: u64,
 }
 
@@ -245,6 +253,7 @@ impl Simulation {
         let substeps = params.validate()?;
         let (world, drawn) = Self::build(&model, &params, 0)?;
         let sensors = params.sole_pressure(world.dt(), 0);
+        let imu = Self::new_imu(&params, &world, 0)?;
         Ok(Simulation {
             model,
             params,
@@ -253,8 +262,24 @@ impl Simulation {
             sensors,
             contacts: Vec::with_capacity(substeps),
             drawn,
+            imu,
             ticks: 0,
         })
+    }
+
+    /// The IMU of a world just built, at rest, its bias drawn from `seed`.
+    fn new_imu(params: &SimParams, world: &World, seed: u64) -> Result<Imu> {
+        let gravity = -params.world.gravity * params.world.up();
+        let rotation = world.root_pose().rotation;
+        let substeps = params.validate()?;
+        Imu::new(
+            params.imu,
+            (world.dt(), substeps),
+            gravity,
+            seed,
+            world.root_velocity().0,
+            &rotation,
+        )
     }
 
     fn build(model: &RobotModel, params: &SimParams, seed: u64) -> Result<(World, Drawn)> {
@@ -302,6 +327,7 @@ impl Simulation {
         // The first step starts the FSR response at the contact force of its first physics step (the robot
         // has stood still before t = 0, so a filtered reading does not report the feet lifting off).
         self.sensors = self.params.sole_pressure(self.world.dt(), seed);
+        self.imu = Self::new_imu(&self.params, &self.world, seed)?;
         self.ticks = 0;
         Ok(())
     }
@@ -347,6 +373,10 @@ impl Simulation {
         for _ in 0..self.substeps {
             self.world.step();
             contacts.push(self.world.sensor_forces());
+            if self.imu.step() {
+                self.imu
+                    .sample(self.world.root_velocity().0, &self.world.root_pose().rotation);
+            }
         }
         self.ticks += 1;
         Ok(())
@@ -388,6 +418,11 @@ impl Simulation {
         "a body the physics engine quarantined".to_string()
     }
 
+    /// The torso IMU's last sample.
+    pub fn imu(&self) -> ImuReading {
+        self.imu.reading()
+    }
+
     /// The observation now (sole forces of the last control period).
     pub fn observe(&self) -> Observation {
         Observation {
@@ -397,6 +432,7 @@ impl Simulation {
             sole_forces: self.sensors.reading(),
             torso_pose: self.world.root_pose(),
             torso_velocity: self.world.root_velocity().0,
+            imu: self.imu.reading(),
         }
     }
 

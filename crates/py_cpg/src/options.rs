@@ -136,6 +136,11 @@ pub fn sim_params_from(o: &mut Opts<'_, '_>, base: SimParams) -> PyResult<SimPar
     s.roughness = o.get("roughness", d.roughness)?;
     s.kp_spread = o.get("kp_spread", d.kp_spread)?;
     s.strength_spread = o.get("strength_spread", d.strength_spread)?;
+    s.imu.rate = o.get("imu_rate", d.imu.rate)?;
+    s.imu.gyro_noise = o.get("gyro_noise", d.imu.gyro_noise)?;
+    s.imu.gyro_bias = o.get("gyro_bias", d.imu.gyro_bias)?;
+    s.imu.accel_noise = o.get("accel_noise", d.imu.accel_noise)?;
+    s.imu.accel_bias = o.get("accel_bias", d.imu.accel_bias)?;
     s.world.slope = [
         o.get("slope_pitch", d.world.slope[0])?,
         o.get("slope_roll", d.world.slope[1])?,

@@ -29,7 +29,8 @@ fn flat<const N: usize>(rows: &[[f64; N]]) -> Vec<f64> {
 /// Arrays: `time` (T,) s; `oscillator` (T, 6) Matsuoka outputs o1..o6; `commanded` (T, 5) PLX, PRX, PLZ,
 /// PRZ, PCOHY of eqs. 4-8, m (`COMMANDED_COLUMNS`); `joint_targets`, `joint_angles` (T, 12) rad in the
 /// order of `joint_names`; `sole_forces` (T, 2, 4) N (`FEET` x `SENSOR_CORNERS`); `ankle_positions`
-/// (T, 2, 3) measured ankle positions in the pelvis frame, m; `torso_pose` (T, 7); `link_poses` (T, L, 7)
+/// (T, 2, 3) measured ankle positions in the pelvis frame, m; `torso_pose` (T, 7); `imu_gyro` (T, 3) rad/s and
+/// `imu_accel` (T, 3) m/s^2 the torso IMU's last sample at each tick, torso frame; `link_poses` (T, L, 7)
 /// in the order of `link_names` (empty unless recorded); `perr` (T,) lateral error of the hip centre
 /// from the walking line, m, + left; `step_times` (S,) s, `step_feet` (S,) 0 left / 1 right,
 /// `step_positions` (S, 3) m of the detected touchdowns. `end_reason`: "steps", "fall", "time_limit",
@@ -49,6 +50,8 @@ pub struct PyRollout {
     sole_forces: Py<PyAny>,
     ankle_positions: Py<PyAny>,
     torso_pose: Py<PyAny>,
+    imu_gyro: Py<PyAny>,
+    imu_accel: Py<PyAny>,
     link_names: Py<PyAny>,
     link_poses: Py<PyAny>,
     step_times: Py<PyAny>,
@@ -70,7 +73,7 @@ pub struct PyRollout {
 
 impl PyRollout {
     /// The array (and name list) fields by name.
-    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 18] {
+    fn arrays(&self) -> [(&'static str, &Py<PyAny>); 20] {
         [
             ("time", &self.time),
             ("oscillator", &self.oscillator),
@@ -81,6 +84,8 @@ impl PyRollout {
             ("sole_forces", &self.sole_forces),
             ("ankle_positions", &self.ankle_positions),
             ("torso_pose", &self.torso_pose),
+            ("imu_gyro", &self.imu_gyro),
+            ("imu_accel", &self.imu_accel),
             ("link_names", &self.link_names),
             ("link_poses", &self.link_poses),
             ("step_times", &self.step_times),
@@ -104,6 +109,8 @@ impl PyRollout {
             sole_forces: self.sole_forces.clone_ref(py),
             ankle_positions: self.ankle_positions.clone_ref(py),
             torso_pose: self.torso_pose.clone_ref(py),
+            imu_gyro: self.imu_gyro.clone_ref(py),
+            imu_accel: self.imu_accel.clone_ref(py),
             link_names: self.link_names.clone_ref(py),
             link_poses: self.link_poses.clone_ref(py),
             step_times: self.step_times.clone_ref(py),
@@ -138,6 +145,8 @@ impl PyRollout {
             sole_forces: frozen(conv::pyarray3(py, forces, [t, 2, 4])?)?,
             ankle_positions: frozen(conv::pyarray3(py, ankles, [t, 2, 3])?)?,
             torso_pose: frozen(conv::pyarray2(py, flat(&r.torso_pose), t, 7)?)?,
+            imu_gyro: frozen(conv::pyarray2(py, flat(&r.imu_gyro), t, 3)?)?,
+            imu_accel: frozen(conv::pyarray2(py, flat(&r.imu_accel), t, 3)?)?,
             link_names: PyList::new(py, &r.link_names)?.into_any().unbind(),
             link_poses: frozen(conv::pyarray3(py, links, [if nl == 0 { 0 } else { t }, nl, 7])?)?,
             step_times: frozen(conv::pyarray1(py, r.steps.iter().map(|e| e.time).collect()))?,
@@ -188,6 +197,8 @@ impl PyRollout {
                 "sole_forces" => &mut r.sole_forces,
                 "ankle_positions" => &mut r.ankle_positions,
                 "torso_pose" => &mut r.torso_pose,
+                "imu_gyro" => &mut r.imu_gyro,
+                "imu_accel" => &mut r.imu_accel,
                 "link_names" => &mut r.link_names,
                 "link_poses" => &mut r.link_poses,
                 "step_times" => &mut r.step_times,
@@ -290,6 +301,8 @@ fn _rollout_from_fields(py: Python<'_>, #[pyo3(from_py_with = arg)] d: Bound<'_,
         sole_forces: array("sole_forces")?,
         ankle_positions: array("ankle_positions")?,
         torso_pose: array("torso_pose")?,
+        imu_gyro: array("imu_gyro")?,
+        imu_accel: array("imu_accel")?,
         link_names: list("link_names")?,
         link_poses: array("link_poses")?,
         step_times: array("step_times")?,

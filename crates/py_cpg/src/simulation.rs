@@ -30,7 +30,8 @@ pub struct PySimulation {
 
 /// What the robot senses after a control period: `time` s, `joint_angles` (12,) rad, `joint_velocities`
 /// (12,) rad/s, `sole_forces` (2, 4) mean normal force of each sole sensor over the period, N (feet x
-/// corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s.
+/// corners), `torso_pose` (7,) `[x, y, z, qx, qy, qz, qw]` in the world frame, `torso_velocity` (3,) m/s,
+/// `imu_gyro` (3,) rad/s and `imu_accel` (3,) m/s^2 the torso IMU's last sample, torso frame.
 #[pyclass(name = "Observation", module = "cpgwalk._core", frozen, get_all)]
 pub struct PyObservation {
     time: f64,
@@ -39,6 +40,8 @@ pub struct PyObservation {
     sole_forces: Py<PyAny>,
     torso_pose: Py<PyAny>,
     torso_velocity: Py<PyAny>,
+    imu_gyro: Py<PyAny>,
+    imu_accel: Py<PyAny>,
 }
 
 fn observation(py: Python<'_>, o: &hsr_sim::sim::Observation) -> PyResult<PyObservation> {
@@ -55,6 +58,8 @@ fn observation(py: Python<'_>, o: &hsr_sim::sim::Observation) -> PyResult<PyObse
         )?)?,
         torso_pose: frozen(conv::pyarray1(py, pose7(&o.torso_pose).to_vec()))?,
         torso_velocity: frozen(conv::pyarray1(py, vec![v.x, v.y, v.z]))?,
+        imu_gyro: frozen(conv::pyarray1(py, o.imu.gyro.to_vec()))?,
+        imu_accel: frozen(conv::pyarray1(py, o.imu.accel.to_vec()))?,
     })
 }
 

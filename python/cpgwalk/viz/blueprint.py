@@ -49,7 +49,9 @@ def make_blueprint(*, track_robot: bool = True) -> Any:
         ),
         row_shares=[3, 1],
     )
-    signals = rrb.Tabs(_gait_page(rrb), _cpg_page(rrb), _joints_page(rrb), _sensors_page(rrb), active_tab=0)
+    signals = rrb.Tabs(
+        _gait_page(rrb), _cpg_page(rrb), _joints_page(rrb), _sensors_page(rrb), _imu_page(rrb), active_tab=0
+    )
     return rrb.Blueprint(
         rrb.Horizontal(scene, signals, column_shares=[1, 1]),
         rrb.BlueprintPanel(state="collapsed"),
@@ -144,6 +146,15 @@ def _sensors_page(rrb: Any) -> Any:
         _plot(rrb, f"{PLOTS}/sole_forces/left", f"left foot FSRs, N: {key}"),
         _plot(rrb, f"{PLOTS}/sole_forces/right", f"right foot FSRs, N: {key}"),
         name="sole FSRs",
+    )
+
+
+def _imu_page(rrb: Any) -> Any:
+    key = "torso frame: x red, y green, z blue"
+    return rrb.Vertical(
+        _plot(rrb, f"{PLOTS}/imu/gyro", f"torso gyro ({key}), rad/s"),
+        _plot(rrb, f"{PLOTS}/imu/accel", f"torso accelerometer, specific force ({key}), m/s^2"),
+        name="IMU",
     )
 
 

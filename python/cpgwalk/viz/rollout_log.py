@@ -23,6 +23,8 @@ on these paths):
 - ``/plots/ankles/<PLX|PRX|PLZ|PRZ>`` and ``/plots/hip/PCOHY``: each pattern column commanded vs measured, m
   (see :func:`measured_pattern`).
 - ``/plots/perr``: Perr, the hip centre's lateral offset from the walking line, m (the fitness's lateral term).
+- ``/plots/imu/gyro`` and ``/plots/imu/accel``: the torso IMU's last sample at each tick, torso frame, rad/s and
+  m/s^2 (series x, y, z).
 - ``/plots/joints/<kind>``: one joint kind of both legs (``hip_pitch``, ``knee``, ...; the side prefix ``l_`` /
   ``r_`` of the joint names stripped), target vs measured, degrees: series "left target", "left measured",
   "right target", "right measured".
@@ -66,6 +68,8 @@ FOOT_COLORS = ((66, 133, 244), (219, 68, 55))
 #: Series colours (RGB): ``FOOT_COLORS`` and the hip's green, each measured (saturated) and commanded (pale).
 HIP_COLOR = (46, 160, 67)
 PERR_COLOR = (150, 90, 210)
+#: The IMU's axes (torso frame): x red, y green, z blue, as Rerun draws a frame's axes.
+IMU_AXIS_COLORS = ((219, 68, 55), (46, 160, 67), (66, 133, 244))
 #: Line widths of a command or target and of the measured signal, UI points.
 COMMANDED_WIDTH, MEASURED_WIDTH = 1.5, 2.5
 #: Joint kinds of the built-in model, as ``/plots/joints/<kind>`` names them (side prefix stripped), in the
@@ -393,6 +397,12 @@ def _log_series(rr: Any, rec: Any, r: Rollout, time: Any) -> None:
         )
     if r.perr is not None:
         _send_series(rr, rec, f"{PLOTS}/perr", time, r.perr, ["Perr"], [PERR_COLOR], [MEASURED_WIDTH])
+    for name, unit in (("gyro", "rad/s"), ("accel", "m/s^2")):
+        values = getattr(r, f"imu_{name}", None)
+        if values is not None and np.shape(values) == (r.n_ticks, 3):
+            labels = [f"{name} {axis}, {unit}" for axis in "xyz"]
+            colors, widths = list(IMU_AXIS_COLORS), [MEASURED_WIDTH] * 3
+            _send_series(rr, rec, f"{PLOTS}/imu/{name}", time, values, labels, colors, widths)
     for kind, joints in joint_groups(r.joint_names):
         cols, names, colors, widths = [], [], [], []
         for side, j in joints:
