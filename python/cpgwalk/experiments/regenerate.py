@@ -166,6 +166,32 @@ PLAN: tuple[Step, ...] = (
         extra="mujoco",
         force=False,
     ),
+    # The same with 20 validation episodes per candidate (the lever that met the target on all four seeds).
+    Step(
+        "transfer-search-k10-e20-cmaes",
+        (
+            *("experiment", "transfer", "--seeds", "0", "1", "2", "3", "--modes", "mujoco-search"),
+            *("--ky", "100", "--rescore-top", "10", "--rescore-episodes", "20", "--trials", "20"),
+            *("--optimizer", "cmaes"),
+        ),
+        20.0,
+        extra="mujoco",
+        force=False,
+    ),
+    # Its four gaits again on fresh seeds (20000..): the lever was chosen after the 10-episode run on seeds 10000..
+    *(
+        Step(
+            f"transfer-fresh/s{k}",
+            (
+                *("sim2sim", "--params", f"{{out}}/transfer-search-k10-e20-cmaes/s{k}-mujoco-search.json"),
+                *("--trials", "20", "--seed", "20000"),
+            ),
+            0.5,
+            extra="mujoco",
+            ray=False,
+        )
+        for k in range(4)
+    ),
     Step("survival", ("experiment", "survival"), 50.2),
     Step(
         "random-search",
