@@ -345,6 +345,7 @@ EPISODE_FIELDS: dict[str, st.SearchStrategy[Any]] = {
     "early_stop": maybe(st.booleans()),
     "no_step_time": maybe(floats(0.5, 5.0)),
     "falling_tilt": maybe(floats(0.2, 1.0)),
+    "gyro_balance": maybe(floats(0.0, 2.0)),
 }
 assert set(EPISODE_FIELDS) == {f.name for f in fields(cpgwalk.EpisodeOptions)}
 CHEAP = {"steps": CHEAP_HOSTILE, "max_time": CHEAP_HOSTILE}

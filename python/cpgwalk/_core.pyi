@@ -1344,6 +1344,9 @@ class Controller:
         stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
         init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
             `reset` seed, as in an episode.
+        gyro_balance: the gyro balance pathway's gains times ROBOTIS OP3's (hip roll 0.35, knee 0.3, ankle
+            pitch 0.9, ankle roll 0.7; each joint target moves by 0.05 x gain x the torso's rate about its
+            axis, against the rotation); 0 (the default) is the paper's controller. `step`'s `gyro` feeds it.
 
     Raises:
         InvalidParameterError: a parameter out of range or an unknown preset name.
@@ -1359,19 +1362,25 @@ class Controller:
         stand_time: float = 0.5,
         ramp_time: float = 1.0,
         init_perturbation: float = 0.01,
+        gyro_balance: float = 0.0,
     ) -> Controller: ...
     def reset(self, seed: int = 0) -> None:
         """Back to the start (time 0, standing); `seed` draws the oscillator's initial state as an episode of
         that seed does.
         """
-    def step(self, sole_forces: ArrayLike, time: float | None = None) -> NDArray[np.float64]:
+    def step(
+        self, sole_forces: ArrayLike, time: float | None = None, gyro: ArrayLike | None = None
+    ) -> NDArray[np.float64]:
         """One control period: reads the (2, 4) sole forces, N (feet left, right x the four corners, as
         `Simulation.sole_forces`), and returns the (12,) servo targets, rad, to hold until the next step.
         `time` (s since `reset`), if given, is when the forces were read: it must be the controller's own
         clock (`time`) within half a control period, a check that the caller steps once per period.
 
+        `gyro` (3,) rad/s, the torso's rate in its own frame (`Observation.imu_gyro`), feeds the gyro balance
+        when it is on.
+
         Raises:
-            InvalidParameterError: wrong shape, non-finite forces, or `time` off the controller's clock.
+            InvalidParameterError: wrong shape, non-finite forces or rate, or `time` off the controller's clock.
         """
     def set_params(self, params: WalkParams | str) -> None:
         """Replaces the walking parameters from the next step on, keeping the oscillator's state."""

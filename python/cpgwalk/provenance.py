@@ -176,7 +176,8 @@ def read(folder: str | os.PathLike[str]) -> dict[str, Any] | None:
 #: Defaults added after results were recorded, each with the value that gives exactly what the code did before
 #: it existed (the rollout pins test that): a record without the key is not stale for it while the current default
 #: is that value. ``contact_frequency`` made rapier's ground contact softness (its 60 Hz default) an option; the
-#: torso IMU's options change no motion (the IMU only reads, from a random stream of its own).
+#: torso IMU's options change no motion (the IMU only reads, from a random stream of its own); the gyro balance
+#: is off at 0.
 ADDED_DEFAULTS: dict[str, Any] = {
     "episode_defaults.contact_frequency": 60.0,
     "episode_defaults.imu_rate": 0.0,
@@ -184,6 +185,7 @@ ADDED_DEFAULTS: dict[str, Any] = {
     "episode_defaults.gyro_bias": 0.0,
     "episode_defaults.accel_noise": 0.0,
     "episode_defaults.accel_bias": 0.0,
+    "episode_defaults.gyro_balance": 0.0,
 }
 
 

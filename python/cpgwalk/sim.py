@@ -135,6 +135,8 @@ class EpisodeOptions:
             fitness scores each as the full episode it stands for (the optimizer turns this on).
         no_step_time: See ``early_stop``, s [3.0].
         falling_tilt: See ``early_stop``, rad [0.5].
+        gyro_balance: The gyro balance pathway beside the sole-force feedback: the gains of ROBOTIS OP3's walking
+            module times this [0: off, the paper's controller] (:class:`Controller`'s ``gyro_balance``).
     """
 
     physics: str | None = None
@@ -186,6 +188,7 @@ class EpisodeOptions:
     early_stop: bool | None = None
     no_step_time: float | None = None
     falling_tilt: float | None = None
+    gyro_balance: float | None = None
 
     def __post_init__(self) -> None:
         """Every field is converted and checked by the Rust core now, where it is written: a bad value is an error

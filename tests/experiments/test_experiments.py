@@ -383,7 +383,20 @@ def test_survival_curves_from_uncut_episodes(tmp_path: Path) -> None:
     c = survival.Config(gaits=("walk",), trials=3, max_time=2.5, perturbations=pushed, out=tmp_path)
     result = survival.run(c)
     rows = result.rows
-    assert {r["condition"] for r in rows} == {"as is", "lateral off", "feedback off"}
+    assert {r["condition"] for r in rows} == {
+        "as is",
+        "lateral off",
+        "feedback off",
+        "as is + gyro x1",
+        "lateral off + gyro x1",
+        "feedback off + gyro x1",
+    }
+    assert {r["gyro_balance"] for r in rows if "gyro" in r["condition"]} == {"1.0"}
+    assert {r["gyro_balance"] for r in rows if "gyro" not in r["condition"]} == {"0.0"}
+    # each gyro condition against as is and against itself without the gyro: FSR only, gyro only, both, neither
+    against = {(x.condition, x.against) for x in survival.comparisons(rows, survival.curves(rows))}
+    assert ("feedback off + gyro x1", "feedback off") in against and ("as is + gyro x1", "as is") in against
+    assert len(against) == 5 + 2
     # the 4 N s push at 1.0-1.2 s knocks every trial over before the limit: events at their end times
     fell = [r for r in rows if r["fell"] == "1"]
     assert fell and all(float(r["duration"]) < 2.5 for r in fell)

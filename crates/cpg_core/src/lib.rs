@@ -5,7 +5,8 @@
 //! - [`oscillator`]: the Matsuoka neural oscillator network, eqs. (1)-(3), with the paper's 6-neuron weights.
 //! - [`generator`]: the walking pattern generator, eqs. (4)-(8): ankle and hip trajectories from
 //!   oscillator outputs.
-//! - [`feedback`]: the FSR sensory feedback pathways, eqs. (9)-(14).
+//! - [`feedback`]: the FSR sensory feedback pathways, eqs. (9)-(14); [`balance`]: a gyro balance pathway beside
+//!   them (ROBOTIS OP3's law).
 //! - [`ik`]: closed-form inverse (and forward) kinematics of a 6-DOF leg.
 //! - [`analysis`]: period and phase lag of periodic signals.
 //! - [`qea`]: Han & Kim's Quantum-inspired Evolutionary Algorithm.
@@ -18,6 +19,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod balance;
 pub mod error;
 pub mod feedback;
 pub mod fitness;

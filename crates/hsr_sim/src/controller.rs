@@ -18,11 +18,17 @@
 //! forward and positive AX walks forward (+x), as the walking tests confirm. [`SAGITTAL_SIGN`] is the one
 //! place to flip it (tested in this module).
 //!
+//! # Gyro balance
+//! Off by default. With [`CpgController::set_gyro_balance`] the servo targets move by ROBOTIS OP3's gyro law
+//! ([`cpg_core::balance`]) from the torso IMU's rate given to [`CpgController::tick_with_gyro`], before the joint
+//! limits are applied; each joint's axis is taken from the model (its parent frame, the torso's at the zero pose).
+//!
 //! # IK failures
 //! A commanded ankle out of the leg's reach is moved onto the reachable shell (same direction from the
 //! hip centre, distance clamped into [|thigh - shank|, thigh + shank] less 0.1 mm) and counted;
 //! angles outside the joint limits are clamped and counted.
 
+use cpg_core::balance::{GyroGains, check_gyro_scale};
 use cpg_core::feedback::feedback;
 use cpg_core::generator::{GaitCommand, pattern};
 use cpg_core::ik::{LegGeometry, LegLimits, Side, leg_ik_level};
@@ -117,6 +123,9 @@ pub struct CpgController {
     weight: f64,
     startup: StartUp,
     time: f64,
+    /// The gyro balance gains (all 0: off) and each leg joint's axis.
+    gyro: GyroGains,
+    axes: [[[f64; 3]; 6]; 2],
     /// Ankle targets moved onto the reachable shell so far.
     pub reach_clamps: u64,
     /// Joint targets clamped into the joint limits so far.
@@ -152,9 +161,23 @@ impl CpgController {
             weight: model.total_mass() * 9.81,
             startup,
             time: 0.0,
+            gyro: GyroGains::OP3.scaled(0.0),
+            axes: std::array::from_fn(|s| std::array::from_fn(|k| model.joints[s * 6 + k].axis.into_inner().into())),
             reach_clamps: 0,
             limit_clamps: 0,
         })
+    }
+
+    /// Turns the gyro balance on with OP3's gains times `scale` (0: off, the default). Errors: a scale that is
+    /// not finite or outside [0, 10], named `gyro_balance`.
+    pub fn set_gyro_balance(&mut self, scale: f64) -> Result<()> {
+        self.gyro = GyroGains::OP3.scaled(check_gyro_scale(scale)?);
+        Ok(())
+    }
+
+    /// The gyro balance gains in use (all 0 when it is off).
+    pub fn gyro_gains(&self) -> &GyroGains {
+        &self.gyro
     }
 
     /// Back to the start of an episode: time 0, no clamps counted, the network at its documented initial
@@ -216,7 +239,7 @@ impl CpgController {
     /// The servo targets of the standing posture of this gait (no clamping counted).
     pub fn stand_targets(&mut self) -> [f64; 12] {
         let (r, l) = (self.reach_clamps, self.limit_clamps);
-        let q = self.targets(&self.stand_command());
+        let q = self.targets(&self.stand_command(), None);
         (self.reach_clamps, self.limit_clamps) = (r, l);
         q
     }
@@ -234,6 +257,16 @@ impl CpgController {
     /// One control tick of `dt` seconds with the sole forces read at its start (N, `[foot][corner]`).
     /// Errors: a numerical failure of the network (non-finite state).
     pub fn tick(&mut self, dt: f64, sole_forces: &[[f64; 4]; 2]) -> Result<Tick> {
+        self.tick_with_gyro(dt, sole_forces, None)
+    }
+
+    /// [`CpgController::tick`] with the torso IMU's rate read at the tick's start (rad/s, torso frame) for the
+    /// gyro balance (module docs); `None`, or the balance off, gives [`CpgController::tick`]'s targets.
+    /// Errors: as [`CpgController::tick`]; a non-finite rate, named `gyro`.
+    pub fn tick_with_gyro(&mut self, dt: f64, sole_forces: &[[f64; 4]; 2], gyro: Option<&[f64; 3]>) -> Result<Tick> {
+        if let Some(w) = gyro {
+            cpg_core::error::ensure_all_finite("gyro", w)?;
+        }
         let ramp = self.startup.ramp(self.time);
         let mut feed = [0.0; 6];
         if self.time >= self.startup.stand_time {
@@ -257,7 +290,10 @@ impl CpgController {
         } else {
             self.stand_command()
         };
-        let targets = self.targets(&command);
+        let balance = gyro
+            .filter(|_| self.gyro != GyroGains::OP3.scaled(0.0))
+            .map(|w| std::array::from_fn(|s| self.gyro.leg_offsets(w, &self.axes[s])));
+        let targets = self.targets(&command, balance.as_ref());
         let mut outputs = [0.0; 6];
         outputs.copy_from_slice(self.network.outputs());
         Ok(Tick {
@@ -268,7 +304,8 @@ impl CpgController {
         })
     }
 
-    fn targets(&mut self, command: &GaitCommand) -> [f64; 12] {
+    /// The servo targets of `command`, each leg's IK moved by `offsets` (rad, per leg) if given, then clamped.
+    fn targets(&mut self, command: &GaitCommand, offsets: Option<&[[f64; 6]; 2]>) -> [f64; 12] {
         let (left, right) = command.ankle_positions(self.geom.hip_offset_y);
         let mut q = [0.0; 12];
         for (s, (side, p)) in [(Side::Left, left), (Side::Right, right)].into_iter().enumerate() {
@@ -287,6 +324,12 @@ impl CpgController {
                     leg_ik_level(&self.geom, side, &moved).unwrap_or([0.0; 6])
                 }
             };
+            let mut leg = leg;
+            if let Some(o) = offsets {
+                for (q, d) in leg.iter_mut().zip(&o[s]) {
+                    *q += d;
+                }
+            }
             let clamped = self.limits[s].clamp(&leg);
             if clamped != leg {
                 self.limit_clamps += 1;

@@ -87,7 +87,8 @@ impl Episode {
         sim.reset(seed)?;
         let dt = sp.control_period;
         let initial_u = initial_u(seed, options.init_perturbation);
-        let ctl = CpgController::new(model, params, options.startup, initial_u)?;
+        let mut ctl = CpgController::new(model, params, options.startup, initial_u)?;
+        ctl.set_gyro_balance(options.gyro_balance)?;
         let mut pushes = options.pushes.clone();
         if let Some(rp) = &options.random_pushes {
             pushes.extend(rp.draw(seed));
@@ -152,7 +153,10 @@ impl Episode {
 
     fn tick(&mut self, drive: Drive) {
         let tick = match drive {
-            Drive::Cpg => match self.ctl.tick(self.dt, self.judge.sole_forces()) {
+            Drive::Cpg => match self
+                .ctl
+                .tick_with_gyro(self.dt, self.judge.sole_forces(), Some(&self.sim.imu().gyro))
+            {
                 Ok(t) => t,
                 Err(_) => return self.judge.fail(&self.counts()),
             },

@@ -232,6 +232,8 @@ pub struct EpisodeOptions {
     pub record_links: bool,
     /// End hopeless episodes early (`None`: run every episode to its end).
     pub early_stop: Option<EarlyStop>,
+    /// The gyro balance pathway's gains, times OP3's ([`cpg_core::balance`]): 0 off (the paper's controller).
+    pub gyro_balance: f64,
 }
 
 impl EpisodeOptions {
@@ -317,6 +319,7 @@ impl EpisodeOptions {
             "gyro_bias": self.sim.imu.gyro_bias,
             "accel_noise": self.sim.imu.accel_noise,
             "accel_bias": self.sim.imu.accel_bias,
+            "gyro_balance": self.gyro_balance,
             "push_count": rp.map_or(0, |p| p.count),
             "push_impulse": rp.unwrap_or_default().impulse,
             "push_impulse_spread": rp.unwrap_or_default().impulse_spread,
@@ -349,6 +352,7 @@ impl Default for EpisodeOptions {
             random_pushes: None,
             record_links: true,
             early_stop: None,
+            gyro_balance: 0.0,
         }
     }
 }
@@ -397,6 +401,7 @@ impl EpisodeOptions {
         }
         ensure_non_negative("touchdown.min_swing", t.min_swing)?;
         ensure_non_negative("init_perturbation", self.init_perturbation)?;
+        cpg_core::balance::check_gyro_scale(self.gyro_balance)?;
         for (i, p) in self.pushes.iter().enumerate() {
             ensure_non_negative(&format!("pushes[{i}].time"), p.time)?;
             ensure_non_negative(&format!("pushes[{i}].duration"), p.duration)?;

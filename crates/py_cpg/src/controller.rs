@@ -37,6 +37,9 @@ pub(crate) fn params_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<PyWalkP
 ///     stand_time, ramp_time: s, the start-up: standing, then amplitudes ramped from 0 to 1.
 ///     init_perturbation: a, each oscillator inner state u_i starts moved by U(-a, a) drawn from the
 ///         `reset` seed, as in an episode.
+///     gyro_balance: the gyro balance pathway's gains times ROBOTIS OP3's (hip roll 0.35, knee 0.3, ankle
+///         pitch 0.9, ankle roll 0.7; each joint target moves by 0.05 x gain x the torso's rate about its
+///         axis, against the rotation); 0 (the default) is the paper's controller. `step`'s `gyro` feeds it.
 ///
 /// Raises:
 ///     InvalidParameterError: a parameter out of range or an unknown preset name.
@@ -52,7 +55,8 @@ pub struct PyController {
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (params = None, model = None, *, control_period = hsr_sim::sim::CONTROL_PERIOD, stand_time = 0.5, ramp_time = 1.0, init_perturbation = 0.01))]
+    #[pyo3(signature = (params = None, model = None, *, control_period = hsr_sim::sim::CONTROL_PERIOD, stand_time = 0.5, ramp_time = 1.0, init_perturbation = 0.01, gyro_balance = 0.0))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         params: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = arg)] model: Option<Bound<'_, PyModel>>,
@@ -60,6 +64,7 @@ impl PyController {
         #[pyo3(from_py_with = arg)] stand_time: f64,
         #[pyo3(from_py_with = arg)] ramp_time: f64,
         #[pyo3(from_py_with = arg)] init_perturbation: f64,
+        #[pyo3(from_py_with = arg)] gyro_balance: f64,
     ) -> PyResult<Self> {
         let p = match params {
             Some(p) if !p.is_none() => params_arg(p, "params")?,
@@ -70,7 +75,8 @@ impl PyController {
         hsr_sim::controller::check_init_perturbation(init_perturbation).map_err(sim_err)?;
         let startup = StartUp { stand_time, ramp_time };
         let m = model_arg(model.as_ref());
-        let inner = CpgController::new(&m, &p.inner, startup, initial_u(0, init_perturbation)).map_err(sim_err)?;
+        let mut inner = CpgController::new(&m, &p.inner, startup, initial_u(0, init_perturbation)).map_err(sim_err)?;
+        inner.set_gyro_balance(gyro_balance).map_err(sim_err)?;
         Ok(PyController {
             inner,
             control_period,
@@ -95,14 +101,18 @@ impl PyController {
     /// `time` (s since `reset`), if given, is when the forces were read: it must be the controller's own
     /// clock (`time`) within half a control period, a check that the caller steps once per period.
     ///
+    /// `gyro` (3,) rad/s, the torso's rate in its own frame (`Observation.imu_gyro`), feeds the gyro balance
+    /// when it is on.
+    ///
     /// Raises:
-    ///     InvalidParameterError: wrong shape, non-finite forces, or `time` off the controller's clock.
-    #[pyo3(signature = (sole_forces, time = None))]
+    ///     InvalidParameterError: wrong shape, non-finite forces or rate, or `time` off the controller's clock.
+    #[pyo3(signature = (sole_forces, time = None, gyro = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         sole_forces: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = arg)] time: Option<f64>,
+        gyro: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (f, _) = conv::shaped(sole_forces, "sole_forces", &[Some(2), Some(4)])?;
         conv::finite("sole_forces", &f)?;
@@ -116,7 +126,14 @@ impl PyController {
                 )));
             }
         }
-        let tick = self.inner.tick(self.control_period, &forces).map_err(sim_err)?;
+        let rate = match gyro {
+            Some(g) if !g.is_none() => Some(conv::fixed::<3>(g, "gyro")?),
+            _ => None,
+        };
+        let tick = self
+            .inner
+            .tick_with_gyro(self.control_period, &forces, rate.as_ref())
+            .map_err(sim_err)?;
         self.last = Some(tick);
         Ok(conv::pyarray1(py, tick.targets.to_vec()))
     }

@@ -220,6 +220,7 @@ pub fn options_from(d: &Bound<'_, PyDict>) -> PyResult<EpisodeOptions> {
             stop.validate().map_err(sim_err)?;
             on.then_some(stop)
         },
+        gyro_balance: o.get("gyro_balance", e.gyro_balance)?,
     };
     o.finish()?;
     opts.validate().map_err(|e| sim_err(sim_renamed(e, &OPTION_NAMES)))?;

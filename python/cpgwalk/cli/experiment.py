@@ -145,6 +145,18 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> argp
                 metavar="GAIT",
                 help=f"presets or parameter files (best.json) (default: {' '.join(defaults.gaits)})",
             )
+        if "gyro_balance" in fields:
+            q.add_argument(
+                "--gyro-balance",
+                type=float,
+                nargs="*",
+                default=None,
+                metavar="G",
+                help=(
+                    "gyro balance gain scales (times OP3's) each condition also runs with; none: only off "
+                    f"(default: {' '.join(f'{g:g}' for g in defaults.gyro_balance)})"
+                ),
+            )
         if "push_levels" in fields:
             for axis, unit in (("push", "N s"), ("slope", "degrees, > 0 uphill"), ("roughness", "mm")):
                 levels = " ".join(f"{v:g}" for v in getattr(defaults, f"{axis}_levels"))
@@ -510,7 +522,7 @@ def config_from(args: argparse.Namespace) -> Any:
     ky = getattr(args, "ky", None)
     if ky is not None:
         changes["kys" if isinstance(ky, list) else "ky"] = tuple(ky) if isinstance(ky, list) else ky
-    for key in ("gaits", "push_levels", "slope_levels", "roughness_levels"):
+    for key in ("gaits", "push_levels", "slope_levels", "roughness_levels", "gyro_balance"):
         value = getattr(args, key, None)
         if value is not None:
             changes[key] = tuple(value)

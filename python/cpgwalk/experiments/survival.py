@@ -1,6 +1,8 @@
 """Time to fall: Kaplan-Meier survival curves of each gait and condition, from episodes not cut at 15 steps.
 
-For each gait and condition (as the gait has it, lateral hip trajectory off, sole-force feedback off), ``trials``
+For each gait and condition (as the gait has it, lateral hip trajectory off, sole-force feedback off; each also
+with the gyro balance pathway on, ROBOTIS OP3's law at ``gyro_balance`` times OP3's gains, so that a
+gait with feedback has FSR only, gyro only, both and neither), ``trials``
 episodes that run until they fall or reach the time limit (no step limit), under the ``field`` perturbations
 by default (sensor noise, dropout and delay, friction jitter, 5 mm rough ground, servo spreads and one 0.2 N s
 push). An episode that falls is an event at its end time; one that reaches the limit (or ends otherwise) is
@@ -12,6 +14,7 @@ comparisons of the summary.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Mapping, Sequence
@@ -68,6 +71,8 @@ class Config:
         model: URDF of the robot (``None``: the built-in one).
         physics: Physics profile (``None``: the core's default).
         dt: Physics time step, s (``None``: the profile's).
+        gyro_balance: The gyro balance gain scales each condition runs with besides 0 (off), times OP3's gains;
+            ``()``: none.
         out: Output directory.
     """
 
@@ -80,6 +85,7 @@ class Config:
     model: str | None = None
     physics: str | None = None
     dt: float | None = None
+    gyro_balance: tuple[float, ...] = (1.0,)
     out: Path = Path("out/experiments/survival")
 
 
@@ -92,25 +98,35 @@ def run(config: Config | None = None, *, log: Log | None = None, executor: Any =
         raise InvalidParameterError("gaits must name at least one gait")
     if not (math.isfinite(c.max_time) and c.max_time > 0):
         raise InvalidParameterError(f"max_time must be a positive number of seconds, got {c.max_time}")
-    rows = run_trials(
-        NAME,
-        conditions(c.gaits),
-        trials=c.trials,
-        seed=c.seed,
-        threads=c.threads,
-        steps=NO_STEP_LIMIT,
-        max_time=c.max_time,
-        perturbations=c.perturbations,
-        log=log,
-        model=c.model,
-        physics=c.physics,
-        dt=c.dt,
-        executor=executor,
-    )
+    rows = []
+    for gyro in (0.0, *c.gyro_balance):
+        base = conditions(c.gaits)
+        labelled = base if gyro == 0.0 else [dataclasses.replace(k, label=gyro_label(k.label, gyro)) for k in base]
+        rows += run_trials(
+            NAME,
+            labelled,
+            trials=c.trials,
+            seed=c.seed,
+            threads=c.threads,
+            steps=NO_STEP_LIMIT,
+            max_time=c.max_time,
+            perturbations=c.perturbations,
+            log=log,
+            model=c.model,
+            physics=c.physics,
+            dt=c.dt,
+            executor=executor,
+            option_changes={"gyro_balance": gyro},
+        )
     out = Path(c.out)
     write_csv(out / TRIALS_CSV, rows)
     write_config(out / CONFIG_JSON, c, started=started)
     return report_from_csv(out)
+
+
+def gyro_label(label: str, gyro: float) -> str:
+    """A condition's label with the gyro balance on: ``as is + gyro x1``, ``feedback off + gyro x1``."""
+    return f"{label} + gyro x{gyro:g}"
 
 
 @dataclass(frozen=True)
@@ -146,30 +162,35 @@ def curves(rows: Sequence[Mapping[str, str]]) -> list[Curve]:
 
 @dataclass(frozen=True)
 class Comparison:
-    """A condition against its gait's ``as is``: the log-rank p, raw and Holm-adjusted, and the difference of
-    the restricted mean survival times (s)."""
+    """A condition against another of the same gait (``as is``, or the same condition without the gyro balance):
+    the log-rank p, raw and Holm-adjusted, and the difference of the restricted mean survival times (s)."""
 
     group: str
     condition: str
+    against: str
     p: float
     p_adjusted: float
     rmst_difference_s: float
 
 
 def comparisons(rows: Sequence[Mapping[str, str]], found: Sequence[Curve]) -> list[Comparison]:
-    """Each condition against ``as is`` of the same gait, log-rank tests Holm-corrected over all of them."""
+    """Each condition against ``as is`` of the same gait, and each condition with the gyro balance against the
+    same without it; log-rank tests Holm-corrected over all of them."""
     raw = []
     for c in found:
-        if c.condition == "as is":
-            continue
-        base = next((b for b in found if b.group == c.group and b.condition == "as is"), None)
-        if base is None:
-            continue
-        a, b = select(rows, group=c.group, condition="as is"), select(rows, group=c.group, condition=c.condition)
-        p = logrank_p(column(a, "duration"), column(a, "fell") > 0, column(b, "duration"), column(b, "fell") > 0)
-        raw.append((c, p, base.rmst_s - c.rmst_s))
-    adjusted = holm([p for _, p, _ in raw])
-    return [Comparison(c.group, c.condition, p, q, d) for (c, p, d), q in zip(raw, adjusted, strict=True)]
+        against = ["as is"] if c.condition != "as is" else []
+        if " + gyro x" in c.condition:
+            without = c.condition.split(" + gyro x")[0]
+            against += [without] if without != "as is" else []
+        for a_label in against:
+            base = next((b for b in found if b.group == c.group and b.condition == a_label), None)
+            if base is None:
+                continue
+            a, b = select(rows, group=c.group, condition=a_label), select(rows, group=c.group, condition=c.condition)
+            p = logrank_p(column(a, "duration"), column(a, "fell") > 0, column(b, "duration"), column(b, "fell") > 0)
+            raw.append((c, a_label, p, base.rmst_s - c.rmst_s))
+    adjusted = holm([p for _, _, p, _ in raw])
+    return [Comparison(c.group, c.condition, a, p, q, d) for (c, a, p, d), q in zip(raw, adjusted, strict=True)]
 
 
 def figure(path: Path, found: Sequence[Curve]) -> Path:
@@ -224,8 +245,11 @@ def report_from_csv(out: Path) -> Result:
         ],
     )
     tests = render.markdown_table(
-        ["gait", "condition against as is", "RMST as is - condition (s)", "log-rank p", "p (Holm)"],
-        [[x.group, x.condition, f"{x.rmst_difference_s:+.1f}", f"{x.p:.2g}", f"{x.p_adjusted:.2g}"] for x in compared],
+        ["gait", "condition", "against", "RMST against - condition (s)", "log-rank p", "p (Holm)"],
+        [
+            [x.group, x.condition, x.against, f"{x.rmst_difference_s:+.1f}", f"{x.p:.2g}", f"{x.p_adjusted:.2g}"]
+            for x in compared
+        ],
     )
     r0 = rows[0]
     trials = len(unique(select(rows, group=r0["group"], condition=r0["condition"]), "seed"))
@@ -233,11 +257,11 @@ def report_from_csv(out: Path) -> Result:
     sentences = [
         f"`{x.group}`, {x.condition}: "
         + (
-            f"the time to fall differs from `as is` (log-rank p = {x.p:.2g}, Holm {x.p_adjusted:.2g}): up to the "
-            f"limit, `as is` stays up {abs(x.rmst_difference_s):.1f} s "
+            f"the time to fall differs from `{x.against}` (log-rank p = {x.p:.2g}, Holm {x.p_adjusted:.2g}): up to "
+            f"the limit, `{x.against}` stays up {abs(x.rmst_difference_s):.1f} s "
             f"{'longer' if x.rmst_difference_s > 0 else 'shorter'} on average (restricted mean survival time)."
             if x.p_adjusted < 0.05
-            else f"no difference in the time to fall from `as is` is resolved (log-rank p = {x.p:.2g}, Holm "
+            else f"no difference in the time to fall from `{x.against}` is resolved (log-rank p = {x.p:.2g}, Holm "
             f"{x.p_adjusted:.2g}; RMST difference {x.rmst_difference_s:+.1f} s)."
         )
         for x in compared
@@ -252,8 +276,11 @@ def report_from_csv(out: Path) -> Result:
             f"- Episodes run until a fall or the {float(r0['max_time']):g} s limit (no step limit); a fall is an "
             "event at its end time, any other end is censored there. Survival intervals: 95 % pointwise, "
             "Greenwood's variance on the log(-log S) scale. RMST: the area under the curve up to the limit. "
-            "Conditions against `as is` of the same gait: two-sided log-rank tests, Holm-corrected over the "
-            "table.",
+            "Conditions against `as is` of the same gait, and each with the gyro balance against the same "
+            "without it: two-sided log-rank tests, Holm-corrected over the table.",
+            "- *+ gyro xG*: the condition with the gyro balance pathway on (ROBOTIS OP3's law on the torso IMU's "
+            "rate, OP3's gains times G; `cpgwalk.Controller(gyro_balance=G)`): at `as is` the sole-force feedback "
+            "and the gyro both, at *feedback off* the gyro only.",
             "",
             "## Time to fall",
             "",
@@ -273,12 +300,21 @@ def report_from_csv(out: Path) -> Result:
                 f"cpgwalk experiment survival --trials {trials} --max-time {float(r0['max_time']):g}"
                 + flag_if("--seed", int(column(rows, "seed").min()), Config.seed)
                 + ("" if gaits == Config.gaits else " --gaits " + " ".join(gaits))
+                + _gyro_flag(rows)
                 + setup_flags(r0),
                 figure=True,
             ),
         ]
     )
     return save_summary(NAME, out, text, rows, fig)
+
+
+def _gyro_flag(rows: Sequence[Mapping[str, str]]) -> str:
+    """``--gyro-balance ...`` when the rows ran other gyro scales than the default's."""
+    scales = tuple(sorted({float(r.get("gyro_balance") or 0.0) for r in rows} - {0.0}))
+    if scales == Config.gyro_balance:
+        return ""
+    return " --gyro-balance " + (" ".join(f"{g:g}" for g in scales) if scales else "")
 
 
 def report(out: Path) -> Result:

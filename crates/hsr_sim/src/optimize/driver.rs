@@ -300,7 +300,11 @@ fn setup_of(objective: &WalkingObjective) -> BTreeMap<String, String> {
 
 /// Settings added to the episode after checkpoints were written, as they print at the default that reproduces
 /// the episodes from before: a checkpoint that does not show one ran with its default.
-const ADDED_DEFAULTS: &[&str] = &[", ground_contact_frequency: 60.0"];
+const ADDED_DEFAULTS: &[&str] = &[
+    ", ground_contact_frequency: 60.0",
+    ", imu: ImuParams { rate: 0.0, gyro_noise: 0.0, gyro_bias: 0.0, accel_noise: 0.0, accel_bias: 0.0 }",
+    ", gyro_balance: 0.0",
+];
 
 /// Whether a checkpoint's setup value `saved` is the run's `now`, the [`ADDED_DEFAULTS`] that `saved` predates
 /// left out.
@@ -784,5 +788,21 @@ mod tests {
         assert!(!same_setup(before, &softer));
         assert!(!same_setup(now, &softer));
         assert!(!same_setup(&before.replace("0.002", "0.001"), now));
+    }
+
+    #[test]
+    fn every_added_default_is_in_the_episode_as_it_prints_now() {
+        // A checkpoint's episode printed before every added setting is today's default episode without them.
+        let now = format!("{:?}", crate::options::EpisodeOptions::default());
+        let mut before = now.clone();
+        for a in super::ADDED_DEFAULTS {
+            assert_eq!(now.matches(a).count(), 1, "{a} in {now}");
+            before = before.replacen(a, "", 1);
+        }
+        assert!(same_setup(&before, &now));
+        assert!(!same_setup(
+            &before,
+            &now.replace("gyro_balance: 0.0", "gyro_balance: 1.0")
+        ));
     }
 }
