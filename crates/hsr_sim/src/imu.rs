@@ -187,11 +187,6 @@ impl Imu {
     pub fn reading(&self) -> ImuReading {
         self.reading
     }
-
-    /// The biases drawn at construction: `(gyro rad/s, accelerometer m/s^2)`, torso frame.
-    pub fn biases(&self) -> ([f64; 3], [f64; 3]) {
-        (self.gyro_bias.into(), self.accel_bias.into())
-    }
 }
 
 #[cfg(test)]

@@ -253,7 +253,7 @@ impl Simulation {
         let substeps = params.validate()?;
         let (world, drawn) = Self::build(&model, &params, 0)?;
         let sensors = params.sole_pressure(world.dt(), 0);
-        let imu = Self::new_imu(&params, &world, 0)?;
+        let imu = Self::new_imu(&params, &world, substeps, 0)?;
         Ok(Simulation {
             model,
             params,
@@ -267,11 +267,11 @@ impl Simulation {
         })
     }
 
-    /// The IMU of a world just built, at rest, its bias drawn from `seed`.
-    fn new_imu(params: &SimParams, world: &World, seed: u64) -> Result<Imu> {
+    /// The IMU of a world just built (`substeps` physics steps per control period), at rest, its bias drawn from
+    /// `seed`.
+    fn new_imu(params: &SimParams, world: &World, substeps: usize, seed: u64) -> Result<Imu> {
         let gravity = -params.world.gravity * params.world.up();
         let rotation = world.root_pose().rotation;
-        let substeps = params.validate()?;
         Imu::new(
             params.imu,
             (world.dt(), substeps),
@@ -327,7 +327,7 @@ impl Simulation {
         // The first step starts the FSR response at the contact force of its first physics step (the robot
         // has stood still before t = 0, so a filtered reading does not report the feet lifting off).
         self.sensors = self.params.sole_pressure(self.world.dt(), seed);
-        self.imu = Self::new_imu(&self.params, &self.world, seed)?;
+        self.imu = Self::new_imu(&self.params, &self.world, self.substeps, seed)?;
         self.ticks = 0;
         Ok(())
     }
